@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.18)
+project(wham VERSION 0.1.0 LANGUAGES C CXX)
+
+# Build options live here, at the top level only.
+option(WHAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WHAM_BUILD_TESTS "Build the Check test suites" ON)
+option(WHAM_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+if(WHAM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+
+# SuiteSparse 5.x on Debian ships no CMake package: find KLU and its parts.
+find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(_ss klu amd colamd btf suitesparseconfig)
+  find_library(SUITESPARSE_${_ss}_LIBRARY ${_ss} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_ss}_LIBRARY})
+endforeach()
+
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(lcmtypes)
+add_subdirectory(tools)
+
+if(WHAM_BUILD_TESTS)
+  enable_testing()
+  pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# LCM message types of package wham; lcm-gen runs at build time.

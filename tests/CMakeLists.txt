@@ -1,0 +1,22 @@
+# Check suites, one per module, registered with ctest. Test data lives in
+# tests/data (the suites find it through WHAM_TEST_DATA) and the shipped
+# scenes through WHAM_SCENES.
+
+# wham_add_suite(NAME SOURCES... [LIBS ...]) builds test_NAME and registers it.
+function(wham_add_suite name)
+  cmake_parse_arguments(S "" "" "LIBS" ${ARGN})
+  add_executable(test_${name} ${S_UNPARSED_ARGUMENTS})
+  target_link_libraries(test_${name} PRIVATE wham PkgConfig::CHECK ${S_LIBS})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${PROJECT_SOURCE_DIR}/lib/src)
+  target_compile_definitions(test_${name} PRIVATE
+    WHAM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+  add_test(NAME ${name} COMMAND test_${name})
+endfunction()
+
+wham_add_suite(geom test_geom.c)
+
+if(WHAM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Install, from Debian's packages, everything wham needs to build, test and
+# draw. Safe to run again: apt-get skips what is already there.
+set -e
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+PKGS="build-essential cmake pkg-config git
+  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  libeigen3-dev libsuitesparse-dev libnlopt-dev libyaml-dev
+  check libsubunit-dev libcairo2-dev"
+missing=
+for p in $PKGS; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "wham: installing$missing" >&2
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
+fi
