@@ -7,3 +7,10 @@ function(wham_add_tool name)
   target_link_libraries(${name} PRIVATE wham ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 endfunction()
+
+# Code shared by the tools (command lines, JSON output).
+add_library(wham_cli STATIC common/cli.c common/json.c)
+target_include_directories(wham_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(wham_cli PUBLIC wham)
+
+wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_cli)

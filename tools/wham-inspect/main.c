@@ -1,0 +1,54 @@
+/* wham-inspect: load a scene and print its bodies, contacts and the
+ * matrices G_n, G_t, J_n, J_t at the initial or a given configuration. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "inspect.h"
+
+static void usage(FILE *f) {
+  fputs("usage: wham-inspect SCENE [--config x,y,phi,theta_left,theta_right] [--margin M] [--json]\n"
+        "  Loads SCENE (YAML) and prints the bodies, the contacts and the matrices\n"
+        "  Gn, Gt (3 x n) and Jn, Jt (n x 2) of eqs. (1)-(2) at the scene's initial\n"
+        "  configuration, or at --config (object pose of the polygon's frame [m, rad],\n"
+        "  joint angles [rad]). --margin sets the contact distance [m] (default 1e-6).\n"
+        "  --json prints one JSON object. Exit 0 ok, 2 bad input.\n", f);
+}
+
+int main(int argc, char **argv) {
+  inspect_args a = {0};
+  for (int i = 1; i < argc; i++) {
+    const char *arg = argv[i];
+    if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
+      usage(stdout);
+      return WHAM_EXIT_OK;
+    } else if (!strcmp(arg, "--json")) {
+      a.json = true;
+    } else if (!strcmp(arg, "--config") && i + 1 < argc) {
+      if (!wham_cli_parse_numbers(argv[++i], a.config, 5)) {
+        fprintf(stderr, "wham-inspect: --config wants five numbers x,y,phi,theta_left,theta_right, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_config = true;
+    } else if (!strcmp(arg, "--margin") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.margin) || a.margin <= 0.0) {
+        fprintf(stderr, "wham-inspect: --margin wants a positive number of metres, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+    } else if (arg[0] == '-' && arg[1]) {
+      fprintf(stderr, "wham-inspect: unknown or incomplete option '%s'\n", arg);
+      usage(stderr);
+      return WHAM_EXIT_BAD_INPUT;
+    } else if (!a.scene_path) {
+      a.scene_path = arg;
+    } else {
+      fprintf(stderr, "wham-inspect: more than one scene given ('%s')\n", arg);
+      return WHAM_EXIT_BAD_INPUT;
+    }
+  }
+  if (!a.scene_path) {
+    usage(stderr);
+    return WHAM_EXIT_BAD_INPUT;
+  }
+  return inspect_run(&a, stdout, stderr);
+}
