@@ -1,0 +1,164 @@
+/// @file lcp.h
+/// Linear complementarity problems and Lemke's complementary pivoting.
+///
+/// A pure LCP (M, q) asks for z >= 0 with w = M z + q >= 0 and z'w = 0.
+/// A mixed LCP (the form of eq. (13) of the paper) has a block of nfree free
+/// variables u with equality rows first:
+///
+///     [0]   [A C] [u]   [a]
+///     [w] = [D B] [z] + [b],   z >= 0, w >= 0, z'w = 0.
+///
+/// Both are stored as one square matrix of size N = nfree + n (the free
+/// block first) and one vector of size N; a pure LCP is nfree = 0.
+///
+/// The solver is Lemke's method with a covering vector and a lexicographic
+/// ratio test, on a revised basis: a dense back end (explicit basis inverse,
+/// no allocation inside a solve) for small problems and a sparse back end
+/// (KLU factorization of the basis with a product-form eta file between
+/// refactorizations) for large block-sparse ones.
+#ifndef WHAM_LCP_H
+#define WHAM_LCP_H
+
+#include "wham/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// A (possibly mixed) LCP. Exactly one of M (dense) or Mp/Mi/Mx (sparse) is set.
+typedef struct wham_lcp {
+  int n;            ///< number of complementarity rows (size of z and w), >= 0
+  int nfree;        ///< number of free variables and equality rows placed first (0 for a pure LCP)
+  const double *M;  ///< dense matrix, row-major, (nfree+n) x (nfree+n); NULL when sparse
+  const int *Mp;    ///< sparse: column pointers (nfree+n+1), compressed sparse columns
+  const int *Mi;    ///< sparse: row indices (Mp[N]), 0-based
+  const double *Mx; ///< sparse: values (Mp[N])
+  const double *q;  ///< constant vector, nfree+n entries
+} wham_lcp;
+
+/// A mixed LCP given by its four dense blocks, exactly as eq. (13) writes it.
+typedef struct wham_mlcp {
+  int nf;           ///< number of free variables u and equality rows
+  int n;            ///< number of complementarity pairs (z, w)
+  const double *A;  ///< nf x nf, row-major
+  const double *C;  ///< nf x n, row-major
+  const double *D;  ///< n x nf, row-major
+  const double *B;  ///< n x n, row-major
+  const double *a;  ///< nf
+  const double *b;  ///< n
+} wham_mlcp;
+
+/// What the solver found.
+typedef enum wham_lcp_outcome {
+  WHAM_LCP_SOLVED = 0,          ///< z, w solve the problem within residual_tol
+  WHAM_LCP_RAY_TERMINATION = 1, ///< Lemke ended on an unbounded ray (see wham_lcp_workspace_ray)
+  WHAM_LCP_PIVOT_LIMIT = 2,     ///< max_pivots reached without an answer
+  WHAM_LCP_SINGULAR_BASIS = 3,  ///< a basis could not be factored or the answer stayed inaccurate
+  WHAM_LCP_BAD_INPUT = 4        ///< NaN/Inf entries, negative or inconsistent sizes
+} wham_lcp_outcome;
+
+/// Which linear algebra carries the basis.
+typedef enum wham_lcp_backend {
+  WHAM_LCP_BACKEND_AUTO = 0,   ///< dense for small or dense problems, sparse otherwise
+  WHAM_LCP_BACKEND_DENSE = 1,  ///< explicit basis inverse, O(N^2) per pivot
+  WHAM_LCP_BACKEND_SPARSE = 2  ///< KLU factorization plus eta file
+} wham_lcp_backend;
+
+/// Solver settings; make them with wham_lcp_options_default().
+typedef struct wham_lcp_options {
+  int max_pivots;           ///< pivot limit; 0 = automatic, max(1000, 20 N) (default 0)
+  double zero_tol;          ///< relative pivot tolerance: entries below zero_tol * max|column| are zero (default 1e-11)
+  double residual_tol;      ///< accept when the natural-map residual <= residual_tol * (1 + |q|_inf) (default 1e-9)
+  wham_lcp_backend backend; ///< back end (default AUTO)
+  int refactor_every;       ///< refactor the basis after this many pivots (default 100)
+  int dense_max;            ///< AUTO picks dense up to this N (default 200)
+  int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
+} wham_lcp_options;
+
+/// The defaults documented on each field.
+wham_lcp_options wham_lcp_options_default(void);
+
+/// What a solve did.
+typedef struct wham_lcp_report {
+  wham_lcp_outcome outcome;      ///< what was found
+  int pivots;                    ///< Lemke pivots taken (over all attempts)
+  double residual;               ///< natural-map residual max_i |min(z_i, (Mz+q)_i)|, equality rows |(Mz+q)_i|; dimensionless like q
+  wham_lcp_backend backend_used; ///< DENSE or SPARSE
+  int warm_used;                 ///< 1 when the given basis was accepted or Lemke continued from it to the answer
+  int refactorizations;          ///< basis factorizations performed
+  int refined;                   ///< 1 when the answer was refined on its final basis
+} wham_lcp_report;
+
+/// Opaque solver memory.
+typedef struct wham_lcp_workspace wham_lcp_workspace;
+
+/// Create a workspace for problems of up to n_max rows in all (nfree + n).
+/// The dense back end allocates nothing after this call; the sparse back end
+/// allocates (through KLU) inside each solve. Returns NULL when out of memory
+/// or n_max < 0. Dense buffers are made only when n_max <= 2048.
+wham_lcp_workspace *wham_lcp_workspace_create(int n_max);
+
+/// Free a workspace; NULL is a no-op.
+void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
+
+/// Solve an LCP or mixed LCP.
+///
+/// basis_in (n entries, or NULL for a cold start): 1 when z_i is basic, 0
+/// when w_i is basic, as returned in basis_out by an earlier solve; free
+/// variables are always basic. z and w receive N = nfree + n entries (u then
+/// z; zeros then w); basis_out (optional) n entries. Returns WHAM_OK whatever
+/// the outcome (see rep->outcome), WHAM_ERR_INVALID_ARG for NULL pointers,
+/// WHAM_ERR_LIMIT when N exceeds the workspace or dense storage is forced
+/// beyond it, WHAM_ERR_NO_MEMORY or WHAM_ERR_SOLVER for failures of the
+/// sparse factorization's memory.
+wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
+                           const int *basis_in, double *z, double *w, int *basis_out,
+                           wham_lcp_report *rep);
+
+/// Solve the mixed LCP of eq. (13) given by its blocks: u (nf) and z (n)
+/// come back separately, w (n) for the complementarity rows. Same rules as
+/// wham_lcp_solve; the workspace must hold nf + n rows.
+wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wham_lcp_options *opt,
+                            const int *basis_in, double *u, double *z, double *w, int *basis_out,
+                            wham_lcp_report *rep);
+
+/// After a ray termination: the direction (z part, N entries) along which
+/// the augmented problem is unbounded, and its z0 component in *z0 (may be
+/// NULL). Valid until the next solve with this workspace; NULL if none.
+const double *wham_lcp_workspace_ray(const wham_lcp_workspace *ws, double *z0);
+
+/// "solved", "ray", "pivot_limit", "singular", "bad_input".
+const char *wham_lcp_outcome_name(wham_lcp_outcome o);
+
+/// Natural-map residual of a candidate answer, computed directly from M and
+/// q: max over complementarity rows of |min(z_i, (Mz+q)_i)| and over equality
+/// rows of |(Mz+q)_i|. Returns NaN on invalid arguments.
+double wham_lcp_residual(const wham_lcp *p, const double *z);
+
+/// A list of LCPs read from a file; owns its memory.
+typedef struct wham_lcp_set wham_lcp_set;
+
+/// Read every problem of a file. Files ending in ".dat" are read as Siconos
+/// numerics LCP files (one problem; dense or sparse-block storage), others
+/// in wham's text format (several problems; "n" then M row by row then q, or
+/// "n nnz" then nnz lines "i j value" 0-based then q; the last "#" comment
+/// line before a problem names it). On failure returns WHAM_ERR_IO or
+/// WHAM_ERR_PARSE, sets *out to NULL and writes "file:line: what" into err.
+wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, int errlen);
+
+/// Number of problems in a set (0 for NULL).
+int wham_lcp_set_count(const wham_lcp_set *s);
+
+/// Problem i of a set, valid until the set is destroyed; NULL when out of range.
+const wham_lcp *wham_lcp_set_get(const wham_lcp_set *s, int i);
+
+/// Name of problem i (its comment, or "" when none), valid as long as the set.
+const char *wham_lcp_set_name(const wham_lcp_set *s, int i);
+
+/// Free a set; NULL is a no-op.
+void wham_lcp_set_destroy(wham_lcp_set *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

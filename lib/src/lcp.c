@@ -1,0 +1,1082 @@
+/* lcp.c: Lemke's complementary pivoting for LCPs and mixed LCPs.
+ *
+ * The algorithm (Lemke 1965; Cottle, Pang & Stone, "The Linear
+ * Complementarity Problem", 1992, sec. 4.4). Write the problem as the linear
+ * system
+ *
+ *     w - M z - d z0 = q,   w, z, z0 >= 0,   z'w = 0,
+ *
+ * with a covering vector d > 0 and an artificial variable z0. The basis of
+ * all w is complementary but infeasible when some q_i < 0; raising z0 to
+ * max(-q_i / d_i) makes it feasible, with the blocking w_r leaving. From then
+ * on the variable entering is always the complement of the one that just
+ * left, and the one leaving is chosen by the minimum ratio test, until z0
+ * leaves (a solution) or the entering column has no positive entry (ray
+ * termination: the augmented problem is unbounded along a ray). For a
+ * copositive-plus M (frictional contact LCPs in Stewart-Trinkle form, every
+ * positive semi-definite M), ray termination proves that the LCP has no
+ * solution, so every solvable one is solved.
+ *
+ * Degeneracy. Ties in the ratio test would let the method cycle. They are
+ * broken by the lexicographic rule: among tied rows p the one leaving is the
+ * lexicographic minimum of [x_p, (B^-1)_p] / col_p, which is the ordinary
+ * ratio test on q perturbed by (eps, eps^2, ...). Rows of B^-1 are linearly
+ * independent, so the choice is unique and no basis repeats. When z0 is among
+ * the tied rows it leaves at once, which ends the method with a solution.
+ *
+ * Revised form. The basis B (columns of the current basic variables) is kept
+ * either as an explicit inverse updated by the product form (dense back end,
+ * O(N^2) a pivot, no allocation) or as a KLU factorization plus a file of
+ * eta vectors (sparse back end), refactorized every refactor_every pivots.
+ * Free variables of a mixed LCP start basic (their columns are those of the
+ * equality rows) and never leave: they are left out of the ratio test.
+ *
+ * At the end z and w are computed from the final basis, w again directly as
+ * M z + q, and the natural-map residual is checked; when it is poor the final
+ * basis is factorized afresh and the basic solution refined iteratively
+ * before the answer is accepted.
+ *
+ * Warm start. A complementary basis from the caller is factorized and its
+ * basic solution checked; when feasible it is the answer. Otherwise Lemke
+ * continues from that basis with the covering vector d = B 1 (so that z0's
+ * column in the basis' coordinates is -1 on every complementarity row), and
+ * if that does not end in a solution the problem is solved again cold. */
+#include "wham/lcp.h"
+
+#include <klu.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DENSE_CAP 1024
+
+/* The problem in the form the pivoting works on: dense column-major (Mc) or
+ * compressed sparse columns, of size N = nf + n. */
+typedef struct prob {
+  int N, nf, n;
+  const double *Mc;
+  const int *Mp, *Mi;
+  const double *Mx;
+  const double *q;
+} prob;
+
+typedef struct eta_file {
+  int count;       /* etas stored */
+  int cap, nnz_cap;
+  int *r;          /* pivot position of each eta */
+  double *piv;     /* col[r] */
+  int *start;      /* count+1 starts into idx/val */
+  int *idx;
+  double *val;
+} eta_file;
+
+struct wham_lcp_workspace {
+  int n_max;
+  int dense_cap;
+  /* dense back end */
+  double *Mc;   /* dense_cap^2, column-major copy of M */
+  double *Binv; /* dense_cap^2, row-major basis inverse */
+  double *LU;   /* dense_cap^2, column-major LU of the basis */
+  int *perm;    /* dense_cap */
+  /* vectors, n_max each */
+  double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow;
+  int *head;    /* n_max: variable basic at each position */
+  int *pos;     /* 2 n_max + 1: position of each variable or -1 */
+  int *cand;    /* n_max */
+  double ray_z0;
+  int has_ray;
+  /* sparse back end */
+  klu_common kc;
+  klu_symbolic *sym;
+  klu_numeric *num;
+  int *Bp, *Bi;
+  double *Bx;
+  int B_cap;
+  eta_file eta;
+  int *Sp, *Si; /* CSC copy of a dense input */
+  double *Sx;
+  int S_cap;
+  /* state of one solve */
+  const prob *P;
+  int sparse;
+  int refactors;
+  int since_refactor;
+  double zero_tol;
+  int refactor_every;
+};
+
+wham_lcp_options wham_lcp_options_default(void) {
+  wham_lcp_options o;
+  o.max_pivots = 0;
+  o.zero_tol = 1e-11;
+  o.residual_tol = 1e-9;
+  o.backend = WHAM_LCP_BACKEND_AUTO;
+  o.refactor_every = 100;
+  o.dense_max = 200;
+  o.warm_fallback_cold = 1;
+  return o;
+}
+
+const char *wham_lcp_outcome_name(wham_lcp_outcome o) {
+  switch (o) {
+    case WHAM_LCP_SOLVED: return "solved";
+    case WHAM_LCP_RAY_TERMINATION: return "ray";
+    case WHAM_LCP_PIVOT_LIMIT: return "pivot_limit";
+    case WHAM_LCP_SINGULAR_BASIS: return "singular";
+    case WHAM_LCP_BAD_INPUT: return "bad_input";
+  }
+  return "unknown";
+}
+
+wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
+  if (n_max < 0) return NULL;
+  wham_lcp_workspace *ws = calloc(1, sizeof *ws);
+  if (!ws) return NULL;
+  ws->n_max = n_max;
+  ws->dense_cap = n_max < DENSE_CAP ? n_max : DENSE_CAP;
+  size_t nv = (size_t)(n_max > 0 ? n_max : 1);
+  size_t nd = (size_t)(ws->dense_cap > 0 ? ws->dense_cap : 1);
+  int ok = 1;
+#define ALLOC(p, cnt) do { (p) = calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
+  ALLOC(ws->Mc, nd * nd);
+  ALLOC(ws->Binv, nd * nd);
+  ALLOC(ws->LU, nd * nd);
+  ALLOC(ws->perm, nd);
+  ALLOC(ws->xB, nv);
+  ALLOC(ws->col, nv);
+  ALLOC(ws->tmp, nv);
+  ALLOC(ws->row1, nv);
+  ALLOC(ws->row2, nv);
+  ALLOC(ws->dvec, nv);
+  ALLOC(ws->zf, nv);
+  ALLOC(ws->wf, nv);
+  ALLOC(ws->qf, nv);
+  ALLOC(ws->ray, nv);
+  ALLOC(ws->absrow, nv);
+  ALLOC(ws->head, nv);
+  ALLOC(ws->pos, 2 * nv + 1);
+  ALLOC(ws->cand, nv);
+#undef ALLOC
+  if (!ok) {
+    wham_lcp_workspace_destroy(ws);
+    return NULL;
+  }
+  klu_defaults(&ws->kc);
+  return ws;
+}
+
+static void sparse_release(wham_lcp_workspace *ws) {
+  if (ws->num) klu_free_numeric(&ws->num, &ws->kc);
+  if (ws->sym) klu_free_symbolic(&ws->sym, &ws->kc);
+  ws->num = NULL;
+  ws->sym = NULL;
+}
+
+void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
+  if (!ws) return;
+  sparse_release(ws);
+  free(ws->Mc); free(ws->Binv); free(ws->LU); free(ws->perm);
+  free(ws->xB); free(ws->col); free(ws->tmp); free(ws->row1); free(ws->row2);
+  free(ws->dvec); free(ws->zf); free(ws->wf); free(ws->qf); free(ws->ray); free(ws->absrow);
+  free(ws->head); free(ws->pos); free(ws->cand);
+  free(ws->Bp); free(ws->Bi); free(ws->Bx);
+  free(ws->eta.r); free(ws->eta.piv); free(ws->eta.start); free(ws->eta.idx); free(ws->eta.val);
+  free(ws->Sp); free(ws->Si); free(ws->Sx);
+  free(ws);
+}
+
+const double *wham_lcp_workspace_ray(const wham_lcp_workspace *ws, double *z0) {
+  if (!ws || !ws->has_ray) return NULL;
+  if (z0) *z0 = ws->ray_z0;
+  return ws->ray;
+}
+
+/* ---- problem access ------------------------------------------------------ */
+
+/* Variables: u_j = j (j < nf), w_i = nf + i, z_i = nf + n + i, z0 = nf + 2n.
+ * The basic column of a variable: u_j -> -M e_j, w_i -> e_{nf+i},
+ * z_i -> -M e_{nf+i}, z0 -> -d. */
+static int var_mcol(const prob *P, int v) {
+  if (v < P->nf) return v;
+  if (v >= P->nf + P->n && v < P->nf + 2 * P->n) return v - P->n;
+  return -1;
+}
+
+/* out = column of variable v (dense, N entries). */
+static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
+  const prob *P = ws->P;
+  int N = P->N;
+  int c = var_mcol(P, v);
+  if (c >= 0) {
+    if (P->Mc) {
+      const double *m = P->Mc + (size_t)c * N;
+      for (int k = 0; k < N; k++) out[k] = -m[k];
+    } else {
+      memset(out, 0, sizeof *out * (size_t)N);
+      for (int k = P->Mp[c]; k < P->Mp[c + 1]; k++) out[P->Mi[k]] = -P->Mx[k];
+    }
+  } else if (v == P->nf + 2 * P->n) {
+    for (int k = 0; k < N; k++) out[k] = -ws->dvec[k];
+  } else {
+    memset(out, 0, sizeof *out * (size_t)N);
+    out[v] = 1.0;
+  }
+}
+
+/* w = M z + q, and absrow_i = sum_j |M_ij z_j| + |q_i| (for the tolerance). */
+static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
+  int N = P->N;
+  for (int i = 0; i < N; i++) {
+    w[i] = P->q[i];
+    absrow[i] = fabs(P->q[i]);
+  }
+  for (int j = 0; j < N; j++) {
+    double zj = z[j];
+    if (zj == 0.0) continue;
+    if (P->Mc) {
+      const double *m = P->Mc + (size_t)j * N;
+      for (int i = 0; i < N; i++) {
+        w[i] += m[i] * zj;
+        absrow[i] += fabs(m[i] * zj);
+      }
+    } else {
+      for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) {
+        w[P->Mi[k]] += P->Mx[k] * zj;
+        absrow[P->Mi[k]] += fabs(P->Mx[k] * zj);
+      }
+    }
+  }
+}
+
+/* ---- dense back end ------------------------------------------------------ */
+
+/* LU with partial pivoting of the basis into ws->LU (column-major).
+ * Returns 0, or 1 when (numerically) singular. */
+static int dense_lu(wham_lcp_workspace *ws) {
+  int N = ws->P->N;
+  double *A = ws->LU;
+  double amax = 0;
+  for (int p = 0; p < N; p++) {
+    var_column(ws, ws->head[p], A + (size_t)p * N);
+    for (int k = 0; k < N; k++) amax = fmax(amax, fabs(A[(size_t)p * N + k]));
+  }
+  double tiny = 1e-14 * (amax > 0 ? amax : 1.0);
+  for (int k = 0; k < N; k++) {
+    int piv = k;
+    double best = fabs(A[(size_t)k * N + k]);
+    for (int i = k + 1; i < N; i++) {
+      double a = fabs(A[(size_t)k * N + i]);
+      if (a > best) { best = a; piv = i; }
+    }
+    if (!(best > tiny)) return 1;
+    ws->perm[k] = piv;
+    if (piv != k)
+      for (int j = 0; j < N; j++) {
+        double t = A[(size_t)j * N + k];
+        A[(size_t)j * N + k] = A[(size_t)j * N + piv];
+        A[(size_t)j * N + piv] = t;
+      }
+    double inv = 1.0 / A[(size_t)k * N + k];
+    double *ck = A + (size_t)k * N;
+    for (int i = k + 1; i < N; i++) ck[i] *= inv;
+    for (int j = k + 1; j < N; j++) {
+      double *cj = A + (size_t)j * N;
+      double f = cj[k];
+      if (f == 0.0) continue;
+      for (int i = k + 1; i < N; i++) cj[i] -= f * ck[i];
+    }
+  }
+  return 0;
+}
+
+/* x := B^-1 x with the LU of dense_lu. */
+static void dense_lu_solve(const wham_lcp_workspace *ws, double *x) {
+  int N = ws->P->N;
+  const double *A = ws->LU;
+  for (int k = 0; k < N; k++) {
+    int p = ws->perm[k];
+    if (p != k) { double t = x[k]; x[k] = x[p]; x[p] = t; }
+  }
+  for (int j = 0; j < N; j++) {
+    double xj = x[j];
+    if (xj == 0.0) continue;
+    const double *cj = A + (size_t)j * N;
+    for (int i = j + 1; i < N; i++) x[i] -= cj[i] * xj;
+  }
+  for (int j = N - 1; j >= 0; j--) {
+    const double *cj = A + (size_t)j * N;
+    x[j] /= cj[j];
+    double xj = x[j];
+    if (xj == 0.0) continue;
+    for (int i = 0; i < j; i++) x[i] -= cj[i] * xj;
+  }
+}
+
+/* Binv from the LU. */
+static void dense_invert(wham_lcp_workspace *ws) {
+  int N = ws->P->N;
+  double *e = ws->tmp;
+  for (int k = 0; k < N; k++) {
+    memset(e, 0, sizeof *e * (size_t)N);
+    e[k] = 1.0;
+    dense_lu_solve(ws, e);
+    for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + k] = e[p];
+  }
+}
+
+/* ---- sparse back end ----------------------------------------------------- */
+
+/* Grow an index array and a value array together to hold need entries. */
+static int grow_pair(int **ip, double **dp, int *cap, int need) {
+  if (need <= *cap) return 0;
+  int nc = need + need / 2 + 16;
+  int *ni = realloc(*ip, sizeof *ni * (size_t)nc);
+  if (!ni) return -1;
+  *ip = ni;
+  double *nd = realloc(*dp, sizeof *nd * (size_t)nc);
+  if (!nd) return -1;
+  *dp = nd;
+  *cap = nc;
+  return 0;
+}
+
+/* Factor the basis with KLU. Returns 0, 1 singular, or a negative status. */
+static int sparse_factor(wham_lcp_workspace *ws) {
+  const prob *P = ws->P;
+  int N = P->N;
+  sparse_release(ws);
+  ws->eta.count = 0;
+  int nnz = 0;
+  for (int p = 0; p < N; p++) {
+    int v = ws->head[p], c = var_mcol(P, v);
+    if (c >= 0) nnz += P->Mp[c + 1] - P->Mp[c];
+    else if (v == P->nf + 2 * P->n) nnz += N;
+    else nnz += 1;
+  }
+  if (grow_pair(&ws->Bi, &ws->Bx, &ws->B_cap, nnz + 1)) return WHAM_ERR_NO_MEMORY;
+  int *np = realloc(ws->Bp, sizeof *np * (size_t)(N + 1));
+  if (!np) return WHAM_ERR_NO_MEMORY;
+  ws->Bp = np;
+  int k = 0;
+  for (int p = 0; p < N; p++) {
+    ws->Bp[p] = k;
+    int v = ws->head[p], c = var_mcol(P, v);
+    if (c >= 0) {
+      for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) {
+        ws->Bi[k] = P->Mi[t];
+        ws->Bx[k++] = -P->Mx[t];
+      }
+    } else if (v == P->nf + 2 * P->n) {
+      for (int i = 0; i < N; i++)
+        if (ws->dvec[i] != 0.0) {
+          ws->Bi[k] = i;
+          ws->Bx[k++] = -ws->dvec[i];
+        }
+    } else {
+      ws->Bi[k] = v;
+      ws->Bx[k++] = 1.0;
+    }
+  }
+  ws->Bp[N] = k;
+  ws->kc.halt_if_singular = 1;
+  ws->sym = klu_analyze(N, ws->Bp, ws->Bi, &ws->kc);
+  if (!ws->sym) return ws->kc.status == KLU_OUT_OF_MEMORY ? WHAM_ERR_NO_MEMORY : 1;
+  ws->num = klu_factor(ws->Bp, ws->Bi, ws->Bx, ws->sym, &ws->kc);
+  if (!ws->num) {
+    int oom = ws->kc.status == KLU_OUT_OF_MEMORY;
+    sparse_release(ws);
+    return oom ? WHAM_ERR_NO_MEMORY : 1;
+  }
+  if (!klu_rcond(ws->sym, ws->num, &ws->kc) || !(ws->kc.rcond > 1e-14)) {
+    sparse_release(ws);
+    return 1;
+  }
+  return 0;
+}
+
+static void sparse_ftran(wham_lcp_workspace *ws, double *x) {
+  int N = ws->P->N;
+  klu_solve(ws->sym, ws->num, N, 1, x, &ws->kc);
+  const eta_file *E = &ws->eta;
+  for (int e = 0; e < E->count; e++) {
+    int r = E->r[e];
+    double xr = x[r] / E->piv[e];
+    x[r] = xr;
+    if (xr == 0.0) continue;
+    for (int t = E->start[e]; t < E->start[e + 1]; t++) x[E->idx[t]] -= E->val[t] * xr;
+  }
+}
+
+/* y := B^-T y */
+static void sparse_btran(wham_lcp_workspace *ws, double *y) {
+  int N = ws->P->N;
+  const eta_file *E = &ws->eta;
+  for (int e = E->count - 1; e >= 0; e--) {
+    int r = E->r[e];
+    double s = y[r];
+    for (int t = E->start[e]; t < E->start[e + 1]; t++) s -= E->val[t] * y[E->idx[t]];
+    y[r] = s / E->piv[e];
+  }
+  klu_tsolve(ws->sym, ws->num, N, 1, y, &ws->kc);
+}
+
+static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
+  int N = ws->P->N;
+  eta_file *E = &ws->eta;
+  if (E->count + 2 > E->cap) {
+    int nc = 2 * E->cap + 16;
+    int *nr = realloc(E->r, sizeof *nr * (size_t)nc);
+    if (!nr) return WHAM_ERR_NO_MEMORY;
+    E->r = nr;
+    double *npv = realloc(E->piv, sizeof *npv * (size_t)nc);
+    if (!npv) return WHAM_ERR_NO_MEMORY;
+    E->piv = npv;
+    int *ns = realloc(E->start, sizeof *ns * (size_t)(nc + 1));
+    if (!ns) return WHAM_ERR_NO_MEMORY;
+    E->start = ns;
+    E->cap = nc;
+  }
+  if (E->count == 0) E->start[0] = 0;
+  int k = E->start[E->count];
+  int nz = 0;
+  for (int i = 0; i < N; i++)
+    if (i != r && col[i] != 0.0) nz++;
+  if (grow_pair(&E->idx, &E->val, &E->nnz_cap, k + nz)) return WHAM_ERR_NO_MEMORY;
+  for (int i = 0; i < N; i++)
+    if (i != r && col[i] != 0.0) {
+      E->idx[k] = i;
+      E->val[k++] = col[i];
+    }
+  E->r[E->count] = r;
+  E->piv[E->count] = col[r];
+  E->count++;
+  E->start[E->count] = k;
+  return 0;
+}
+
+/* ---- back-end neutral operations ---------------------------------------- */
+
+/* Factor the current basis (and, dense, invert it). 0, 1 singular, <0 status. */
+static int basis_factor(wham_lcp_workspace *ws) {
+  ws->refactors++;
+  ws->since_refactor = 0;
+  if (ws->sparse) return sparse_factor(ws);
+  if (dense_lu(ws)) return 1;
+  dense_invert(ws);
+  return 0;
+}
+
+/* x := B^-1 x */
+static void basis_solve(wham_lcp_workspace *ws, double *x) {
+  int N = ws->P->N;
+  if (ws->sparse) {
+    sparse_ftran(ws, x);
+    return;
+  }
+  double *t = ws->tmp;
+  memcpy(t, x, sizeof *t * (size_t)N);
+  for (int p = 0; p < N; p++) {
+    const double *b = ws->Binv + (size_t)p * N;
+    double s = 0;
+    for (int k = 0; k < N; k++) s += b[k] * t[k];
+    x[p] = s;
+  }
+}
+
+/* col = B^-1 a_v */
+static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
+  const prob *P = ws->P;
+  int N = P->N;
+  if (ws->sparse) {
+    var_column(ws, v, col);
+    sparse_ftran(ws, col);
+    return;
+  }
+  int c = var_mcol(P, v);
+  const double *Bi = ws->Binv;
+  if (c >= 0) {
+    const double *m = P->Mc + (size_t)c * N;
+    for (int p = 0; p < N; p++) {
+      const double *b = Bi + (size_t)p * N;
+      double s = 0;
+      for (int k = 0; k < N; k++) s += b[k] * m[k];
+      col[p] = -s;
+    }
+  } else if (v == P->nf + 2 * P->n) {
+    const double *d = ws->dvec;
+    for (int p = 0; p < N; p++) {
+      const double *b = Bi + (size_t)p * N;
+      double s = 0;
+      for (int k = 0; k < N; k++) s += b[k] * d[k];
+      col[p] = -s;
+    }
+  } else {
+    for (int p = 0; p < N; p++) col[p] = Bi[(size_t)p * N + v];
+  }
+}
+
+/* Row p of B^-1: a pointer into Binv (dense) or computed into buf. */
+static const double *basis_row(wham_lcp_workspace *ws, int p, double *buf) {
+  int N = ws->P->N;
+  if (!ws->sparse) return ws->Binv + (size_t)p * N;
+  memset(buf, 0, sizeof *buf * (size_t)N);
+  buf[p] = 1.0;
+  sparse_btran(ws, buf);
+  return buf;
+}
+
+/* Replace the basic variable at position r; col = B^-1 a_entering. */
+static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
+  int N = ws->P->N;
+  ws->since_refactor++;
+  if (ws->sparse) return sparse_push_eta(ws, r, col);
+  double *pr = ws->Binv + (size_t)r * N;
+  double inv = 1.0 / col[r];
+  for (int k = 0; k < N; k++) pr[k] *= inv;
+  for (int p = 0; p < N; p++) {
+    if (p == r) continue;
+    double c = col[p];
+    if (c == 0.0) continue;
+    double *b = ws->Binv + (size_t)p * N;
+    for (int k = 0; k < N; k++) b[k] -= c * pr[k];
+  }
+  return 0;
+}
+
+/* xB = B^-1 q */
+static void basis_xb(wham_lcp_workspace *ws) {
+  memcpy(ws->xB, ws->P->q, sizeof *ws->xB * (size_t)ws->P->N);
+  basis_solve(ws, ws->xB);
+}
+
+/* ---- Lemke --------------------------------------------------------------- */
+
+/* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller. */
+static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
+  for (int k = 0; k < N; k++) {
+    double x = a[k] / ca, y = b[k] / cb;
+    double tol = 1e-13 * (fabs(x) + fabs(y));
+    if (x < y - tol) return -1;
+    if (x > y + tol) return 1;
+  }
+  return 0;
+}
+
+/* Among candidate positions cand[0..nc) pick the lexicographic minimum of
+ * (B^-1)_p / scale_p, where scale_p = |col_p|. */
+static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
+  int N = ws->P->N;
+  int best = cand[0];
+  const double *rb = basis_row(ws, best, ws->row1);
+  if (ws->sparse && rb != ws->row1) memcpy(ws->row1, rb, sizeof *rb * (size_t)N);
+  for (int t = 1; t < nc; t++) {
+    int p = cand[t];
+    const double *rp = basis_row(ws, p, ws->row2);
+    const double *cur = ws->sparse ? ws->row1 : ws->Binv + (size_t)best * N;
+    if (lex_cmp(rp, fabs(col[p]), cur, fabs(col[best]), N) < 0) {
+      best = p;
+      if (ws->sparse) memcpy(ws->row1, ws->row2, sizeof *ws->row1 * (size_t)N);
+    }
+  }
+  return best;
+}
+
+/* Pivot the entering variable v in at position r with column col. */
+static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
+  int N = ws->P->N;
+  double t = ws->xB[r] / col[r];
+  double *x = ws->xB;
+  for (int p = 0; p < N; p++) x[p] -= t * col[p];
+  x[r] = t;
+  int st = basis_update(ws, r, col);
+  if (st) return st;
+  *leaving = ws->head[r];
+  ws->pos[*leaving] = -1;
+  ws->head[r] = v;
+  ws->pos[v] = r;
+  return 0;
+}
+
+static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p] < ws->P->nf; }
+
+/* Run Lemke from the current factored basis with xB computed. Returns an
+ * outcome (>= 0) or a negative status. */
+static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  int z0 = nf + 2 * n;
+  double *xB = ws->xB, *col = ws->col;
+  double qscale = 1.0;
+  for (int i = 0; i < N; i++) qscale = fmax(qscale, fabs(P->q[i]));
+  double feas = ws->zero_tol * qscale;
+
+  double xmin = 0;
+  for (int p = 0; p < N; p++)
+    if (!is_free_pos(ws, p) && xB[p] < xmin) xmin = xB[p];
+  if (xmin >= -feas) return WHAM_LCP_SOLVED;
+
+  /* z0 enters */
+  basis_ftran_var(ws, z0, col);
+  int nc = 0, r = -1;
+  double best = 0;
+  for (int p = 0; p < N; p++) {
+    if (is_free_pos(ws, p) || !(col[p] < 0)) continue;
+    double ratio = xB[p] / -col[p];
+    if (r < 0 || ratio < best) { best = ratio; r = p; }
+  }
+  if (r < 0) return WHAM_LCP_RAY_TERMINATION;
+  for (int p = 0; p < N; p++) {
+    if (is_free_pos(ws, p) || !(col[p] < 0)) continue;
+    double ratio = xB[p] / -col[p];
+    if (ratio <= best + 1e-12 * fabs(best)) ws->cand[nc++] = p;
+  }
+  if (nc > 1) {
+    /* the lexicographic minimum of [x_p, B^-1_p] / |col_p| */
+    r = lex_pick(ws, ws->cand, nc, col);
+  }
+  int leaving;
+  int st = do_pivot(ws, r, z0, col, &leaving);
+  if (st) return st;
+  (*pivots)++;
+
+  for (;;) {
+    if (leaving == z0) return WHAM_LCP_SOLVED;
+    if (*pivots >= max_piv) return WHAM_LCP_PIVOT_LIMIT;
+    int entering = (leaving < nf + n) ? leaving + n : leaving - n;
+    basis_ftran_var(ws, entering, col);
+    double cmax = 0, xmax = 0;
+    for (int p = 0; p < N; p++) {
+      if (is_free_pos(ws, p)) continue;
+      cmax = fmax(cmax, fabs(col[p]));
+      xmax = fmax(xmax, fabs(xB[p]));
+    }
+    double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
+    r = -1;
+    double minr = 0;
+    for (int p = 0; p < N; p++) {
+      if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
+      double ratio = fmax(xB[p], 0.0) / col[p];
+      if (r < 0 || ratio < minr) { minr = ratio; r = p; }
+    }
+    if (r < 0) {
+      /* ray: the entering variable grows by 1, the basic ones by -col */
+      memset(ws->ray, 0, sizeof *ws->ray * (size_t)N);
+      ws->ray_z0 = 0;
+      int ce = var_mcol(P, entering);
+      if (ce >= 0) ws->ray[ce] = 1.0;
+      for (int p = 0; p < N; p++) {
+        int v = ws->head[p];
+        int c = var_mcol(P, v);
+        if (c >= 0) ws->ray[c] = -col[p];
+        else if (v == z0) ws->ray_z0 = -col[p];
+      }
+      ws->has_ray = 1;
+      return WHAM_LCP_RAY_TERMINATION;
+    }
+    double ttol = 1e-12 * (minr + xmax / (cmax > 0 ? cmax : 1.0));
+    nc = 0;
+    int z0pos = ws->pos[z0];
+    int z0tied = 0;
+    for (int p = 0; p < N; p++) {
+      if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
+      double ratio = fmax(xB[p], 0.0) / col[p];
+      if (ratio <= minr + ttol) {
+        ws->cand[nc++] = p;
+        if (p == z0pos) z0tied = 1;
+      }
+    }
+    if (z0tied) r = z0pos;
+    else if (nc > 1) r = lex_pick(ws, ws->cand, nc, col);
+    st = do_pivot(ws, r, entering, col, &leaving);
+    if (st) return st;
+    (*pivots)++;
+    if (ws->since_refactor >= ws->refactor_every && leaving != z0) {
+      int f = basis_factor(ws);
+      if (f < 0) return f;
+      if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
+      basis_xb(ws);
+    }
+  }
+}
+
+/* z (N) from the basic solution; w = M z + q; the residual. */
+static double extract(wham_lcp_workspace *ws, double *scale_out) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  double *z = ws->zf;
+  memset(z, 0, sizeof *z * (size_t)N);
+  for (int p = 0; p < N; p++) {
+    int v = ws->head[p];
+    if (v < nf) z[v] = ws->xB[p];
+    else if (v >= nf + n && v < nf + 2 * n) z[v - n] = fmax(ws->xB[p], 0.0);
+  }
+  prob_matvec(P, z, ws->wf, ws->absrow);
+  double res = 0, scale = 1.0;
+  for (int i = 0; i < N; i++) {
+    double w = ws->wf[i];
+    double r = i < nf ? fabs(w) : fabs(fmin(z[i], w));
+    if (!(r <= res)) res = r; /* NaN propagates */
+    scale = fmax(scale, ws->absrow[i]);
+  }
+  if (scale_out) *scale_out = scale;
+  return res;
+}
+
+/* B x for the current basis (dense columns, into out). */
+static void basis_mul(wham_lcp_workspace *ws, const double *x, double *out) {
+  const prob *P = ws->P;
+  int N = P->N;
+  memset(out, 0, sizeof *out * (size_t)N);
+  for (int p = 0; p < N; p++) {
+    double xp = x[p];
+    if (xp == 0.0) continue;
+    int v = ws->head[p], c = var_mcol(P, v);
+    if (c >= 0) {
+      if (P->Mc) {
+        const double *m = P->Mc + (size_t)c * N;
+        for (int k = 0; k < N; k++) out[k] -= m[k] * xp;
+      } else {
+        for (int k = P->Mp[c]; k < P->Mp[c + 1]; k++) out[P->Mi[k]] -= P->Mx[k] * xp;
+      }
+    } else if (v == P->nf + 2 * P->n) {
+      for (int k = 0; k < N; k++) out[k] -= ws->dvec[k] * xp;
+    } else {
+      out[v] += xp;
+    }
+  }
+}
+
+/* Refactor the final basis, re-solve and refine. 0 ok, 1 singular, <0 status. */
+static int refine(wham_lcp_workspace *ws) {
+  int N = ws->P->N;
+  int f = basis_factor(ws);
+  if (f) return f;
+  basis_xb(ws);
+  double *r = ws->col;
+  for (int it = 0; it < 3; it++) {
+    basis_mul(ws, ws->xB, r);
+    for (int i = 0; i < N; i++) r[i] = ws->P->q[i] - r[i];
+    basis_solve(ws, r);
+    for (int i = 0; i < N; i++) ws->xB[i] += r[i];
+  }
+  return 0;
+}
+
+static void set_cold_basis(wham_lcp_workspace *ws) {
+  const prob *P = ws->P;
+  int N = P->N;
+  for (int v = 0; v < 2 * P->n + P->nf + 1; v++) ws->pos[v] = -1;
+  for (int p = 0; p < N; p++) {
+    ws->head[p] = p;
+    ws->pos[p] = p;
+    ws->dvec[p] = p < P->nf ? 0.0 : 1.0;
+  }
+}
+
+/* One attempt from the basis in head/pos (factored unless identity).
+ * Fills rep fields; returns an outcome or a negative status. */
+static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots, double *res_out, int *refined) {
+  int local = 0;
+  int out = lemke_run(ws, max_piv, &local);
+  *pivots += local;
+  if (out < 0) return out;
+  if (out != WHAM_LCP_SOLVED) return out;
+  double scale;
+  double res = extract(ws, &scale);
+  if (!(res <= tol * scale)) {
+    int f = refine(ws);
+    if (f < 0) return f;
+    *refined = 1;
+    if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
+    res = extract(ws, &scale);
+  }
+  *res_out = res;
+  return res <= tol * scale ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
+}
+
+static int all_finite(const double *x, size_t k) {
+  for (size_t i = 0; i < k; i++)
+    if (!isfinite(x[i])) return 0;
+  return 1;
+}
+
+static void report_init(wham_lcp_report *rep) {
+  memset(rep, 0, sizeof *rep);
+  rep->outcome = WHAM_LCP_BAD_INPUT;
+  rep->residual = NAN;
+}
+
+/* The solve on the internal problem P (already validated). */
+static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
+                              const int *basis_in, wham_lcp_report *rep) {
+  int N = P->N, nf = P->nf, n = P->n;
+  ws->P = P;
+  ws->sparse = sparse;
+  ws->has_ray = 0;
+  ws->refactors = 0;
+  ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
+  ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
+  ws->eta.count = 0;
+  rep->backend_used = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+  int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (20 * N > 1000 ? 20 * N : 1000);
+  double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
+  int pivots = 0, refined = 0, out = -1;
+  double res = NAN;
+
+  if (basis_in) {
+    for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+    for (int p = 0; p < N; p++) {
+      int v = p < nf ? p : (basis_in[p - nf] ? p + n : p);
+      ws->head[p] = v;
+      ws->pos[v] = p;
+    }
+    int f;
+    if (!sparse) {
+      /* the check needs only an LU; the inverse only if Lemke continues */
+      ws->refactors++;
+      ws->since_refactor = 0;
+      f = dense_lu(ws);
+      if (!f) {
+        memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
+        dense_lu_solve(ws, ws->xB);
+      }
+    } else {
+      f = sparse_factor(ws);
+      ws->refactors++;
+      if (!f) basis_xb(ws);
+    }
+    if (f < 0) return (wham_status)f;
+    if (f == 0) {
+      double qs = 1.0;
+      for (int i = 0; i < N; i++) qs = fmax(qs, fabs(P->q[i]));
+      double xmin = 0;
+      for (int p = nf; p < N; p++) xmin = fmin(xmin, ws->xB[p]);
+      if (xmin >= -ws->zero_tol * qs) {
+        double scale;
+        res = extract(ws, &scale);
+        if (res <= tol * scale) out = WHAM_LCP_SOLVED;
+      }
+      if (out != WHAM_LCP_SOLVED) {
+        /* continue Lemke from this basis with d = B 1 on the complementarity rows */
+        if (!sparse) dense_invert(ws);
+        double *one = ws->row1;
+        for (int p = 0; p < N; p++) one[p] = p < nf ? 0.0 : 1.0;
+        memset(ws->dvec, 0, sizeof *ws->dvec * (size_t)N);
+        basis_mul(ws, one, ws->dvec);
+        out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+        if (out < 0) return (wham_status)out;
+      }
+      if (out == WHAM_LCP_SOLVED) rep->warm_used = 1;
+    }
+    if (out != WHAM_LCP_SOLVED && !opt->warm_fallback_cold) {
+      if (out < 0) out = WHAM_LCP_SINGULAR_BASIS;
+    } else if (out != WHAM_LCP_SOLVED) {
+      out = -1;
+    }
+  }
+  if (out < 0) {
+    ws->has_ray = 0;
+    set_cold_basis(ws);
+    ws->eta.count = 0;
+    if (nf == 0) {
+      /* the identity basis needs no factorization */
+      if (sparse) {
+        int f = sparse_factor(ws);
+        ws->refactors++;
+        if (f < 0) return (wham_status)f;
+      } else {
+        memset(ws->Binv, 0, sizeof *ws->Binv * (size_t)N * (size_t)N);
+        for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + p] = 1.0;
+        ws->since_refactor = 0;
+      }
+      memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
+      out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+    } else {
+      int f = basis_factor(ws);
+      if (f < 0) return (wham_status)f;
+      if (f > 0) out = WHAM_LCP_SINGULAR_BASIS;
+      else {
+        basis_xb(ws);
+        out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+      }
+    }
+    if (out < 0) return (wham_status)out;
+  }
+  rep->outcome = (wham_lcp_outcome)out;
+  rep->pivots = pivots;
+  rep->residual = res;
+  rep->refactorizations = ws->refactors;
+  rep->refined = refined;
+  return WHAM_OK;
+}
+
+static void copy_out(wham_lcp_workspace *ws, const prob *P, double *z, double *w, int *basis_out, int solved) {
+  int N = P->N, nf = P->nf, n = P->n;
+  if (solved) {
+    if (z) memcpy(z, ws->zf, sizeof *z * (size_t)N);
+    if (w) memcpy(w, ws->wf, sizeof *w * (size_t)N);
+    if (basis_out)
+      for (int i = 0; i < n; i++) basis_out[i] = ws->pos[nf + n + i] >= 0 ? 1 : 0;
+  } else {
+    if (z) for (int i = 0; i < N; i++) z[i] = NAN;
+    if (w) for (int i = 0; i < N; i++) w[i] = NAN;
+    if (basis_out) for (int i = 0; i < n; i++) basis_out[i] = 0;
+  }
+}
+
+/* Validate a CSC matrix of size N. */
+static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
+  if (Mp[0] != 0) return 0;
+  for (int j = 0; j < N; j++)
+    if (Mp[j + 1] < Mp[j]) return 0;
+  for (int k = 0; k < Mp[N]; k++)
+    if (Mi[k] < 0 || Mi[k] >= N || !isfinite(Mx[k])) return 0;
+  return 1;
+}
+
+static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
+  if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
+  if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
+  if (N > ws->dense_cap) return 1;
+  int dmax = opt->dense_max > 0 ? opt->dense_max : 200;
+  if (N <= dmax) return 0;
+  return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
+}
+
+wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
+                           const int *basis_in, double *z, double *w, int *basis_out,
+                           wham_lcp_report *rep) {
+  if (!rep) return WHAM_ERR_INVALID_ARG;
+  report_init(rep);
+  if (!ws || !p) return WHAM_ERR_INVALID_ARG;
+  wham_lcp_options dflt = wham_lcp_options_default();
+  if (!opt) opt = &dflt;
+  ws->has_ray = 0;
+  if (p->n < 0 || p->nfree < 0 || !p->q || (!p->M && !(p->Mp && p->Mi && p->Mx)) || (p->M && p->Mp)) {
+    return WHAM_OK; /* outcome bad_input */
+  }
+  int N = p->n + p->nfree;
+  if (N > ws->n_max) return WHAM_ERR_LIMIT;
+  if (!all_finite(p->q, (size_t)N)) return WHAM_OK;
+  if (p->M && !all_finite(p->M, (size_t)N * (size_t)N)) return WHAM_OK;
+  if (p->Mp && !csc_ok(N, p->Mp, p->Mi, p->Mx)) return WHAM_OK;
+  long nnz = 0;
+  if (p->M) {
+    for (size_t k = 0; k < (size_t)N * (size_t)N; k++) nnz += p->M[k] != 0.0;
+  } else {
+    nnz = p->Mp[N];
+  }
+  int sparse = choose_sparse(ws, opt, N, nnz);
+  if (!sparse && N > ws->dense_cap) return WHAM_ERR_LIMIT;
+  prob P = {N, p->nfree, p->n, NULL, NULL, NULL, NULL, p->q};
+  if (!sparse) {
+    double *Mc = ws->Mc;
+    if (p->M) {
+      for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+    } else {
+      memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
+      for (int j = 0; j < N; j++)
+        for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
+    }
+    P.Mc = Mc;
+  } else if (p->Mp) {
+    P.Mp = p->Mp;
+    P.Mi = p->Mi;
+    P.Mx = p->Mx;
+  } else {
+    /* a dense input on the sparse back end: compress it */
+    int need = (int)nnz + 1;
+    if (grow_pair(&ws->Si, &ws->Sx, &ws->S_cap, need)) return WHAM_ERR_NO_MEMORY;
+    int *sp = realloc(ws->Sp, sizeof *sp * (size_t)(N + 1));
+    if (!sp) return WHAM_ERR_NO_MEMORY;
+    ws->Sp = sp;
+    int k = 0;
+    for (int j = 0; j < N; j++) {
+      ws->Sp[j] = k;
+      for (int i = 0; i < N; i++) {
+        double v = p->M[(size_t)i * N + j];
+        if (v != 0.0) {
+          ws->Si[k] = i;
+          ws->Sx[k++] = v;
+        }
+      }
+    }
+    ws->Sp[N] = k;
+    P.Mp = ws->Sp;
+    P.Mi = ws->Si;
+    P.Mx = ws->Sx;
+  }
+  wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
+  if (st != WHAM_OK) {
+    rep->outcome = WHAM_LCP_SINGULAR_BASIS;
+    copy_out(ws, &P, z, w, basis_out, 0);
+    return st;
+  }
+  copy_out(ws, &P, z, w, basis_out, rep->outcome == WHAM_LCP_SOLVED);
+  return WHAM_OK;
+}
+
+wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wham_lcp_options *opt,
+                            const int *basis_in, double *u, double *z, double *w, int *basis_out,
+                            wham_lcp_report *rep) {
+  if (!rep) return WHAM_ERR_INVALID_ARG;
+  report_init(rep);
+  if (!ws || !p) return WHAM_ERR_INVALID_ARG;
+  wham_lcp_options dflt = wham_lcp_options_default();
+  if (!opt) opt = &dflt;
+  ws->has_ray = 0;
+  int nf = p->nf, n = p->n;
+  if (nf < 0 || n < 0) return WHAM_OK;
+  if ((nf > 0 && (!p->A || !p->a)) || (n > 0 && (!p->B || !p->b)) || (nf > 0 && n > 0 && (!p->C || !p->D)))
+    return WHAM_OK;
+  int N = nf + n;
+  if (N > ws->dense_cap) return WHAM_ERR_LIMIT;
+  if ((nf && (!all_finite(p->A, (size_t)nf * nf) || !all_finite(p->a, (size_t)nf))) ||
+      (n && (!all_finite(p->B, (size_t)n * n) || !all_finite(p->b, (size_t)n))) ||
+      (nf && n && (!all_finite(p->C, (size_t)nf * n) || !all_finite(p->D, (size_t)n * nf))))
+    return WHAM_OK;
+  double *Mc = ws->Mc, *q = ws->qf;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double v;
+      if (i < nf) v = j < nf ? p->A[(size_t)i * nf + j] : p->C[(size_t)i * n + (j - nf)];
+      else v = j < nf ? p->D[(size_t)(i - nf) * nf + j] : p->B[(size_t)(i - nf) * n + (j - nf)];
+      Mc[(size_t)j * N + i] = v;
+    }
+  for (int i = 0; i < nf; i++) q[i] = p->a[i];
+  for (int i = 0; i < n; i++) q[nf + i] = p->b[i];
+  prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
+  wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
+  int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;
+  if (st != WHAM_OK) rep->outcome = WHAM_LCP_SINGULAR_BASIS;
+  for (int i = 0; i < nf; i++) if (u) u[i] = ok ? ws->zf[i] : NAN;
+  for (int i = 0; i < n; i++) {
+    if (z) z[i] = ok ? ws->zf[nf + i] : NAN;
+    if (w) w[i] = ok ? ws->wf[nf + i] : NAN;
+    if (basis_out) basis_out[i] = ok ? (ws->pos[nf + n + i] >= 0) : 0;
+  }
+  return st;
+}
+
+double wham_lcp_residual(const wham_lcp *p, const double *z) {
+  if (!p || !z || !p->q || p->n < 0 || p->nfree < 0 || (!p->M && !(p->Mp && p->Mi && p->Mx))) return NAN;
+  int N = p->n + p->nfree;
+  double *w = malloc(sizeof *w * (size_t)(N > 0 ? N : 1));
+  if (!w) return NAN;
+  for (int i = 0; i < N; i++) w[i] = p->q[i];
+  for (int j = 0; j < N; j++) {
+    if (p->M) {
+      for (int i = 0; i < N; i++) w[i] += p->M[(size_t)i * N + j] * z[j];
+    } else {
+      for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) w[p->Mi[k]] += p->Mx[k] * z[j];
+    }
+  }
+  double res = 0;
+  for (int i = 0; i < N; i++) {
+    double r = i < p->nfree ? fabs(w[i]) : fabs(fmin(z[i], w[i]));
+    if (!(r <= res)) res = r;
+  }
+  free(w);
+  return res;
+}

@@ -1,0 +1,374 @@
+/* lcp_io.c: reading LCPs from wham's text format and Siconos numerics' .dat
+ * files into a wham_lcp_set. */
+#include "wham/lcp.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct entry {
+  wham_lcp p;
+  double *M, *Mx, *q;
+  int *Mp, *Mi;
+  char name[128];
+} entry;
+
+struct wham_lcp_set {
+  int count, cap;
+  entry *e;
+};
+
+/* A cursor over the file text that knows its line. */
+typedef struct cursor {
+  const char *s;
+  size_t i, len;
+  int line;
+  char comment[128];   /* last comment line seen */
+  const char *path;
+  char *err;
+  int errlen;
+} cursor;
+
+static void fail(cursor *c, const char *what) {
+  if (c->err && c->errlen > 0) snprintf(c->err, (size_t)c->errlen, "%s:%d: %s", c->path, c->line, what);
+}
+
+/* Skip blanks, newlines and (text format) comment lines. */
+static void skip_space(cursor *c, int comments) {
+  while (c->i < c->len) {
+    char ch = c->s[c->i];
+    if (ch == '\n') {
+      c->line++;
+      c->i++;
+    } else if (ch == ' ' || ch == '\t' || ch == '\r' || ch == ',') {
+      c->i++;
+    } else if (comments && ch == '#') {
+      size_t j = c->i + 1;
+      while (j < c->len && (c->s[j] == ' ' || c->s[j] == '\t')) j++;
+      size_t k = j;
+      while (k < c->len && c->s[k] != '\n') k++;
+      size_t m = k;
+      while (m > j && (c->s[m - 1] == ' ' || c->s[m - 1] == '\t' || c->s[m - 1] == '\r')) m--;
+      size_t L = m - j < sizeof c->comment - 1 ? m - j : sizeof c->comment - 1;
+      memcpy(c->comment, c->s + j, L);
+      c->comment[L] = 0;
+      c->i = k;
+    } else {
+      break;
+    }
+  }
+}
+
+static int at_end(cursor *c, int comments) {
+  skip_space(c, comments);
+  return c->i >= c->len;
+}
+
+/* Read one number; 0 on success. */
+static int read_num(cursor *c, int comments, double *v, const char *what) {
+  skip_space(c, comments);
+  if (c->i >= c->len) {
+    char m[160];
+    snprintf(m, sizeof m, "end of file while reading %s", what);
+    fail(c, m);
+    return -1;
+  }
+  char buf[64];
+  size_t k = 0;
+  while (c->i < c->len && k < sizeof buf - 1) {
+    char ch = c->s[c->i];
+    if (ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == ',' || ch == '#') break;
+    buf[k++] = ch;
+    c->i++;
+  }
+  buf[k] = 0;
+  char *end;
+  errno = 0;
+  double x = strtod(buf, &end);
+  if (k == 0 || *end != 0) {
+    char m[200];
+    snprintf(m, sizeof m, "expected a number for %s, found \"%s\"", what, buf);
+    fail(c, m);
+    return -1;
+  }
+  *v = x;
+  return 0;
+}
+
+static int read_int(cursor *c, int comments, int *v, const char *what, int lo, int hi) {
+  double x;
+  if (read_num(c, comments, &x, what)) return -1;
+  if (x != floor(x) || x < lo || x > hi) {
+    char m[200];
+    snprintf(m, sizeof m, "%s must be an integer in [%d, %d], found %g", what, lo, hi, x);
+    fail(c, m);
+    return -1;
+  }
+  *v = (int)x;
+  return 0;
+}
+
+static void entry_free(entry *e) {
+  free(e->M);
+  free(e->Mx);
+  free(e->q);
+  free(e->Mp);
+  free(e->Mi);
+}
+
+void wham_lcp_set_destroy(wham_lcp_set *s) {
+  if (!s) return;
+  for (int i = 0; i < s->count; i++) entry_free(&s->e[i]);
+  free(s->e);
+  free(s);
+}
+
+int wham_lcp_set_count(const wham_lcp_set *s) { return s ? s->count : 0; }
+
+const wham_lcp *wham_lcp_set_get(const wham_lcp_set *s, int i) {
+  if (!s || i < 0 || i >= s->count) return NULL;
+  return &s->e[i].p;
+}
+
+const char *wham_lcp_set_name(const wham_lcp_set *s, int i) {
+  if (!s || i < 0 || i >= s->count) return NULL;
+  return s->e[i].name;
+}
+
+static entry *push(wham_lcp_set *s) {
+  if (s->count == s->cap) {
+    int nc = 2 * s->cap + 4;
+    entry *ne = realloc(s->e, sizeof *ne * (size_t)nc);
+    if (!ne) return NULL;
+    s->e = ne;
+    s->cap = nc;
+  }
+  entry *e = &s->e[s->count++];
+  memset(e, 0, sizeof *e);
+  return e;
+}
+
+/* Triplets (possibly repeated) to CSC with duplicates summed. */
+static int triplets_to_csc(entry *e, int n, int nnz, const int *ti, const int *tj, const double *tv) {
+  e->Mp = calloc((size_t)n + 1, sizeof *e->Mp);
+  e->Mi = malloc(sizeof *e->Mi * (size_t)(nnz > 0 ? nnz : 1));
+  e->Mx = malloc(sizeof *e->Mx * (size_t)(nnz > 0 ? nnz : 1));
+  int *next = malloc(sizeof *next * (size_t)(n > 0 ? n : 1));
+  int *mark = malloc(sizeof *mark * (size_t)(n > 0 ? n : 1));
+  if (!e->Mp || !e->Mi || !e->Mx || !next || !mark) {
+    free(next);
+    free(mark);
+    return -1;
+  }
+  for (int k = 0; k < nnz; k++) e->Mp[tj[k] + 1]++;
+  for (int j = 0; j < n; j++) e->Mp[j + 1] += e->Mp[j];
+  for (int j = 0; j < n; j++) next[j] = e->Mp[j];
+  for (int k = 0; k < nnz; k++) {
+    int t = next[tj[k]]++;
+    e->Mi[t] = ti[k];
+    e->Mx[t] = tv[k];
+  }
+  /* sum duplicates within each column */
+  for (int i = 0; i < n; i++) mark[i] = -1;
+  int out = 0;
+  for (int j = 0; j < n; j++) {
+    int start = out;
+    for (int t = e->Mp[j]; t < e->Mp[j + 1]; t++) {
+      int i = e->Mi[t];
+      if (mark[i] >= start) {
+        e->Mx[mark[i]] += e->Mx[t];
+      } else {
+        mark[i] = out;
+        e->Mi[out] = i;
+        e->Mx[out++] = e->Mx[t];
+      }
+    }
+    e->Mp[j] = start;
+  }
+  e->Mp[n] = out;
+  free(next);
+  free(mark);
+  return 0;
+}
+
+static int read_text(cursor *c, wham_lcp_set *s) {
+  while (!at_end(c, 1)) {
+    /* header line: "n" or "n nnz" */
+    int hline = c->line;
+    char name[128];
+    snprintf(name, sizeof name, "%s", c->comment);
+    c->comment[0] = 0;
+    int n, nnz = -1;
+    if (read_int(c, 1, &n, "the size n", 0, 100000000)) return -1;
+    while (c->i < c->len && (c->s[c->i] == ' ' || c->s[c->i] == '\t' || c->s[c->i] == '\r')) c->i++;
+    if (c->i < c->len && c->s[c->i] != '\n' && c->s[c->i] != '#') {
+      if (read_int(c, 1, &nnz, "the number of nonzeros", 0, 2000000000)) return -1;
+    }
+    entry *e = push(s);
+    if (!e) { fail(c, "out of memory"); return -1; }
+    snprintf(e->name, sizeof e->name, "%s", name);
+    e->q = malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
+    if (!e->q) { fail(c, "out of memory"); return -1; }
+    if (nnz < 0) {
+      e->M = malloc(sizeof *e->M * ((size_t)n * (size_t)n > 0 ? (size_t)n * (size_t)n : 1));
+      if (!e->M) { fail(c, "out of memory"); return -1; }
+      for (size_t k = 0; k < (size_t)n * (size_t)n; k++)
+        if (read_num(c, 1, &e->M[k], "an entry of M")) return -1;
+    } else {
+      int *ti = malloc(sizeof *ti * (size_t)(nnz > 0 ? nnz : 1));
+      int *tj = malloc(sizeof *tj * (size_t)(nnz > 0 ? nnz : 1));
+      double *tv = malloc(sizeof *tv * (size_t)(nnz > 0 ? nnz : 1));
+      int bad = !ti || !tj || !tv;
+      if (bad) fail(c, "out of memory");
+      for (int k = 0; k < nnz && !bad; k++) {
+        if (read_int(c, 1, &ti[k], "a row index", 0, n - 1) || read_int(c, 1, &tj[k], "a column index", 0, n - 1) ||
+            read_num(c, 1, &tv[k], "a value of M"))
+          bad = 1;
+      }
+      if (!bad && triplets_to_csc(e, n, nnz, ti, tj, tv)) {
+        fail(c, "out of memory");
+        bad = 1;
+      }
+      free(ti);
+      free(tj);
+      free(tv);
+      if (bad) return -1;
+    }
+    for (int k = 0; k < n; k++)
+      if (read_num(c, 1, &e->q[k], "an entry of q")) return -1;
+    e->p.n = n;
+    e->p.nfree = 0;
+    e->p.M = e->M;
+    e->p.Mp = e->Mp;
+    e->p.Mi = e->Mi;
+    e->p.Mx = e->Mx;
+    e->p.q = e->q;
+    (void)hline;
+  }
+  return 0;
+}
+
+/* Siconos numerics LCP file: n, then a NumericsMatrix, then q. */
+static int read_siconos(cursor *c, wham_lcp_set *s) {
+  int n, storage, s0, s1;
+  if (read_int(c, 0, &n, "the size n", 0, 100000000)) return -1;
+  if (read_int(c, 0, &storage, "the storage type (0 dense, 1 sparse-block)", 0, 1)) return -1;
+  if (read_int(c, 0, &s0, "the matrix row count", n, n)) return -1;
+  if (read_int(c, 0, &s1, "the matrix column count", n, n)) return -1;
+  entry *e = push(s);
+  if (!e) { fail(c, "out of memory"); return -1; }
+  const char *base = strrchr(c->path, '/');
+  snprintf(e->name, sizeof e->name, "%s", base ? base + 1 : c->path);
+  size_t nn = (size_t)n * (size_t)n;
+  e->M = calloc(nn > 0 ? nn : 1, sizeof *e->M);
+  e->q = malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
+  if (!e->M || !e->q) { fail(c, "out of memory"); return -1; }
+  if (storage == 0) {
+    int r, k;
+    if (read_int(c, 0, &r, "the dense row count", n, n) || read_int(c, 0, &k, "the dense column count", n, n)) return -1;
+    for (size_t t = 0; t < nn; t++)
+      if (read_num(c, 0, &e->M[t], "an entry of M")) return -1;
+  } else {
+    int nb, bn0, bn1;
+    if (read_int(c, 0, &nb, "the number of blocks", 0, 100000000) ||
+        read_int(c, 0, &bn0, "the number of block rows", 1, n) ||
+        read_int(c, 0, &bn1, "the number of block columns", 1, n))
+      return -1;
+    int *bs0 = malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = malloc(sizeof *bs1 * (size_t)(bn1 + 1));
+    int *i1 = NULL, *i2 = NULL;
+    int bad = !bs0 || !bs1;
+    if (bad) fail(c, "out of memory");
+    bs0[0] = bs1[0] = 0;
+    for (int i = 0; i < bn0 && !bad; i++) bad = read_int(c, 0, &bs0[i + 1], "a cumulative block row size", bs0[i] + 1, n);
+    for (int i = 0; i < bn1 && !bad; i++) bad = read_int(c, 0, &bs1[i + 1], "a cumulative block column size", bs1[i] + 1, n);
+    if (!bad && (bs0[bn0] != n || bs1[bn1] != n)) {
+      fail(c, "block sizes do not add up to n");
+      bad = 1;
+    }
+    int f1 = 0, f2 = 0;
+    if (!bad) bad = read_int(c, 0, &f1, "filled1", bn0 + 1, bn0 + 1) || read_int(c, 0, &f2, "filled2", nb, nb);
+    if (!bad) {
+      i1 = malloc(sizeof *i1 * (size_t)f1);
+      i2 = malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
+      if (!i1 || !i2) { fail(c, "out of memory"); bad = 1; }
+    }
+    for (int i = 0; i < f1 && !bad; i++) bad = read_int(c, 0, &i1[i], "a block row pointer", 0, nb);
+    for (int i = 0; i < f2 && !bad; i++) bad = read_int(c, 0, &i2[i], "a block column index", 0, bn1 - 1);
+    for (int br = 0; br < bn0 && !bad; br++) {
+      for (int k = i1[br]; k < i1[br + 1] && !bad; k++) {
+        int idx;
+        bad = read_int(c, 0, &idx, "a block number", 0, nb);
+        int bc = i2[k];
+        int r0 = bs0[br], r1 = bs0[br + 1], c0 = bs1[bc], c1 = bs1[bc + 1];
+        /* blocks are stored column by column */
+        for (int j = c0; j < c1 && !bad; j++)
+          for (int i = r0; i < r1 && !bad; i++) bad = read_num(c, 0, &e->M[(size_t)i * n + j], "a block entry");
+      }
+    }
+    free(bs0);
+    free(bs1);
+    free(i1);
+    free(i2);
+    if (bad) return -1;
+  }
+  for (int k = 0; k < n; k++)
+    if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
+  e->p.n = n;
+  e->p.M = e->M;
+  e->p.q = e->q;
+  return 0;
+}
+
+wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, int errlen) {
+  if (err && errlen > 0) err[0] = 0;
+  if (!out) return WHAM_ERR_INVALID_ARG;
+  *out = NULL;
+  if (!path) return WHAM_ERR_INVALID_ARG;
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: cannot open: %s", path, strerror(errno));
+    return WHAM_ERR_IO;
+  }
+  size_t cap = 1 << 16, len = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t k = fread(buf + len, 1, cap - len, f);
+    len += k;
+    if (len < cap) break;
+    cap *= 2;
+    char *nb = realloc(buf, cap);
+    if (!nb) { free(buf); buf = NULL; }
+    else buf = nb;
+  }
+  int rerr = ferror(f);
+  fclose(f);
+  if (!buf || rerr) {
+    free(buf);
+    if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: cannot read", path);
+    return buf ? WHAM_ERR_IO : WHAM_ERR_NO_MEMORY;
+  }
+  wham_lcp_set *s = calloc(1, sizeof *s);
+  if (!s) {
+    free(buf);
+    return WHAM_ERR_NO_MEMORY;
+  }
+  cursor c = {buf, 0, len, 1, "", path, err, errlen};
+  size_t pl = strlen(path);
+  int siconos = pl >= 4 && strcmp(path + pl - 4, ".dat") == 0;
+  int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
+  free(buf);
+  if (r) {
+    wham_lcp_set_destroy(s);
+    return WHAM_ERR_PARSE;
+  }
+  if (s->count == 0) {
+    c.line = 1;
+    fail(&c, "no problem in file");
+    wham_lcp_set_destroy(s);
+    return WHAM_ERR_PARSE;
+  }
+  *out = s;
+  return WHAM_OK;
+}
