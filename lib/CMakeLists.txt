@@ -5,6 +5,8 @@ add_library(wham
   src/scene.c
   src/contact.c
   src/linalg.cpp
+  src/lcp.c
+  src/lcp_io.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham
