@@ -7,6 +7,8 @@ add_library(wham
   src/linalg.cpp
   src/lcp.c
   src/lcp_io.c
+  src/dynamics.c
+  src/sim.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

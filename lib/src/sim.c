@@ -1,0 +1,411 @@
+/* sim.c: the plant, a Stewart-Trinkle / Anitescu-Potra time stepper.
+ *
+ * Generalized coordinates s = (x, y, phi, theta_L, theta_R), mass matrix
+ * M = diag(m, m, I_O, I_L, I_R) (constant: every body turns about a fixed
+ * axis or is free, so there are no velocity-product terms). Every LCP
+ * variable z_k is an impulse along a direction K_k in s-space:
+ *
+ *   p_n  (contact i)  K = W_n,i = (n, (r-c) x n, -J_n,i)
+ *   p_f+ (contact i)  K = W_t,i = (t, (r-c) x t, -J_t,i)
+ *   p_f- (contact i)  K = -W_t,i
+ *   sigma             K = 0
+ *   p_lim (limit j)   K = +e_f at a lower limit, -e_f at an upper one
+ *
+ * so v+ = v* + M^-1 K z with v* = v + h M^-1 u, and the LCP is
+ * w = (K^T M^-1 K + F) z + K^T v* + s, where F holds the friction cone rows
+ * (+sigma in the two friction rows, mu p_n - p_f+ - p_f- in the sigma row)
+ * and s the gap terms (gap/h when open, penetration_factor gap/h when
+ * penetrating). */
+#include "wham/sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NDOF 5
+#define NMAX (4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS)
+
+struct wham_sim {
+  wham_scene scene;
+  wham_sim_options opt;
+  wham_sim_state state;
+  double minv[NDOF];
+  double mass[NDOF];
+  double obj_radius, link_radius[2];
+
+  /* this step's contacts and limits */
+  wham_contact found[WHAM_MAX_CONTACTS];
+  wham_sim_contact out[WHAM_MAX_CONTACTS];
+  int n_out;
+  wham_sim_report report;
+
+  /* LCP memory */
+  wham_lcp_workspace *lcp;
+  double K[NMAX * NDOF];   /* column k of K at K[k * NDOF + r] */
+  double M[NMAX * NMAX];
+  double q[NMAX], z[NMAX], w[NMAX];
+  int basis[NMAX], prev_basis[NMAX];
+  uint32_t keys[WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS];
+  uint32_t prev_keys[WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS];
+  int n_keys, n_prev_keys, prev_basis_n;
+};
+
+wham_sim_options wham_sim_options_default(const wham_scene *scene) {
+  wham_sim_options o;
+  o.dt = scene ? scene->plant.dt : 0.001;
+  o.margin = 2e-3;
+  o.limit_margin = 0.02;
+  o.friction = WHAM_SIM_MU_FIXED;
+  o.mu = scene ? scene->friction.nominal : 0.0;
+  o.seed = scene ? scene->planner.seed : 1;
+  o.penetration_factor = 0.2;
+  o.saturate = true;
+  o.vel_tol = 1e-6;
+  o.impulse_tol = 1e-9;
+  o.lcp = wham_lcp_options_default();
+  return o;
+}
+
+/* splitmix64: a counter-based generator, so that a contact's draw depends
+ * on the seed and its identity only. */
+static uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+static uint32_t contact_key(const wham_contact *c) {
+  return ((uint32_t)c->body & 3u) | (((uint32_t)c->body_index & 15u) << 2) |
+         (((uint32_t)c->kind & 1u) << 6) | (((uint32_t)c->object_feature & 255u) << 7) |
+         (((uint32_t)c->body_feature & 255u) << 15);
+}
+
+double wham_sim_contact_mu(const wham_scene *scene, const wham_sim_options *opt, const wham_contact *c) {
+  if (!scene || !opt || !c) return NAN;
+  if (opt->friction == WHAM_SIM_MU_FIXED) return opt->mu;
+  uint64_t r = splitmix64(splitmix64(opt->seed) ^ (uint64_t)contact_key(c));
+  double u01 = (double)(r >> 11) * (1.0 / 9007199254740992.0);
+  return scene->friction.mu_min + (scene->friction.mu_max - scene->friction.mu_min) * u01;
+}
+
+static bool options_ok(const wham_sim_options *o) {
+  return isfinite(o->dt) && o->dt > 0.0 && isfinite(o->margin) && o->margin > 0.0 &&
+         isfinite(o->limit_margin) && o->limit_margin > 0.0 && isfinite(o->mu) && o->mu >= 0.0 &&
+         isfinite(o->penetration_factor) && o->penetration_factor >= 0.0 &&
+         o->penetration_factor <= 1.0 && o->vel_tol >= 0.0 && o->impulse_tol >= 0.0 &&
+         (o->friction == WHAM_SIM_MU_FIXED || o->friction == WHAM_SIM_MU_RANDOM);
+}
+
+static double max_vertex_norm(const wham_polygon *p, wham_vec2 about) {
+  double r = 0.0;
+  for (int i = 0; i < p->n; i++) r = fmax(r, wham_norm(wham_sub(p->v[i], about)));
+  return r;
+}
+
+wham_sim *wham_sim_create(const wham_scene *scene, const wham_sim_options *opt, wham_status *status) {
+  wham_status dummy;
+  if (!status) status = &dummy;
+  if (!scene) {
+    *status = WHAM_ERR_INVALID_ARG;
+    return NULL;
+  }
+  wham_sim_options o = opt ? *opt : wham_sim_options_default(scene);
+  if (!options_ok(&o) || !(scene->object.mass > 0.0) || !(scene->object.inertia > 0.0)) {
+    *status = WHAM_ERR_INVALID_ARG;
+    return NULL;
+  }
+  for (int f = 0; f < 2; f++)
+    if (scene->finger[f].present && !(scene->finger[f].inertia > 0.0)) {
+      *status = WHAM_ERR_INVALID_ARG;
+      return NULL;
+    }
+  wham_sim *s = calloc(1, sizeof *s);
+  if (!s) {
+    *status = WHAM_ERR_NO_MEMORY;
+    return NULL;
+  }
+  s->lcp = wham_lcp_workspace_create(NMAX);
+  if (!s->lcp) {
+    free(s);
+    *status = WHAM_ERR_NO_MEMORY;
+    return NULL;
+  }
+  s->scene = *scene;
+  s->opt = o;
+  s->state.q = wham_scene_initial_config(scene);
+  s->mass[0] = s->mass[1] = scene->object.mass;
+  s->mass[2] = scene->object.inertia;
+  for (int f = 0; f < 2; f++) {
+    s->mass[3 + f] = scene->finger[f].present ? scene->finger[f].inertia : 0.0;
+    s->link_radius[f] = scene->finger[f].present ? max_vertex_norm(&scene->finger[f].link, wham_v2(0, 0)) : 0.0;
+  }
+  for (int r = 0; r < NDOF; r++) s->minv[r] = s->mass[r] > 0.0 ? 1.0 / s->mass[r] : 0.0;
+  s->obj_radius = max_vertex_norm(&scene->object.polygon, wham_v2(0, 0));
+  s->n_prev_keys = -1;
+  *status = WHAM_OK;
+  return s;
+}
+
+void wham_sim_destroy(wham_sim *sim) {
+  if (!sim) return;
+  wham_lcp_workspace_destroy(sim->lcp);
+  free(sim);
+}
+
+wham_sim_state wham_sim_get_state(const wham_sim *sim) {
+  wham_sim_state z;
+  if (!sim) {
+    memset(&z, 0, sizeof z);
+    return z;
+  }
+  return sim->state;
+}
+
+static bool state_finite(const wham_sim_state *st) {
+  double v[] = {st->t, st->q.x, st->q.y, st->q.phi, st->q.theta[0], st->q.theta[1],
+                st->x_dot[0], st->x_dot[1], st->x_dot[2], st->theta_dot[0], st->theta_dot[1]};
+  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+    if (!isfinite(v[i])) return false;
+  return true;
+}
+
+wham_status wham_sim_set_state(wham_sim *sim, const wham_sim_state *state) {
+  if (!sim || !state || !state_finite(state)) return WHAM_ERR_INVALID_ARG;
+  sim->state = *state;
+  sim->n_prev_keys = -1; /* no warm start across a jump */
+  return WHAM_OK;
+}
+
+int wham_sim_contacts(const wham_sim *sim, const wham_sim_contact **out) {
+  if (!sim) {
+    if (out) *out = NULL;
+    return 0;
+  }
+  if (out) *out = sim->out;
+  return sim->n_out;
+}
+
+wham_sim_report wham_sim_last_report(const wham_sim *sim) {
+  wham_sim_report r;
+  if (!sim) {
+    memset(&r, 0, sizeof r);
+    return r;
+  }
+  return sim->report;
+}
+
+double wham_sim_energy(const wham_sim *sim) {
+  if (!sim) return NAN;
+  const wham_sim_state *st = &sim->state;
+  const wham_scene *sc = &sim->scene;
+  double v[NDOF] = {st->x_dot[0], st->x_dot[1], st->x_dot[2], st->theta_dot[0], st->theta_dot[1]};
+  double e = 0.0;
+  for (int r = 0; r < NDOF; r++) e += 0.5 * sim->mass[r] * v[r] * v[r];
+  e += sc->object.mass * sc->g_eff * st->q.y;
+  for (int f = 0; f < 2; f++) {
+    if (!sc->finger[f].present) continue;
+    wham_vec2 c = wham_add(sc->finger[f].joint, wham_rotate(st->q.theta[f], sc->finger[f].com));
+    e += sc->finger[f].mass * sc->g_eff * c.y;
+  }
+  return e;
+}
+
+static uint64_t fnv_bytes(uint64_t h, const void *p, size_t n) {
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+uint64_t wham_sim_state_hash(const wham_sim *sim) {
+  if (!sim) return 0;
+  const wham_sim_state *st = &sim->state;
+  double v[] = {st->t, st->q.x, st->q.y, st->q.phi, st->q.theta[0], st->q.theta[1],
+                st->x_dot[0], st->x_dot[1], st->x_dot[2], st->theta_dot[0], st->theta_dot[1]};
+  uint64_t h = 0xcbf29ce484222325ULL;
+  h = fnv_bytes(h, &st->tick, sizeof st->tick);
+  return fnv_bytes(h, v, sizeof v);
+}
+
+/* The gap term of a normal or limit row: a gap may close in one step, a
+ * penetration is removed by a share per step. */
+static double gap_term(double gap, double h, double pf) {
+  return gap >= 0.0 ? gap / h : pf * gap / h;
+}
+
+wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
+  if (!sim || !tau_in) return WHAM_ERR_INVALID_ARG;
+  if (!(h > 0.0) || !isfinite(h)) return WHAM_ERR_INVALID_ARG;
+  if (!isfinite(tau_in[0]) || !isfinite(tau_in[1])) return WHAM_ERR_INVALID_ARG;
+  const wham_scene *sc = &sim->scene;
+  const wham_sim_options *o = &sim->opt;
+  wham_sim_state st = sim->state;
+  wham_sim_report *rep = &sim->report;
+  memset(rep, 0, sizeof *rep);
+
+  double tau[2];
+  for (int f = 0; f < 2; f++) {
+    tau[f] = sc->finger[f].present ? tau_in[f] : 0.0;
+    if (o->saturate && sc->finger[f].present)
+      tau[f] = fmax(-sc->finger[f].torque_limit, fmin(sc->finger[f].torque_limit, tau[f]));
+    rep->tau[f] = tau[f];
+  }
+
+  /* 1. contacts within a margin wide enough for this step's motion */
+  double speed = hypot(st.x_dot[0], st.x_dot[1]) + fabs(st.x_dot[2]) * sim->obj_radius;
+  double fspeed = 0.0;
+  for (int f = 0; f < 2; f++) fspeed = fmax(fspeed, fabs(st.theta_dot[f]) * sim->link_radius[f]);
+  wham_contact_options copt = wham_contact_options_default();
+  copt.margin = fmax(o->margin, 1.5 * h * (speed + fspeed));
+  int nc = 0;
+  wham_status fst = wham_contacts_find(sc, &st.q, &copt, sim->found, WHAM_MAX_CONTACTS, &nc);
+  if (fst != WHAM_OK) return fst;
+
+  /* joint limits within their margin */
+  int lim_f[WHAM_SIM_MAX_LIMITS], lim_sign[WHAM_SIM_MAX_LIMITS], nl = 0;
+  double lim_d[WHAM_SIM_MAX_LIMITS];
+  for (int f = 0; f < 2; f++) {
+    if (!sc->finger[f].present) continue;
+    double lm = fmax(o->limit_margin, 1.5 * h * fabs(st.theta_dot[f]));
+    double dlo = st.q.theta[f] - sc->finger[f].limits[0];
+    double dhi = sc->finger[f].limits[1] - st.q.theta[f];
+    if (dlo < lm) { lim_f[nl] = f; lim_sign[nl] = 1; lim_d[nl] = dlo; nl++; }
+    if (dhi < lm) { lim_f[nl] = f; lim_sign[nl] = -1; lim_d[nl] = dhi; nl++; }
+  }
+  const int N = 4 * nc + nl;
+  rep->n_contacts = nc;
+  rep->n_limits = nl;
+
+  /* 2. directions K and free velocity v* */
+  double Gn[3 * WHAM_MAX_CONTACTS], Gt[3 * WHAM_MAX_CONTACTS];
+  double Jn[2 * WHAM_MAX_CONTACTS], Jt[2 * WHAM_MAX_CONTACTS];
+  wham_status mst = wham_contact_matrices(sc, &st.q, sim->found, nc, Gn, Gt, Jn, Jt);
+  if (mst != WHAM_OK) return mst;
+  double gh[2], gO[3];
+  wham_scene_gravity_torques(sc, st.q.theta, gh);
+  wham_scene_gravity_wrench(sc, gO);
+  double u[NDOF] = {gO[0], gO[1], gO[2], tau[0] - gh[0], tau[1] - gh[1]};
+  double v0[NDOF] = {st.x_dot[0], st.x_dot[1], st.x_dot[2], st.theta_dot[0], st.theta_dot[1]};
+  double vs[NDOF];
+  for (int r = 0; r < NDOF; r++) vs[r] = v0[r] + h * sim->minv[r] * u[r];
+
+  double *K = sim->K;
+  memset(K, 0, sizeof(double) * (size_t)(N * NDOF));
+  double mu[WHAM_MAX_CONTACTS];
+  for (int i = 0; i < nc; i++) {
+    double *kn = K + (size_t)i * NDOF, *kp = K + (size_t)(nc + i) * NDOF, *km = K + (size_t)(2 * nc + i) * NDOF;
+    for (int r = 0; r < 3; r++) {
+      kn[r] = Gn[r * nc + i];
+      kp[r] = Gt[r * nc + i];
+    }
+    for (int f = 0; f < 2; f++) {
+      kn[3 + f] = -Jn[i * 2 + f];
+      kp[3 + f] = -Jt[i * 2 + f];
+    }
+    for (int r = 0; r < NDOF; r++) km[r] = -kp[r];
+    mu[i] = wham_sim_contact_mu(sc, o, &sim->found[i]);
+    sim->keys[i] = contact_key(&sim->found[i]);
+  }
+  for (int j = 0; j < nl; j++) {
+    K[(size_t)(4 * nc + j) * NDOF + 3 + lim_f[j]] = (double)lim_sign[j];
+    sim->keys[nc + j] = 0x80000000u | (uint32_t)(lim_f[j] * 2 + (lim_sign[j] > 0 ? 0 : 1));
+  }
+  sim->n_keys = nc + nl;
+
+  /* the LCP: M = K^T M^-1 K + F, q = K^T v* + gap terms */
+  double *Mm = sim->M;
+  for (int a = 0; a < N; a++) {
+    const double *ka = K + (size_t)a * NDOF;
+    double qa = 0.0;
+    for (int r = 0; r < NDOF; r++) qa += ka[r] * vs[r];
+    sim->q[a] = qa;
+    for (int b = a; b < N; b++) {
+      const double *kb = K + (size_t)b * NDOF;
+      double m = 0.0;
+      for (int r = 0; r < NDOF; r++) m += ka[r] * sim->minv[r] * kb[r];
+      Mm[(size_t)a * N + b] = m;
+      Mm[(size_t)b * N + a] = m;
+    }
+  }
+  for (int i = 0; i < nc; i++) {
+    Mm[(size_t)(nc + i) * N + 3 * nc + i] += 1.0;
+    Mm[(size_t)(2 * nc + i) * N + 3 * nc + i] += 1.0;
+    Mm[(size_t)(3 * nc + i) * N + i] += mu[i];
+    Mm[(size_t)(3 * nc + i) * N + nc + i] -= 1.0;
+    Mm[(size_t)(3 * nc + i) * N + 2 * nc + i] -= 1.0;
+    sim->q[i] += gap_term(sim->found[i].gap, h, o->penetration_factor);
+  }
+  for (int j = 0; j < nl; j++) sim->q[4 * nc + j] += gap_term(lim_d[j], h, o->penetration_factor);
+
+  /* 3. solve, warm-started when the active set is the same as last step's */
+  bool same = sim->n_prev_keys == sim->n_keys && sim->prev_basis_n == N &&
+              memcmp(sim->keys, sim->prev_keys, sizeof(uint32_t) * (size_t)sim->n_keys) == 0;
+  rep->warm = same && N > 0;
+  double vn[WHAM_MAX_CONTACTS], vt[WHAM_MAX_CONTACTS];
+  double vnew[NDOF];
+  memcpy(vnew, vs, sizeof vnew);
+  if (N > 0) {
+    wham_lcp prob = {N, 0, Mm, NULL, NULL, NULL, sim->q};
+    wham_status lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, rep->warm ? sim->prev_basis : NULL,
+                                     sim->z, sim->w, sim->basis, &rep->lcp);
+    if (lst != WHAM_OK) return lst;
+    if (rep->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
+    for (int k = 0; k < N; k++) {
+      const double *kk = K + (size_t)k * NDOF;
+      if (sim->z[k] == 0.0) continue;
+      for (int r = 0; r < NDOF; r++) vnew[r] += sim->minv[r] * kk[r] * sim->z[k];
+    }
+  } else {
+    rep->lcp.outcome = WHAM_LCP_SOLVED;
+  }
+
+  /* 4. semi-implicit Euler */
+  wham_sim_state ns = st;
+  ns.x_dot[0] = vnew[0];
+  ns.x_dot[1] = vnew[1];
+  ns.x_dot[2] = vnew[2];
+  for (int f = 0; f < 2; f++) ns.theta_dot[f] = sc->finger[f].present ? vnew[3 + f] : 0.0;
+  ns.q.x += h * ns.x_dot[0];
+  ns.q.y += h * ns.x_dot[1];
+  ns.q.phi += h * ns.x_dot[2];
+  ns.q.theta[0] += h * ns.theta_dot[0];
+  ns.q.theta[1] += h * ns.theta_dot[1];
+  ns.t += h;
+  ns.tick += 1;
+  if (!state_finite(&ns)) return WHAM_ERR_NUMERIC;
+
+  /* commit */
+  sim->state = ns;
+  for (int j = 0; j < nl; j++) rep->limit_impulse[lim_f[j]] += lim_sign[j] * sim->z[4 * nc + j];
+  for (int i = 0; i < nc; i++) {
+    const double *kn = K + (size_t)i * NDOF, *kp = K + (size_t)(nc + i) * NDOF;
+    vn[i] = vt[i] = 0.0;
+    for (int r = 0; r < NDOF; r++) {
+      vn[i] += kn[r] * vnew[r];
+      vt[i] += kp[r] * vnew[r];
+    }
+    wham_sim_contact *c = &sim->out[i];
+    c->contact = sim->found[i];
+    c->mu = mu[i];
+    c->p_n = sim->z[i];
+    c->p_t = sim->z[nc + i] - sim->z[2 * nc + i];
+    c->v_n = vn[i];
+    c->v_t = vt[i];
+    double open = vn[i] + gap_term(sim->found[i].gap, h, o->penetration_factor);
+    c->mode = wham_contact_mode_classify(c->p_n, open, vt[i], o->impulse_tol, o->vel_tol);
+  }
+  sim->n_out = nc;
+  memcpy(sim->prev_keys, sim->keys, sizeof(uint32_t) * (size_t)sim->n_keys);
+  sim->n_prev_keys = sim->n_keys;
+  memcpy(sim->prev_basis, sim->basis, sizeof(int) * (size_t)N);
+  sim->prev_basis_n = N;
+  return WHAM_OK;
+}
+
+wham_status wham_sim_step(wham_sim *sim, const double tau[2]) {
+  if (!sim) return WHAM_ERR_INVALID_ARG;
+  return wham_sim_step_dt(sim, tau, sim->opt.dt);
+}
