@@ -18,6 +18,7 @@ endfunction()
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
 wham_add_suite(dynamics test_dynamics.c)
+wham_add_suite(sim test_sim.c)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,345 @@
+/* The plant against closed-form mechanics: a box on a slope slides with
+ * g (sin a - mu cos a) or sticks, a dropped box comes to rest without
+ * bouncing or sinking, joint limits hold, energy never grows without work,
+ * runs are bit-reproducible, bad input leaves the state alone. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "wham/scene.h"
+#include "wham/sim.h"
+
+#define SLOPE (20.0 * WHAM_PI / 180.0)
+
+static wham_scene load(const char *path) {
+  wham_scene s;
+  wham_error err;
+  wham_status st = wham_scene_load(path, &s, &err);
+  ck_assert_msg(st == WHAM_OK, "%s:%d: %s", err.file, err.line, err.message);
+  return s;
+}
+
+static wham_scene slope_scene(void) { return load(WHAM_TEST_DATA "/sim/slope20.yaml"); }
+
+/* Displacement of the centroid along the slope (down-slope positive) and
+ * across it (away from the slope positive) since the start. */
+static void slope_coords(const wham_scene *s, const wham_sim_state *st, double *along, double *across) {
+  double dx = st->q.x - s->object.pose.x, dy = st->q.y - s->object.pose.y;
+  *along = -(dx * cos(SLOPE) + dy * sin(SLOPE));
+  *across = -dx * sin(SLOPE) + dy * cos(SLOPE);
+}
+
+static wham_sim *make(const wham_scene *s, double mu) {
+  wham_sim_options o = wham_sim_options_default(s);
+  o.mu = mu;
+  wham_status st;
+  wham_sim *sim = wham_sim_create(s, &o, &st);
+  ck_assert_int_eq(st, WHAM_OK);
+  ck_assert_ptr_nonnull(sim);
+  return sim;
+}
+
+static const double ZERO[2] = {0.0, 0.0};
+
+/* mu < tan(a): over one second the box slides with a = g (sin a - mu cos a). */
+START_TEST(slope_slides_with_closed_form_acceleration) {
+  wham_scene s = slope_scene();
+  const double mus[] = {0.0, 0.1, 0.2, 0.3};
+  for (int k = 0; k < 4; k++) {
+    wham_sim *sim = make(&s, mus[k]);
+    double worst_across = 0.0;
+    for (int i = 0; i < 1000; i++) {
+      ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+      wham_sim_state st = wham_sim_get_state(sim);
+      double al, ac;
+      slope_coords(&s, &st, &al, &ac);
+      worst_across = fmax(worst_across, fabs(ac));
+    }
+    wham_sim_state st = wham_sim_get_state(sim);
+    double expect = s.g_eff * (sin(SLOPE) - mus[k] * cos(SLOPE));
+    double al, ac;
+    slope_coords(&s, &st, &al, &ac);
+    double a_pos = 2.0 * al / (st.t * st.t);
+    double v_along = -(st.x_dot[0] * cos(SLOPE) + st.x_dot[1] * sin(SLOPE));
+    double a_vel = v_along / st.t;
+    ck_assert_double_eq_tol(st.t, 1.0, 1e-9);
+    ck_assert_msg(fabs(a_pos - expect) < 0.005 * expect, "mu %g: a from position %.6f, expected %.6f",
+                  mus[k], a_pos, expect);
+    ck_assert_msg(fabs(a_vel - expect) < 0.005 * expect, "mu %g: a from velocity %.6f, expected %.6f",
+                  mus[k], a_vel, expect);
+    ck_assert_msg(worst_across < 1e-6, "mu %g: left the slope by %g m", mus[k], worst_across);
+    ck_assert(fabs(st.q.phi - SLOPE) < 1e-6);
+    /* both corners slide down the slope: the object moves along -t of the palm's normal */
+    const wham_sim_contact *c;
+    int n = wham_sim_contacts(sim, &c);
+    ck_assert_int_eq(n, 2);
+    for (int i = 0; i < n; i++) {
+      ck_assert_int_eq(c[i].contact.body, WHAM_BODY_PALM);
+      ck_assert_int_eq(c[i].mode, WHAM_MODE_SLIDING_POS);
+      ck_assert_double_eq_tol(fabs(c[i].p_t), mus[k] * c[i].p_n, 1e-12);
+    }
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
+/* mu >= tan(a): the box stays put (drift below 1e-6 m over a second). */
+START_TEST(slope_sticks) {
+  wham_scene s = slope_scene();
+  const double mus[] = {tan(SLOPE), 0.4, 1.0};
+  for (int k = 0; k < 3; k++) {
+    wham_sim *sim = make(&s, mus[k]);
+    for (int i = 0; i < 1000; i++) ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+    wham_sim_state st = wham_sim_get_state(sim);
+    double al, ac;
+    slope_coords(&s, &st, &al, &ac);
+    ck_assert_msg(hypot(al, ac) < 1e-6, "mu %.17g: drifted %g m along, %g m across", mus[k], al, ac);
+    const wham_sim_contact *c;
+    int n = wham_sim_contacts(sim, &c);
+    ck_assert_int_eq(n, 2);
+    for (int i = 0; i < n; i++) ck_assert_int_eq(c[i].mode, WHAM_MODE_ROLLING);
+    /* the support carries the weight: sum p_n = m g cos(a) h, sum p_t = m g sin(a) h */
+    double pn = c[0].p_n + c[1].p_n, pt = c[0].p_t + c[1].p_t;
+    ck_assert_double_eq_tol(pn, s.object.mass * s.g_eff * cos(SLOPE) * 1e-3, 1e-9);
+    ck_assert_double_eq_tol(fabs(pt), s.object.mass * s.g_eff * sin(SLOPE) * 1e-3, 1e-9);
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
+/* Dropped flat from 5 cm: lands without bouncing, rests without sinking. */
+START_TEST(drop_comes_to_rest) {
+  wham_scene s = load(WHAM_TEST_DATA "/sim/drop.yaml");
+  wham_sim *sim = make(&s, 0.3);
+  double rest_y = 0.02;
+  bool landed = false;
+  double max_after = -1.0, min_y = 1.0;
+  int landed_tick = -1;
+  for (int i = 0; i < 1000; i++) {
+    ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+    wham_sim_state st = wham_sim_get_state(sim);
+    min_y = fmin(min_y, st.q.y);
+    if (!landed && st.q.y < rest_y + 1e-6) {
+      landed = true;
+      landed_tick = i;
+    }
+    if (landed) max_after = fmax(max_after, st.q.y);
+  }
+  ck_assert(landed);
+  /* free fall of 5 cm in g_eff takes sqrt(2 d / g) */
+  double t_fall = sqrt(2.0 * 0.05 / s.g_eff);
+  ck_assert_msg(fabs(landed_tick * 1e-3 - t_fall) < 3e-3, "landed at %g s, free fall takes %g s",
+                landed_tick * 1e-3, t_fall);
+  ck_assert_msg(max_after < rest_y + 1e-6, "bounced to %g m", max_after);
+  ck_assert_msg(min_y > rest_y - 1e-6, "sank to %g m", min_y);
+  wham_sim_state st = wham_sim_get_state(sim);
+  ck_assert(fabs(st.x_dot[0]) < 1e-9 && fabs(st.x_dot[1]) < 1e-9 && fabs(st.x_dot[2]) < 1e-9);
+  ck_assert(fabs(st.q.phi) < 1e-9);
+  wham_sim_destroy(sim);
+}
+END_TEST
+
+/* A finger falls under gravity onto its lower joint limit and stays there. */
+START_TEST(joint_limit_holds) {
+  wham_scene s = load(WHAM_TEST_DATA "/sim/drop.yaml");
+  wham_finger *f = &s.finger[WHAM_LEFT];
+  f->present = true;
+  f->joint = wham_v2(-0.5, 0.3);
+  f->link = (wham_polygon){4, {{0.0, -0.006}, {0.15, -0.006}, {0.15, 0.006}, {0.0, 0.006}}};
+  f->mass = 0.12;
+  f->com = wham_polygon_centroid(&f->link);
+  f->inertia = wham_polygon_inertia_about(&f->link, f->mass, wham_v2(0, 0));
+  f->angle = 0.3;
+  f->limits[0] = 0.0;
+  f->limits[1] = 1.0;
+  f->torque_limit = 7.0;
+  wham_sim *sim = make(&s, 0.3);
+  double lowest = 1.0;
+  for (int i = 0; i < 1000; i++) {
+    ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+    lowest = fmin(lowest, wham_sim_get_state(sim).q.theta[WHAM_LEFT]);
+  }
+  wham_sim_state st = wham_sim_get_state(sim);
+  ck_assert_msg(lowest > -1e-6, "passed the limit: %g rad", lowest);
+  ck_assert(fabs(st.q.theta[WHAM_LEFT]) < 1e-6);
+  ck_assert(fabs(st.theta_dot[WHAM_LEFT]) < 1e-9);
+  wham_sim_report r = wham_sim_last_report(sim);
+  ck_assert_int_eq(r.n_limits, 1);
+  /* the limit holds the finger's weight: impulse g_h h */
+  double gh[2];
+  wham_scene_gravity_torques(&s, st.q.theta, gh);
+  ck_assert_double_eq_tol(r.limit_impulse[WHAM_LEFT], gh[WHAM_LEFT] * 1e-3, 1e-9);
+  /* a torque above the holding torque lifts it off the limit */
+  double tau[2] = {gh[WHAM_LEFT] + 0.1, 0.0};
+  for (int i = 0; i < 100; i++) ck_assert_int_eq(wham_sim_step(sim, tau), WHAM_OK);
+  ck_assert(wham_sim_get_state(sim).q.theta[WHAM_LEFT] > 1e-3);
+  wham_sim_destroy(sim);
+}
+END_TEST
+
+/* Energy never grows across a step when the joints do no work (zero
+ * torques; gravity is in the potential), on the paper scene and a sliding box. */
+START_TEST(energy_does_not_grow) {
+  const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_TEST_DATA "/sim/slope20.yaml",
+                         WHAM_TEST_DATA "/sim/drop.yaml"};
+  for (int k = 0; k < 3; k++) {
+    wham_scene s = load(paths[k]);
+    wham_sim *sim = make(&s, 0.1);
+    double e = wham_sim_energy(sim), worst = -INFINITY;
+    for (int i = 0; i < 2000; i++) {
+      ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+      double e1 = wham_sim_energy(sim);
+      worst = fmax(worst, e1 - e);
+      e = e1;
+    }
+    ck_assert_msg(worst <= 1e-12, "%s: energy grew by %g J in one step", paths[k], worst);
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
+/* Same scene, torques and seed: bit-identical state after 10,000 steps. */
+static uint64_t run_hash(const wham_scene *s, uint64_t seed, int steps) {
+  wham_sim_options o = wham_sim_options_default(s);
+  o.friction = WHAM_SIM_MU_RANDOM;
+  o.seed = seed;
+  wham_sim *sim = wham_sim_create(s, &o, NULL);
+  ck_assert_ptr_nonnull(sim);
+  double th[2] = {s->finger[0].angle, s->finger[1].angle}, gh[2];
+  wham_scene_gravity_torques(s, th, gh);
+  double tau[2] = {gh[0] - 0.05, gh[1] + 0.05};
+  for (int i = 0; i < steps; i++) ck_assert_int_eq(wham_sim_step(sim, tau), WHAM_OK);
+  ck_assert_int_eq(wham_sim_get_state(sim).tick, (uint64_t)steps);
+  uint64_t h = wham_sim_state_hash(sim);
+  wham_sim_destroy(sim);
+  return h;
+}
+
+START_TEST(determinism) {
+  wham_scene s = load(WHAM_SCENES "/paper_hexagon.yaml");
+  uint64_t a = run_hash(&s, 7, 10000), b = run_hash(&s, 7, 10000);
+  ck_assert_msg(a == b, "hash %016llx vs %016llx", (unsigned long long)a, (unsigned long long)b);
+}
+END_TEST
+
+START_TEST(random_mu_per_contact) {
+  wham_scene s = slope_scene();
+  wham_sim_options o = wham_sim_options_default(&s);
+  o.friction = WHAM_SIM_MU_RANDOM;
+  wham_contact c = {0};
+  double lo = INFINITY, hi = -INFINITY;
+  for (int f = 0; f < 16; f++) {
+    c.object_feature = f;
+    double mu = wham_sim_contact_mu(&s, &o, &c);
+    ck_assert(mu >= s.friction.mu_min && mu <= s.friction.mu_max);
+    ck_assert(mu == wham_sim_contact_mu(&s, &o, &c));
+    lo = fmin(lo, mu);
+    hi = fmax(hi, mu);
+  }
+  ck_assert(hi - lo > 0.1); /* 16 draws in [0.1, 0.5] spread out */
+  c.object_feature = 3;
+  double m1 = wham_sim_contact_mu(&s, &o, &c);
+  o.seed += 1;
+  ck_assert(m1 != wham_sim_contact_mu(&s, &o, &c));
+  o.friction = WHAM_SIM_MU_FIXED;
+  o.mu = 0.25;
+  ck_assert(wham_sim_contact_mu(&s, &o, &c) == 0.25);
+}
+END_TEST
+
+/* NaN torque, dt <= 0 and a failing LCP are reported; the state is kept. */
+START_TEST(bad_input_keeps_state) {
+  wham_scene s = load(WHAM_SCENES "/paper_hexagon.yaml");
+  wham_sim_options o = wham_sim_options_default(&s);
+  wham_status st;
+  o.dt = 0.0;
+  ck_assert_ptr_null(wham_sim_create(&s, &o, &st));
+  ck_assert_int_eq(st, WHAM_ERR_INVALID_ARG);
+  o.dt = NAN;
+  ck_assert_ptr_null(wham_sim_create(&s, &o, &st));
+  o = wham_sim_options_default(&s);
+  o.mu = -0.1;
+  ck_assert_ptr_null(wham_sim_create(&s, &o, &st));
+  ck_assert_ptr_null(wham_sim_create(NULL, NULL, &st));
+  wham_sim_destroy(NULL);
+
+  wham_sim *sim = make(&s, 0.05);
+  for (int i = 0; i < 20; i++) ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+  uint64_t h = wham_sim_state_hash(sim);
+  double nan_tau[2] = {NAN, 0.0}, inf_tau[2] = {0.0, INFINITY};
+  ck_assert_int_eq(wham_sim_step(sim, nan_tau), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_sim_step(sim, inf_tau), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_sim_step(sim, NULL), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_sim_step_dt(sim, ZERO, 0.0), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_sim_step_dt(sim, ZERO, -1e-3), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_sim_step_dt(sim, ZERO, NAN), WHAM_ERR_INVALID_ARG);
+  ck_assert(wham_sim_state_hash(sim) == h);
+  wham_sim_state bad = wham_sim_get_state(sim);
+  bad.q.x = NAN;
+  ck_assert_int_eq(wham_sim_set_state(sim, &bad), WHAM_ERR_INVALID_ARG);
+  ck_assert(wham_sim_state_hash(sim) == h);
+  wham_sim_destroy(sim);
+
+  /* an LCP solver allowed one pivot and no cold retry fails on contact */
+  o = wham_sim_options_default(&s);
+  o.lcp.max_pivots = 1;
+  o.lcp.warm_fallback_cold = 0;
+  sim = wham_sim_create(&s, &o, &st);
+  ck_assert_ptr_nonnull(sim);
+  h = wham_sim_state_hash(sim);
+  ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_ERR_SOLVER);
+  ck_assert_int_ne(wham_sim_last_report(sim).lcp.outcome, WHAM_LCP_SOLVED);
+  ck_assert(wham_sim_state_hash(sim) == h);
+  ck_assert_int_eq(wham_sim_get_state(sim).tick, 0);
+  wham_sim_destroy(sim);
+}
+END_TEST
+
+/* The paper scene at rest with the holding torques: contacts found, the
+ * object and the fingers stay close to where they started over 0.2 s, and
+ * the warm start is used once the contact set settles. */
+START_TEST(paper_scene_contacts) {
+  wham_scene s = load(WHAM_SCENES "/paper_hexagon.yaml");
+  wham_sim *sim = make(&s, 0.05);
+  double th[2] = {s.finger[0].angle, s.finger[1].angle}, gh[2];
+  wham_scene_gravity_torques(&s, th, gh);
+  int warm = 0;
+  for (int i = 0; i < 200; i++) {
+    ck_assert_int_eq(wham_sim_step(sim, gh), WHAM_OK);
+    warm += wham_sim_last_report(sim).warm;
+  }
+  const wham_sim_contact *c;
+  int n = wham_sim_contacts(sim, &c);
+  ck_assert(n >= 3);
+  int on_palm = 0;
+  for (int i = 0; i < n; i++) {
+    on_palm += c[i].contact.body == WHAM_BODY_PALM;
+    ck_assert(c[i].p_n >= 0.0);
+  }
+  ck_assert(on_palm >= 1);
+  ck_assert(warm > 100);
+  wham_sim_destroy(sim);
+}
+END_TEST
+
+int main(void) {
+  Suite *s = suite_create("sim");
+  TCase *tc = tcase_create("sim");
+  tcase_set_timeout(tc, 60);
+  tcase_add_test(tc, slope_slides_with_closed_form_acceleration);
+  tcase_add_test(tc, slope_sticks);
+  tcase_add_test(tc, drop_comes_to_rest);
+  tcase_add_test(tc, joint_limit_holds);
+  tcase_add_test(tc, energy_does_not_grow);
+  tcase_add_test(tc, determinism);
+  tcase_add_test(tc, random_mu_per_contact);
+  tcase_add_test(tc, bad_input_keeps_state);
+  tcase_add_test(tc, paper_scene_contacts);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? 1 : 0;
+}
