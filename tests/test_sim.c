@@ -5,10 +5,12 @@
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "wham/scene.h"
 #include "wham/sim.h"
+#include "wham-sim/simtool.h"
 
 #define SLOPE (20.0 * WHAM_PI / 180.0)
 
@@ -323,6 +325,78 @@ START_TEST(paper_scene_contacts) {
 }
 END_TEST
 
+/* ---- wham-sim's run ------------------------------------------------------ */
+
+static char *slurp(FILE *f) {
+  static char buf[1 << 16];
+  rewind(f);
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = '\0';
+  return buf;
+}
+
+START_TEST(tool_json_samples) {
+  simtool_args a = simtool_args_default();
+  a.scene_path = WHAM_SCENES "/paper_hexagon.yaml";
+  a.duration = 0.05;
+  a.json = true;
+  a.mu_random = true;
+  FILE *out = tmpfile(), *err = tmpfile();
+  ck_assert_int_eq(simtool_run(&a, out, err), 0);
+  char *text = slurp(out);
+  int lines = 0;
+  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+    lines++;
+    ck_assert(strncmp(line, "{\"t\":", 5) == 0);
+    ck_assert(strstr(line, "\"object\":[") && strstr(line, "\"joints\":[") && strstr(line, "\"contacts\":["));
+    ck_assert(strstr(line, "\"body\":\"palm\"") && strstr(line, "\"p_n\":") && strstr(line, "\"mode\":\""));
+  }
+  ck_assert_int_eq(lines, 5); /* every 10 ms over 50 ms */
+  fclose(out);
+  fclose(err);
+}
+END_TEST
+
+START_TEST(tool_text_and_bad_input) {
+  simtool_args a = simtool_args_default();
+  a.scene_path = WHAM_TEST_DATA "/sim/drop.yaml";
+  a.duration = 0.5;
+  FILE *out = tmpfile(), *err = tmpfile();
+  ck_assert_int_eq(simtool_run(&a, out, err), 0);
+  char *text = slurp(out);
+  ck_assert(strstr(text, "t 0.500000 s"));
+  ck_assert(strstr(text, "object x 0.000000 m, y 0.020000 m"));
+  ck_assert(strstr(text, "2 contact(s)"));
+  /* a scene that breaks the contract: the file, the line and what is wrong */
+  char path[] = "/tmp/wham-sim-test-XXXXXX";
+  int fd = mkstemp(path);
+  ck_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  fputs("name: bad\npalm:\n  - [[-0.3, -0.03], [0.3, -0.03], [0.3, 0.0], [-0.3, 0.0]]\n"
+        "object:\n  polygon: [[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]]\n"
+        "  mass: -0.2\n  pose: [0.0, 0.07, 0.0]\ngoal: { pose: [0, 0.02, 0] }\n"
+        "friction: { bounds: [0.2, 0.4] }\n", f);
+  fclose(f);
+  a.scene_path = path;
+  rewind(err);
+  ck_assert_int_eq(simtool_run(&a, out, err), 2);
+  char *msg = slurp(err);
+  char expect[600];
+  snprintf(expect, sizeof expect, "wham-sim: %s:6: ", path);
+  ck_assert_msg(strstr(msg, expect), "got [%s], wanted [%s]", msg, expect);
+  remove(path);
+  a.scene_path = WHAM_TEST_DATA "/sim/drop.yaml";
+  a.duration = -1.0;
+  ck_assert_int_eq(simtool_run(&a, out, err), 2);
+  a.duration = 1.0;
+  a.have_mu = true;
+  a.mu = -0.5;
+  ck_assert_int_eq(simtool_run(&a, out, err), 2);
+  fclose(out);
+  fclose(err);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("sim");
   TCase *tc = tcase_create("sim");
@@ -336,6 +410,8 @@ int main(void) {
   tcase_add_test(tc, random_mu_per_contact);
   tcase_add_test(tc, bad_input_keeps_state);
   tcase_add_test(tc, paper_scene_contacts);
+  tcase_add_test(tc, tool_json_samples);
+  tcase_add_test(tc, tool_text_and_bad_input);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -101,7 +101,9 @@ int simtool_run(const simtool_args *a, FILE *out, FILE *err) {
   wham_scene s;
   wham_error e;
   if (wham_scene_load(a->scene_path, &s, &e) != WHAM_OK) {
-    wham_cli_print_error("wham-sim", &e);
+    char msg[1024];
+    wham_error_format(&e, msg, sizeof msg);
+    fprintf(err, "wham-sim: %s\n", msg);
     return WHAM_EXIT_BAD_INPUT;
   }
   wham_sim_options o = wham_sim_options_default(&s);
