@@ -438,6 +438,17 @@ START_TEST(mlcp_structure) {
   ck_assert_int_eq(wham_dyn_build(ws, &p, &m), WHAM_OK);
   ck_assert(mlcp_residual(&m, uu, z) < 1e-12);
   ck_assert(object_balance(&s, &p, &r) < 1e-13);
+  /* the mixed form solved as it stands gives the same step */
+  wham_dyn_options o = wham_dyn_options_default();
+  o.eliminate = false;
+  wham_dyn_result r2;
+  ck_assert_int_eq(wham_dyn_step(ws, &p, &o, NULL, &r2), WHAM_OK);
+  for (int k = 0; k < 3; k++) ck_assert_double_eq_tol(r2.x_dot[k], r.x_dot[k], 1e-12);
+  ck_assert_double_eq_tol(r2.theta_dot[0], r.theta_dot[0], 1e-10);
+  for (int i = 0; i < n; i++) {
+    ck_assert_double_eq_tol(r2.p_n[i], r.p_n[i], 1e-12);
+    ck_assert_int_eq(r2.mode[i], r.mode[i]);
+  }
   wham_dyn_workspace_destroy(ws);
 }
 END_TEST

@@ -12,8 +12,13 @@
  *
  * so that row block 2 is v_n = W_n^T v - J_nV theta_V' >= 0 (10), blocks 3-4
  * are +-v_t + sigma >= 0 (11) and block 5 is mu p_n - p_f+ - p_f- >= 0 (12).
- * Signs are those of dynamics.h. Everything lives in the workspace, so a
- * step allocates nothing. */
+ * Signs are those of dynamics.h. Since A = -M is diagonal and invertible,
+ * the step by default eliminates v (a Schur complement on the free block):
+ * u = M^-1 (C z + a) leaves the pure LCP (D M^-1 C + B, D M^-1 a + b) of
+ * size 4n, which Lemke solves in fewer and cheaper pivots than the mixed
+ * form; options.eliminate = false hands (13) to the mixed solver as it
+ * stands. Both give the same answer (tests/test_dynamics.c). Everything
+ * lives in the workspace, so a step allocates nothing. */
 #include "wham/dynamics.h"
 
 #include <math.h>
@@ -32,6 +37,8 @@ struct wham_dyn_workspace {
   double a[NF_MAX];
   double b[NC_MAX];
   double u[NF_MAX];
+  double Mr[NC_MAX * NC_MAX]; /* the pure LCP after eliminating v */
+  double qr[NC_MAX];
   double z[NC_MAX];
   double w[NC_MAX];
   /* W_n, W_t (nf x n, row-major) and the prescribed parts of v_n, v_t */
@@ -65,6 +72,7 @@ wham_dyn_options wham_dyn_options_default(void) {
   o.vel_tol = 1e-6;
   o.impulse_tol = 1e-9;
   o.gap_factor = 0.0;
+  o.eliminate = true;
   o.lcp = wham_lcp_options_default();
   return o;
 }
@@ -214,9 +222,35 @@ wham_status wham_dyn_step(wham_dyn_workspace *ws, const wham_dyn_problem *p,
 
   memset(res, 0, sizeof *res);
   res->n = n;
-  st = wham_mlcp_solve(ws->lcp, &m, &o.lcp, basis, ws->u, ws->z, ws->w, basis, &res->lcp);
-  if (st != WHAM_OK) return st;
-  if (res->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
+  if (o.eliminate) {
+    /* A = -M is diagonal: u = M^-1 (C z + a), so w = (D M^-1 C + B) z + D M^-1 a + b */
+    const int nc = m.n;
+    double minv[NF_MAX];
+    for (int r = 0; r < nf; r++) minv[r] = -1.0 / m.A[r * nf + r];
+    for (int k = 0; k < nc; k++) {
+      double qk = m.b[k];
+      for (int r = 0; r < nf; r++) qk += m.D[k * nf + r] * minv[r] * m.a[r];
+      ws->qr[k] = qk;
+      for (int j = 0; j < nc; j++) {
+        double v = m.B[k * nc + j];
+        for (int r = 0; r < nf; r++) v += m.D[k * nf + r] * minv[r] * m.C[r * nc + j];
+        ws->Mr[k * nc + j] = v;
+      }
+    }
+    wham_lcp lp = {nc, 0, ws->Mr, NULL, NULL, NULL, ws->qr};
+    st = wham_lcp_solve(ws->lcp, &lp, &o.lcp, basis, ws->z, ws->w, basis, &res->lcp);
+    if (st != WHAM_OK) return st;
+    if (res->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
+    for (int r = 0; r < nf; r++) {
+      double v = m.a[r];
+      for (int j = 0; j < nc; j++) v += m.C[r * nc + j] * ws->z[j];
+      ws->u[r] = minv[r] * v;
+    }
+  } else {
+    st = wham_mlcp_solve(ws->lcp, &m, &o.lcp, basis, ws->u, ws->z, ws->w, basis, &res->lcp);
+    if (st != WHAM_OK) return st;
+    if (res->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
+  }
 
   for (int r = 0; r < 3; r++) res->x_dot[r] = ws->u[r];
   res->theta_dot[0] = p->theta_dot[0];

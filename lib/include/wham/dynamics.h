@@ -28,6 +28,8 @@
 /// The LCP solved is exactly (13): the free block is v, the complementarity
 /// rows are p_n (n), p_f (2n) and sigma (n), with
 /// b = col(M v^l + h u, -J_nV theta_V' + gap_factor gap/h, -J_fV theta_V', 0).
+/// By default v is eliminated first (M is diagonal), leaving a pure LCP of
+/// size 4n; the mixed form can be solved as it stands (options.eliminate).
 /// The workspace is made once; a step allocates nothing.
 #ifndef WHAM_DYNAMICS_H
 #define WHAM_DYNAMICS_H
@@ -69,6 +71,8 @@ typedef struct wham_dyn_options {
   double vel_tol;      ///< speed below which a contact neither slides nor separates [m/s]; default 1e-6
   double impulse_tol;  ///< normal impulse at or below which a contact carries no load [N s]; default 1e-9
   double gap_factor;   ///< weight of gap/h in the normal rows (0: eq. (10) as printed) [-]; default 0
+  bool eliminate;      ///< eliminate v (M is diagonal) and solve the pure LCP of size 4n (true), or
+                       ///< hand the mixed LCP (13) to wham_mlcp_solve as it stands (false); default true
   wham_lcp_options lcp;///< solver settings; default wham_lcp_options_default()
 } wham_dyn_options;
 
