@@ -44,6 +44,7 @@ struct wham_sim {
   double K[NMAX * NDOF];   /* column k of K at K[k * NDOF + r] */
   double M[NMAX * NMAX];
   double q[NMAX], z[NMAX], w[NMAX];
+  double stab[NMAX];       /* the position terms of the normal and limit rows */
   int basis[NMAX], prev_basis[NMAX];
   uint32_t keys[WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS];
   uint32_t prev_keys[WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS];
@@ -59,6 +60,7 @@ wham_sim_options wham_sim_options_default(const wham_scene *scene) {
   o.mu = scene ? scene->friction.nominal : 0.0;
   o.seed = scene ? scene->planner.seed : 1;
   o.penetration_factor = 0.2;
+  o.curvature = true;
   o.saturate = true;
   o.vel_tol = 1e-6;
   o.impulse_tol = 1e-9;
@@ -92,7 +94,7 @@ double wham_sim_contact_mu(const wham_scene *scene, const wham_sim_options *opt,
 static bool options_ok(const wham_sim_options *o) {
   return isfinite(o->dt) && o->dt > 0.0 && isfinite(o->margin) && o->margin > 0.0 &&
          isfinite(o->limit_margin) && o->limit_margin > 0.0 && isfinite(o->mu) && o->mu >= 0.0 &&
-         isfinite(o->penetration_factor) && o->penetration_factor >= 0.0 &&
+         (o->curvature == true || o->curvature == false) && isfinite(o->penetration_factor) && o->penetration_factor >= 0.0 &&
          o->penetration_factor <= 1.0 && o->vel_tol >= 0.0 && o->impulse_tol >= 0.0 &&
          (o->friction == WHAM_SIM_MU_FIXED || o->friction == WHAM_SIM_MU_RANDOM);
 }
@@ -336,9 +338,31 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
     Mm[(size_t)(3 * nc + i) * N + i] += mu[i];
     Mm[(size_t)(3 * nc + i) * N + nc + i] -= 1.0;
     Mm[(size_t)(3 * nc + i) * N + 2 * nc + i] -= 1.0;
-    sim->q[i] += gap_term(sim->found[i].gap, h, o->penetration_factor);
+    sim->stab[i] = gap_term(sim->found[i].gap, h, o->penetration_factor);
   }
-  for (int j = 0; j < nl; j++) sim->q[4 * nc + j] += gap_term(lim_d[j], h, o->penetration_factor);
+  if (o->curvature) {
+    /* the second-order remainder of each gap along the free motion: the
+     * linearized row W_n^T v+ + gap/h >= 0 misses how a vertex sliding
+     * along a turning edge curves into it; evaluating the constraint at
+     * q + h v* and subtracting its linear part restores that term */
+    wham_config qp = st.q;
+    qp.x += h * vs[0];
+    qp.y += h * vs[1];
+    qp.phi += h * vs[2];
+    qp.theta[0] += h * vs[3];
+    qp.theta[1] += h * vs[4];
+    for (int i = 0; i < nc; i++) {
+      wham_contact cp = wham_contact_update(sc, &qp, &sim->found[i]);
+      const double *kn = K + (size_t)i * NDOF;
+      double lin = 0.0;
+      for (int r = 0; r < NDOF; r++) lin += kn[r] * vs[r];
+      double rem = cp.gap - sim->found[i].gap - h * lin;
+      if (isfinite(rem)) sim->stab[i] += rem / h;
+    }
+  }
+  for (int j = 0; j < nl; j++) sim->stab[4 * nc + j] = gap_term(lim_d[j], h, o->penetration_factor);
+  for (int i = 0; i < nc; i++) sim->q[i] += sim->stab[i];
+  for (int j = 0; j < nl; j++) sim->q[4 * nc + j] += sim->stab[4 * nc + j];
 
   /* 3. solve, warm-started when the active set is the same as last step's */
   bool same = sim->n_prev_keys == sim->n_keys && sim->prev_basis_n == N &&
@@ -352,6 +376,27 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
     wham_status lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, rep->warm ? sim->prev_basis : NULL,
                                      sim->z, sim->w, sim->basis, &rep->lcp);
     if (lst != WHAM_OK) return lst;
+    if (rep->lcp.outcome == WHAM_LCP_RAY_TERMINATION) {
+      /* The position terms (penetration recovery, curvature) can ask for
+       * opening rates no motion meets at once, as in a wedged frictionless
+       * grasp. Without them, keeping only the positive gaps, v+ = 0 is
+       * feasible and the LCP has an answer (Anitescu and Potra). */
+      int pivots = rep->lcp.pivots;
+      for (int i = 0; i < nc; i++) {
+        sim->q[i] -= sim->stab[i];
+        sim->stab[i] = fmax(sim->found[i].gap, 0.0) / h;
+        sim->q[i] += sim->stab[i];
+      }
+      for (int j = 0; j < nl; j++) {
+        sim->q[4 * nc + j] -= sim->stab[4 * nc + j];
+        sim->stab[4 * nc + j] = fmax(lim_d[j], 0.0) / h;
+        sim->q[4 * nc + j] += sim->stab[4 * nc + j];
+      }
+      lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+      if (lst != WHAM_OK) return lst;
+      rep->lcp.pivots += pivots;
+      rep->relaxed = true;
+    }
     if (rep->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
     for (int k = 0; k < N; k++) {
       const double *kk = K + (size_t)k * NDOF;
@@ -394,7 +439,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
     c->p_t = sim->z[nc + i] - sim->z[2 * nc + i];
     c->v_n = vn[i];
     c->v_t = vt[i];
-    double open = vn[i] + gap_term(sim->found[i].gap, h, o->penetration_factor);
+    double open = vn[i] + sim->stab[i];
     c->mode = wham_contact_mode_classify(c->p_n, open, vt[i], o->impulse_tol, o->vel_tol);
   }
   sim->n_out = nc;

@@ -57,6 +57,9 @@ typedef struct wham_sim_options {
   double mu;                  ///< the fixed coefficient [-]; default the scene's friction.nominal
   uint64_t seed;              ///< seed of the random coefficients; default the scene's planner.seed
   double penetration_factor;  ///< share of a penetration removed per step [-]; default 0.2
+  bool curvature;             ///< add each gap's second-order remainder along the free motion to its
+                              ///< normal row (evaluated at q + h v*), so that a vertex sliding along a
+                              ///< turning edge does not drift into it; default true
   bool saturate;              ///< clamp torques to the fingers' torque_limit; default true
   double vel_tol;             ///< contact mode tolerance on speeds [m/s]; default 1e-6
   double impulse_tol;         ///< contact mode tolerance on normal impulses [N s]; default 1e-9
@@ -93,6 +96,8 @@ typedef struct wham_sim_report {
   double limit_impulse[2];///< net joint-limit impulse on each joint, positive counter-clockwise [N m s]
   double tau[2];          ///< torques applied after saturation [N m]
   bool warm;              ///< a warm-start basis was offered
+  bool relaxed;           ///< the LCP with the position terms ended on a ray and was solved again
+                          ///< with only the positive gaps (no penetration recovery, no curvature term)
   wham_lcp_report lcp;    ///< what the solver did
 } wham_sim_report;
 
