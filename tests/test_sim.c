@@ -201,6 +201,47 @@ START_TEST(energy_does_not_grow) {
 }
 END_TEST
 
+/* With the joints working, E(t) - E(0) never exceeds the joints' work
+ * sum tau (theta+ - theta) when friction dissipates; in a frictionless
+ * squeeze, where the linearized contact rows are the only error, the
+ * excess is first order in the time step (halves with dt). */
+static double energy_excess(const char *path, double mu, double dt, const double tau[2], double seconds) {
+  wham_scene s = load(path);
+  wham_sim_options o = wham_sim_options_default(&s);
+  o.mu = mu;
+  o.dt = dt;
+  wham_sim *sim = wham_sim_create(&s, &o, NULL);
+  ck_assert_ptr_nonnull(sim);
+  double E0 = wham_sim_energy(sim), W = 0.0, worst = -INFINITY;
+  wham_sim_state a = wham_sim_get_state(sim);
+  int steps = (int)lround(seconds / dt);
+  for (int i = 0; i < steps; i++) {
+    ck_assert_int_eq(wham_sim_step(sim, tau), WHAM_OK);
+    wham_sim_state b = wham_sim_get_state(sim);
+    W += tau[0] * (b.q.theta[0] - a.q.theta[0]) + tau[1] * (b.q.theta[1] - a.q.theta[1]);
+    worst = fmax(worst, wham_sim_energy(sim) - E0 - W);
+    a = b;
+  }
+  ck_assert(W > 1e-3); /* the joints did work */
+  wham_sim_destroy(sim);
+  return worst;
+}
+
+START_TEST(energy_with_joint_work) {
+  const double tau[2] = {-0.5, 0.2};
+  const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
+                         WHAM_SCENES "/pentagon.yaml"};
+  for (int k = 0; k < 3; k++) {
+    double ex = energy_excess(paths[k], 0.05, 1e-3, tau, 3.0);
+    ck_assert_msg(ex <= 1e-9, "%s: energy exceeded the joints' work by %g J", paths[k], ex);
+  }
+  double e1 = energy_excess(WHAM_SCENES "/pentagon.yaml", 0.0, 1e-3, tau, 3.0);
+  double e2 = energy_excess(WHAM_SCENES "/pentagon.yaml", 0.0, 0.5e-3, tau, 3.0);
+  ck_assert_msg(e1 < 1e-4, "frictionless excess %g J at 1 ms", e1);
+  ck_assert_msg(e2 < 0.6 * e1, "frictionless excess %g J at 0.5 ms vs %g J at 1 ms", e2, e1);
+}
+END_TEST
+
 /* Same scene, torques and seed: bit-identical state after 10,000 steps. */
 static uint64_t run_hash(const wham_scene *s, uint64_t seed, int steps) {
   wham_sim_options o = wham_sim_options_default(s);
@@ -406,6 +447,7 @@ int main(void) {
   tcase_add_test(tc, drop_comes_to_rest);
   tcase_add_test(tc, joint_limit_holds);
   tcase_add_test(tc, energy_does_not_grow);
+  tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, determinism);
   tcase_add_test(tc, random_mu_per_contact);
   tcase_add_test(tc, bad_input_keeps_state);
