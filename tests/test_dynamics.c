@@ -365,6 +365,61 @@ END_TEST
 START_TEST(push_with_friction) { push_run(0.3); }
 END_TEST
 
+/* The paper's presumption, checked for a given torque: the box is pushed
+ * left along the palm by the velocity-controlled right finger while the
+ * torque-controlled left finger presses its tip on the box's top edge
+ * (frictionless tip contacts). By hand: both palm corners slide along +t
+ * (t = (-1, 0) there), the left tip slides along -t (t = (1, 0) on the top
+ * edge, the box moves left under it), and the right tip slides along the
+ * box's face with the sign of its vertical speed. All four slide; a torque
+ * that lifts the left finger breaks its contact instead. */
+START_TEST(all_sliding_presumption) {
+  wham_scene s = box_scene();
+  double thr = -WHAM_PI / 2 - 0.1;
+  wham_vec2 tip_r = wham_rotate(thr, wham_v2(0.05, -0.006));
+  add_finger(&s, WHAM_RIGHT, wham_v2(0.03 - tip_r.x, 0.02 - tip_r.y), 0.05);
+  double thl = -WHAM_PI / 2 + 0.25;
+  wham_vec2 tip_l = wham_rotate(thl, wham_v2(0.1, -0.006));
+  add_finger(&s, WHAM_LEFT, wham_v2(0.0 - tip_l.x, 0.04 - tip_l.y), 0.1);
+  wham_config q = cfg(0, 0.02, 0, thl, thr);
+  wham_contact c[WHAM_DYN_MAX_CONTACTS];
+  int n = find(&s, &q, c);
+  ck_assert_int_eq(n, 4);
+  ck_assert_int_eq(c[2].body, WHAM_BODY_LEFT);
+  ck_assert_int_eq(c[3].body, WHAM_BODY_RIGHT);
+  const double v = -0.05;
+  wham_vec2 rp = wham_sub(c[3].point, s.finger[WHAM_RIGHT].joint);
+  double thdot = -v / rp.y;
+  double mu[4] = {0.3, 0.3, 0.0, 0.0};
+  double gh[2];
+  wham_scene_gravity_torques(&s, q.theta, gh);
+  wham_dyn_workspace *ws = wham_dyn_workspace_create();
+  wham_dyn_problem p = problem(&s, q, c, n, mu, WHAM_LEFT);
+  p.tau_T = -0.3;
+  p.x_dot[0] = v;
+  p.theta_dot[WHAM_RIGHT] = thdot;
+  wham_dyn_result r;
+  ck_assert_int_eq(wham_dyn_step(ws, &p, NULL, NULL, &r), WHAM_OK);
+  /* the right tip's vertical speed w (r - p).x decides its sliding sign:
+   * v_t = t . (v_object - v_tip) with t = (0, -1) on the box's right face */
+  double tip_vy = thdot * rp.x;
+  wham_contact_mode right_mode = tip_vy > 0 ? WHAM_MODE_SLIDING_POS : WHAM_MODE_SLIDING_NEG;
+  ck_assert(fabs(tip_vy) > 1e-3);
+  ck_assert_int_eq(r.mode[0], WHAM_MODE_SLIDING_POS);
+  ck_assert_int_eq(r.mode[1], WHAM_MODE_SLIDING_POS);
+  ck_assert_int_eq(r.mode[2], WHAM_MODE_SLIDING_NEG);
+  ck_assert_int_eq(r.mode[3], right_mode);
+  ck_assert(r.all_sliding);
+  for (int i = 0; i < 4; i++) ck_assert(r.p_n[i] > 0.0);
+  ck_assert(object_balance(&s, &p, &r) < 1e-12);
+  p.tau_T = gh[WHAM_LEFT] + 0.5;
+  ck_assert_int_eq(wham_dyn_step(ws, &p, NULL, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(r.mode[2], WHAM_MODE_BREAKING);
+  ck_assert(!r.all_sliding);
+  wham_dyn_workspace_destroy(ws);
+}
+END_TEST
+
 /* ---- the LCP itself ----------------------------------------------------- */
 
 START_TEST(mlcp_structure) {
@@ -540,6 +595,7 @@ int main(void) {
   tcase_add_test(tc, box_pressed_by_finger);
   tcase_add_test(tc, push_frictionless);
   tcase_add_test(tc, push_with_friction);
+  tcase_add_test(tc, all_sliding_presumption);
   tcase_add_test(tc, mlcp_structure);
   tcase_add_test(tc, warm_start_same_answer);
   tcase_add_test(tc, bad_input);

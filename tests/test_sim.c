@@ -117,11 +117,27 @@ START_TEST(drop_comes_to_rest) {
   double rest_y = 0.02;
   bool landed = false;
   double max_after = -1.0, min_y = 1.0;
-  int landed_tick = -1;
+  int landed_tick = -1, seen_open = 0;
   for (int i = 0; i < 1000; i++) {
     ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
     wham_sim_state st = wham_sim_get_state(sim);
     min_y = fmin(min_y, st.q.y);
+    const wham_sim_contact *c;
+    int n = wham_sim_contacts(sim, &c);
+    if (!landed) {
+      /* corners found within the margin while still falling carry no impulse */
+      for (int k = 0; k < n; k++) {
+        if (c[k].p_n > 0.0) {
+          /* the impact: the gap closes within this step, inelastically, without slip */
+          ck_assert_int_eq(c[k].mode, WHAM_MODE_ROLLING);
+          continue;
+        }
+        ck_assert_int_eq(c[k].mode, WHAM_MODE_BREAKING);
+        seen_open++;
+      }
+    } else {
+      ck_assert_int_eq(n, 2);
+    }
     if (!landed && st.q.y < rest_y + 1e-6) {
       landed = true;
       landed_tick = i;
@@ -129,6 +145,7 @@ START_TEST(drop_comes_to_rest) {
     if (landed) max_after = fmax(max_after, st.q.y);
   }
   ck_assert(landed);
+  ck_assert(seen_open > 0);
   /* free fall of 5 cm in g_eff takes sqrt(2 d / g) */
   double t_fall = sqrt(2.0 * 0.05 / s.g_eff);
   ck_assert_msg(fabs(landed_tick * 1e-3 - t_fall) < 3e-3, "landed at %g s, free fall takes %g s",
