@@ -197,6 +197,49 @@ START_TEST(joint_limit_holds) {
 }
 END_TEST
 
+/* A finger presses its tip on a resting box with a constant torque: once
+ * settled, the tip force is (g_h - tau) / lever and the palm corners share
+ * m g + F by moments, as statics says (the same case as the dynamics suite,
+ * here through the whole plant). */
+START_TEST(finger_presses_box) {
+  wham_scene s = load(WHAM_TEST_DATA "/sim/drop.yaml");
+  s.object.pose.y = 0.02;
+  wham_finger *f = &s.finger[WHAM_LEFT];
+  double th = -WHAM_PI / 2 + 0.25, xt = 0.01;
+  f->present = true;
+  f->link = (wham_polygon){4, {{0.0, -0.006}, {0.1, -0.006}, {0.1, 0.006}, {0.0, 0.006}}};
+  wham_vec2 tip = wham_rotate(th, f->link.v[1]);
+  f->joint = wham_v2(xt - tip.x, 0.04 - tip.y);
+  f->mass = 0.12;
+  f->com = wham_polygon_centroid(&f->link);
+  f->inertia = wham_polygon_inertia_about(&f->link, f->mass, wham_v2(0, 0));
+  f->angle = th;
+  f->limits[0] = -3.0;
+  f->limits[1] = 3.0;
+  f->torque_limit = 7.0;
+  wham_sim *sim = make(&s, 0.0); /* frictionless: the tip force is vertical and statically determinate */
+  const double tau[2] = {-0.3, 0.0};
+  for (int i = 0; i < 300; i++) ck_assert_int_eq(wham_sim_step(sim, tau), WHAM_OK);
+  wham_sim_state st = wham_sim_get_state(sim);
+  const wham_sim_contact *c;
+  int n = wham_sim_contacts(sim, &c);
+  ck_assert_int_eq(n, 3);
+  ck_assert_int_eq(c[2].contact.body, WHAM_BODY_LEFT);
+  double gh[2];
+  wham_scene_gravity_torques(&s, st.q.theta, gh);
+  double lever = c[2].contact.point.x - f->joint.x;
+  double F = (gh[WHAM_LEFT] - tau[WHAM_LEFT]) / lever, h = 1e-3;
+  ck_assert_msg(fabs(c[2].p_n / h - F) < 1e-6 * F, "tip force %.9f N, statics %.9f N", c[2].p_n / h, F);
+  double W = s.object.mass * s.g_eff + F, x = c[2].contact.point.x - st.q.x;
+  double right = 0.5 * W + F * x / 0.06;
+  ck_assert(fabs(c[1].p_n / h - right) < 1e-6 * W);
+  ck_assert(fabs(c[0].p_n / h - (W - right)) < 1e-6 * W);
+  ck_assert(fabs(st.theta_dot[WHAM_LEFT]) < 1e-9);
+  for (int i = 0; i < n; i++) ck_assert_int_eq(c[i].mode, WHAM_MODE_ROLLING);
+  wham_sim_destroy(sim);
+}
+END_TEST
+
 /* Energy never grows across a step when the joints do no work (zero
  * torques; gravity is in the potential), on the paper scene and a sliding box. */
 START_TEST(energy_does_not_grow) {
@@ -463,6 +506,7 @@ int main(void) {
   tcase_add_test(tc, slope_sticks);
   tcase_add_test(tc, drop_comes_to_rest);
   tcase_add_test(tc, joint_limit_holds);
+  tcase_add_test(tc, finger_presses_box);
   tcase_add_test(tc, energy_does_not_grow);
   tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, determinism);
