@@ -46,6 +46,7 @@
 #include <klu.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 #define DENSE_CAP 1024
@@ -75,7 +76,8 @@ struct wham_lcp_workspace {
   int dense_cap;
   /* dense back end */
   double *Mc;   /* dense_cap^2, column-major copy of M */
-  double *Binv; /* dense_cap^2, row-major basis inverse */
+  double *Binv; /* dense_cap^2, column-major basis inverse */
+  int *Dp, *Di; /* nonzero rows of each column of Mc */
   double *LU;   /* dense_cap^2, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
@@ -85,6 +87,11 @@ struct wham_lcp_workspace {
   int *cand;    /* n_max */
   double ray_z0;
   int has_ray;
+  /* cycle guard: hashes of the bases of the current run of degenerate pivots */
+  uint64_t ring[64];
+  int ring_len;
+  uint64_t hash;
+  int perturbed;
   /* sparse back end */
   klu_common kc;
   klu_symbolic *sym;
@@ -102,6 +109,7 @@ struct wham_lcp_workspace {
   int refactors;
   int since_refactor;
   double zero_tol;
+  double snap;
   int refactor_every;
 };
 
@@ -114,6 +122,7 @@ wham_lcp_options wham_lcp_options_default(void) {
   o.refactor_every = 100;
   o.dense_max = 200;
   o.warm_fallback_cold = 1;
+  o.ray_retries = 2;
   return o;
 }
 
@@ -142,6 +151,8 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->Binv, nd * nd);
   ALLOC(ws->LU, nd * nd);
   ALLOC(ws->perm, nd);
+  ALLOC(ws->Dp, nd + 1);
+  ALLOC(ws->Di, nd * nd);
   ALLOC(ws->xB, nv);
   ALLOC(ws->col, nv);
   ALLOC(ws->tmp, nv);
@@ -175,7 +186,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  free(ws->Mc); free(ws->Binv); free(ws->LU); free(ws->perm);
+  free(ws->Mc); free(ws->Binv); free(ws->Dp); free(ws->Di); free(ws->LU); free(ws->perm);
   free(ws->xB); free(ws->col); free(ws->tmp); free(ws->row1); free(ws->row2);
   free(ws->dvec); free(ws->zf); free(ws->wf); free(ws->qf); free(ws->ray); free(ws->absrow);
   free(ws->head); free(ws->pos); free(ws->cand);
@@ -320,7 +331,7 @@ static void dense_invert(wham_lcp_workspace *ws) {
     memset(e, 0, sizeof *e * (size_t)N);
     e[k] = 1.0;
     dense_lu_solve(ws, e);
-    for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + k] = e[p];
+    memcpy(ws->Binv + (size_t)k * N, e, sizeof *e * (size_t)N);
   }
 }
 
@@ -475,11 +486,12 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
   }
   double *t = ws->tmp;
   memcpy(t, x, sizeof *t * (size_t)N);
-  for (int p = 0; p < N; p++) {
-    const double *b = ws->Binv + (size_t)p * N;
-    double s = 0;
-    for (int k = 0; k < N; k++) s += b[k] * t[k];
-    x[p] = s;
+  memset(x, 0, sizeof *x * (size_t)N);
+  for (int k = 0; k < N; k++) {
+    double tk = t[k];
+    if (tk == 0.0) continue;
+    const double *b = ws->Binv + (size_t)k * N;
+    for (int p = 0; p < N; p++) x[p] += b[p] * tk;
   }
 }
 
@@ -496,29 +508,34 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const double *Bi = ws->Binv;
   if (c >= 0) {
     const double *m = P->Mc + (size_t)c * N;
-    for (int p = 0; p < N; p++) {
-      const double *b = Bi + (size_t)p * N;
-      double s = 0;
-      for (int k = 0; k < N; k++) s += b[k] * m[k];
-      col[p] = -s;
+    memset(col, 0, sizeof *col * (size_t)N);
+    for (int t = ws->Dp[c]; t < ws->Dp[c + 1]; t++) {
+      int k = ws->Di[t];
+      double mk = -m[k];
+      const double *b = Bi + (size_t)k * N;
+      for (int p = 0; p < N; p++) col[p] += b[p] * mk;
     }
   } else if (v == P->nf + 2 * P->n) {
     const double *d = ws->dvec;
-    for (int p = 0; p < N; p++) {
-      const double *b = Bi + (size_t)p * N;
-      double s = 0;
-      for (int k = 0; k < N; k++) s += b[k] * d[k];
-      col[p] = -s;
+    memset(col, 0, sizeof *col * (size_t)N);
+    for (int k = 0; k < N; k++) {
+      double dk = -d[k];
+      if (dk == 0.0) continue;
+      const double *b = Bi + (size_t)k * N;
+      for (int p = 0; p < N; p++) col[p] += b[p] * dk;
     }
   } else {
-    for (int p = 0; p < N; p++) col[p] = Bi[(size_t)p * N + v];
+    memcpy(col, Bi + (size_t)v * N, sizeof *col * (size_t)N);
   }
 }
 
 /* Row p of B^-1: a pointer into Binv (dense) or computed into buf. */
 static const double *basis_row(wham_lcp_workspace *ws, int p, double *buf) {
   int N = ws->P->N;
-  if (!ws->sparse) return ws->Binv + (size_t)p * N;
+  if (!ws->sparse) {
+    for (int k = 0; k < N; k++) buf[k] = ws->Binv[(size_t)k * N + p];
+    return buf;
+  }
   memset(buf, 0, sizeof *buf * (size_t)N);
   buf[p] = 1.0;
   sparse_btran(ws, buf);
@@ -530,15 +547,13 @@ static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
   int N = ws->P->N;
   ws->since_refactor++;
   if (ws->sparse) return sparse_push_eta(ws, r, col);
-  double *pr = ws->Binv + (size_t)r * N;
   double inv = 1.0 / col[r];
-  for (int k = 0; k < N; k++) pr[k] *= inv;
-  for (int p = 0; p < N; p++) {
-    if (p == r) continue;
-    double c = col[p];
-    if (c == 0.0) continue;
-    double *b = ws->Binv + (size_t)p * N;
-    for (int k = 0; k < N; k++) b[k] -= c * pr[k];
+  for (int k = 0; k < N; k++) {
+    double *b = ws->Binv + (size_t)k * N;
+    double t = b[r] * inv;
+    if (t == 0.0) continue;
+    for (int p = 0; p < N; p++) b[p] -= col[p] * t;
+    b[r] = t;
   }
   return 0;
 }
@@ -551,11 +566,18 @@ static void basis_xb(wham_lcp_workspace *ws) {
 
 /* ---- Lemke --------------------------------------------------------------- */
 
-/* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller. */
+static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p] < ws->P->nf; }
+#define is_free_pos_ws is_free_pos
+
+/* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller.
+ * Entries closer than a small fraction of the rows' size are taken as equal,
+ * so that rounding noise in B^-1 does not decide. */
 static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
+  double s = 0;
+  for (int k = 0; k < N; k++) s = fmax(s, fmax(fabs(a[k] / ca), fabs(b[k] / cb)));
+  double tol = 1e-11 * s;
   for (int k = 0; k < N; k++) {
     double x = a[k] / ca, y = b[k] / cb;
-    double tol = 1e-13 * (fabs(x) + fabs(y));
     if (x < y - tol) return -1;
     if (x > y + tol) return 1;
   }
@@ -567,15 +589,13 @@ static int lex_cmp(const double *a, double ca, const double *b, double cb, int N
 static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
   int N = ws->P->N;
   int best = cand[0];
-  const double *rb = basis_row(ws, best, ws->row1);
-  if (ws->sparse && rb != ws->row1) memcpy(ws->row1, rb, sizeof *rb * (size_t)N);
+  basis_row(ws, best, ws->row1);
   for (int t = 1; t < nc; t++) {
     int p = cand[t];
-    const double *rp = basis_row(ws, p, ws->row2);
-    const double *cur = ws->sparse ? ws->row1 : ws->Binv + (size_t)best * N;
-    if (lex_cmp(rp, fabs(col[p]), cur, fabs(col[best]), N) < 0) {
+    basis_row(ws, p, ws->row2);
+    if (lex_cmp(ws->row2, fabs(col[p]), ws->row1, fabs(col[best]), N) < 0) {
       best = p;
-      if (ws->sparse) memcpy(ws->row1, ws->row2, sizeof *ws->row1 * (size_t)N);
+      memcpy(ws->row1, ws->row2, sizeof *ws->row1 * (size_t)N);
     }
   }
   return best;
@@ -586,8 +606,14 @@ static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int
   int N = ws->P->N;
   double t = ws->xB[r] / col[r];
   double *x = ws->xB;
-  for (int p = 0; p < N; p++) x[p] -= t * col[p];
-  x[r] = t;
+  /* values within rounding of zero are degenerate zeros: make them exact so
+   * that ties are seen as ties and the lexicographic rule decides them */
+  double snap = ws->snap;
+  for (int p = 0; p < N; p++) {
+    x[p] -= t * col[p];
+    if (fabs(x[p]) <= snap) x[p] = 0.0;
+  }
+  x[r] = fabs(t) <= snap ? 0.0 : t;
   int st = basis_update(ws, r, col);
   if (st) return st;
   *leaving = ws->head[r];
@@ -597,7 +623,47 @@ static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int
   return 0;
 }
 
-static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p] < ws->P->nf; }
+
+/* Basic values within SNAP_REL of the problem's scale are degenerate zeros. */
+#define SNAP_REL 1e-11
+
+static uint64_t var_key(int v) {
+  uint64_t z = (uint64_t)v * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+/* After a pivot of step t: track runs of degenerate pivots and report 1 when
+ * a basis repeats within one (a cycle that rounding let through the
+ * lexicographic rule). */
+static int cycle_check(wham_lcp_workspace *ws, int entering, int leaving, double t) {
+  ws->hash ^= var_key(entering) ^ var_key(leaving);
+  if (t > 0) {
+    ws->ring_len = 0;
+    return 0;
+  }
+  int k = ws->ring_len < 64 ? ws->ring_len : 64;
+  for (int i = 0; i < k; i++)
+    if (ws->ring[i] == ws->hash) return 1;
+  ws->ring[ws->ring_len % 64] = ws->hash;
+  ws->ring_len++;
+  return 0;
+}
+
+/* Break a cycle: move the basic solution off the degenerate vertex by tiny
+ * distinct amounts (the same as perturbing q by B delta); the answer is
+ * recomputed from the true q on the final basis. */
+static void perturb(wham_lcp_workspace *ws, double scale) {
+  int N = ws->P->N;
+  for (int p = 0; p < N; p++) {
+    if (is_free_pos_ws(ws, p)) continue;
+    double d = 1e-9 * scale * (1.0 + (double)(var_key(p + 7 * ws->perturbed) % 1000u) / 1000.0);
+    ws->xB[p] = fmax(ws->xB[p], 0.0) + d;
+  }
+  ws->perturbed++;
+  ws->ring_len = 0;
+}
 
 /* Run Lemke from the current factored basis with xB computed. Returns an
  * outcome (>= 0) or a negative status. */
@@ -609,11 +675,17 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   double qscale = 1.0;
   for (int i = 0; i < N; i++) qscale = fmax(qscale, fabs(P->q[i]));
   double feas = ws->zero_tol * qscale;
+  ws->snap = SNAP_REL * qscale;
+  for (int p = 0; p < N; p++)
+    if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
 
   double xmin = 0;
   for (int p = 0; p < N; p++)
     if (!is_free_pos(ws, p) && xB[p] < xmin) xmin = xB[p];
   if (xmin >= -feas) return WHAM_LCP_SOLVED;
+  ws->hash = 0;
+  for (int p = 0; p < N; p++) ws->hash ^= var_key(ws->head[p]);
+  ws->ring_len = 0;
 
   /* z0 enters */
   basis_ftran_var(ws, z0, col);
@@ -651,6 +723,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
       xmax = fmax(xmax, fabs(xB[p]));
     }
     double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
+    ws->snap = SNAP_REL * fmax(qscale, xmax);
     r = -1;
     double minr = 0;
     for (int p = 0; p < N; p++) {
@@ -687,14 +760,18 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     }
     if (z0tied) r = z0pos;
     else if (nc > 1) r = lex_pick(ws, ws->cand, nc, col);
+    double step = fmax(xB[r], 0.0) / col[r];
     st = do_pivot(ws, r, entering, col, &leaving);
     if (st) return st;
     (*pivots)++;
+    if (cycle_check(ws, entering, leaving, step > 10 * ttol + 1e-14 * xmax / (cmax > 0 ? cmax : 1.0) ? step : 0.0)) perturb(ws, qscale);
     if (ws->since_refactor >= ws->refactor_every && leaving != z0) {
       int f = basis_factor(ws);
       if (f < 0) return f;
       if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
       basis_xb(ws);
+      for (int p = 0; p < N; p++)
+        if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
     }
   }
 }
@@ -783,7 +860,7 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
   if (out != WHAM_LCP_SOLVED) return out;
   double scale;
   double res = extract(ws, &scale);
-  if (!(res <= tol * scale)) {
+  if (ws->perturbed || !(res <= tol * scale)) {
     int f = refine(ws);
     if (f < 0) return f;
     *refined = 1;
@@ -813,6 +890,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->P = P;
   ws->sparse = sparse;
   ws->has_ray = 0;
+  ws->perturbed = 0;
   ws->refactors = 0;
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
   ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
@@ -874,9 +952,15 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       out = -1;
     }
   }
-  if (out < 0) {
+  /* Cold starts: the covering vector 1 first; after a ray termination (which
+   * proves infeasibility only for copositive-plus M) other covering vectors. */
+  int retries = opt->ray_retries >= 0 ? opt->ray_retries : 0;
+  int do_cold = out < 0;
+  for (int k = 0; do_cold && k <= retries; k++) {
     ws->has_ray = 0;
     set_cold_basis(ws);
+    if (k > 0)
+      for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)k % 101u) / 101.0;
     ws->eta.count = 0;
     if (nf == 0) {
       /* the identity basis needs no factorization */
@@ -901,6 +985,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       }
     }
     if (out < 0) return (wham_status)out;
+    if (out != WHAM_LCP_RAY_TERMINATION) break;
   }
   rep->outcome = (wham_lcp_outcome)out;
   rep->pivots = pivots;
@@ -932,6 +1017,18 @@ static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
   for (int k = 0; k < Mp[N]; k++)
     if (Mi[k] < 0 || Mi[k] >= N || !isfinite(Mx[k])) return 0;
   return 1;
+}
+
+/* The nonzero rows of each column of ws->Mc. */
+static void dense_pattern(wham_lcp_workspace *ws, int N) {
+  int k = 0;
+  for (int j = 0; j < N; j++) {
+    ws->Dp[j] = k;
+    const double *m = ws->Mc + (size_t)j * N;
+    for (int i = 0; i < N; i++)
+      if (m[i] != 0.0) ws->Di[k++] = i;
+  }
+  ws->Dp[N] = k;
 }
 
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
@@ -980,6 +1077,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
         for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
     }
     P.Mc = Mc;
+    dense_pattern(ws, N);
   } else if (p->Mp) {
     P.Mp = p->Mp;
     P.Mi = p->Mi;
@@ -1046,6 +1144,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
     }
   for (int i = 0; i < nf; i++) q[i] = p->a[i];
   for (int i = 0; i < n; i++) q[nf + i] = p->b[i];
+  dense_pattern(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
   int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;

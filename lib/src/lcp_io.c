@@ -268,8 +268,11 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   if (storage == 0) {
     int r, k;
     if (read_int(c, 0, &r, "the dense row count", n, n) || read_int(c, 0, &k, "the dense column count", n, n)) return -1;
+    /* Siconos' own reader fills its column-major storage in file order, so
+     * the numbers are M column by column (the instances' names, e.g. Pang's
+     * isolated solution, hold only in that reading) */
     for (size_t t = 0; t < nn; t++)
-      if (read_num(c, 0, &e->M[t], "an entry of M")) return -1;
+      if (read_num(c, 0, &e->M[(t % (size_t)n) * (size_t)n + t / (size_t)n], "an entry of M")) return -1;
   } else {
     int nb, bn0, bn1;
     if (read_int(c, 0, &nb, "the number of blocks", 0, 100000000) ||

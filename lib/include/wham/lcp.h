@@ -73,6 +73,7 @@ typedef struct wham_lcp_options {
   int refactor_every;       ///< refactor the basis after this many pivots (default 100)
   int dense_max;            ///< AUTO picks dense up to this N (default 200)
   int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
+  int ray_retries;          ///< after a ray, try this many other covering vectors (default 2)
 } wham_lcp_options;
 
 /// The defaults documented on each field.
@@ -139,7 +140,8 @@ double wham_lcp_residual(const wham_lcp *p, const double *z);
 typedef struct wham_lcp_set wham_lcp_set;
 
 /// Read every problem of a file. Files ending in ".dat" are read as Siconos
-/// numerics LCP files (one problem; dense or sparse-block storage), others
+/// numerics LCP files (one problem; dense or sparse-block storage; the dense
+/// numbers fill M column by column, as Siconos' own reader does), others
 /// in wham's text format (several problems; "n" then M row by row then q, or
 /// "n nnz" then nnz lines "i j value" 0-based then q; the last "#" comment
 /// line before a problem names it). On failure returns WHAM_ERR_IO or
