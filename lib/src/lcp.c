@@ -724,6 +724,10 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     }
     double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
     ws->snap = SNAP_REL * fmax(qscale, xmax);
+    /* entries within rounding of zero are zeros, in the ratio test and in
+     * the update alike */
+    for (int p = 0; p < N; p++)
+      if (fabs(col[p]) <= ptol) col[p] = 0.0;
     r = -1;
     double minr = 0;
     for (int p = 0; p < N; p++) {
@@ -758,8 +762,18 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
         if (p == z0pos) z0tied = 1;
       }
     }
-    if (z0tied) r = z0pos;
-    else if (nc > 1) r = lex_pick(ws, ws->cand, nc, col);
+    if (z0tied) {
+      r = z0pos;
+    } else if (nc > 1) {
+      /* a tied row with a pivot far below the others' is likely a rounded
+       * zero: leave it out before the lexicographic choice */
+      double cbig = 0;
+      for (int t = 0; t < nc; t++) cbig = fmax(cbig, col[ws->cand[t]]);
+      int m = 0;
+      for (int t = 0; t < nc; t++)
+        if (col[ws->cand[t]] >= 1e-6 * cbig) ws->cand[m++] = ws->cand[t];
+      r = m > 1 ? lex_pick(ws, ws->cand, m, col) : ws->cand[0];
+    }
     double step = fmax(xB[r], 0.0) / col[r];
     st = do_pivot(ws, r, entering, col, &leaving);
     if (st) return st;
@@ -896,7 +910,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
   ws->eta.count = 0;
   rep->backend_used = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
-  int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (20 * N > 1000 ? 20 * N : 1000);
+  int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (50 * N > 5000 ? 50 * N : 5000);
   double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
   int pivots = 0, refined = 0, out = -1;
   double res = NAN;
@@ -919,8 +933,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
         dense_lu_solve(ws, ws->xB);
       }
     } else {
-      f = sparse_factor(ws);
-      ws->refactors++;
+      f = basis_factor(ws);
       if (!f) basis_xb(ws);
     }
     if (f < 0) return (wham_status)f;
@@ -955,7 +968,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   /* Cold starts: the covering vector 1 first; after a ray termination (which
    * proves infeasibility only for copositive-plus M) other covering vectors. */
   int retries = opt->ray_retries >= 0 ? opt->ray_retries : 0;
-  int do_cold = out < 0;
+  int do_cold = out < 0, numerics_retry = 0;
   for (int k = 0; do_cold && k <= retries; k++) {
     ws->has_ray = 0;
     set_cold_basis(ws);
@@ -965,8 +978,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (nf == 0) {
       /* the identity basis needs no factorization */
       if (sparse) {
-        int f = sparse_factor(ws);
-        ws->refactors++;
+        int f = basis_factor(ws);
         if (f < 0) return (wham_status)f;
       } else {
         memset(ws->Binv, 0, sizeof *ws->Binv * (size_t)N * (size_t)N);
@@ -985,6 +997,16 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       }
     }
     if (out < 0) return (wham_status)out;
+    if ((out == WHAM_LCP_SINGULAR_BASIS || out == WHAM_LCP_PIVOT_LIMIT) && !numerics_retry &&
+        !(out == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots > 0)) {
+      /* rounding led the pivoting astray (a cycle the lexicographic rule
+       * missed, a pivot on a rounded zero): once more from the start, with
+       * the basis refactorized more often */
+      numerics_retry = 1;
+      ws->refactor_every = ws->refactor_every > 20 ? ws->refactor_every / 4 + 1 : 5;
+      k--;
+      continue;
+    }
     if (out != WHAM_LCP_RAY_TERMINATION) break;
   }
   rep->outcome = (wham_lcp_outcome)out;

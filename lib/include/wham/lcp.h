@@ -66,7 +66,7 @@ typedef enum wham_lcp_backend {
 
 /// Solver settings; make them with wham_lcp_options_default().
 typedef struct wham_lcp_options {
-  int max_pivots;           ///< pivot limit; 0 = automatic, max(1000, 20 N) (default 0)
+  int max_pivots;           ///< pivot limit; 0 = automatic, max(5000, 50 N) (default 0)
   double zero_tol;          ///< relative pivot tolerance: entries below zero_tol * max|column| are zero (default 1e-11)
   double residual_tol;      ///< accept when the natural-map residual <= residual_tol * (1 + |q|_inf) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)

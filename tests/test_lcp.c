@@ -1,0 +1,728 @@
+/* LCP solver: known answers, random P and positive definite matrices,
+ * frictional contact LCPs, degenerate and exponential families, ray
+ * termination with an independent infeasibility check, the Siconos
+ * instances, bad inputs, mixed LCPs, back-end agreement and warm starts.
+ *
+ * Every answer is checked by check_answer(), which recomputes w = M z + q in
+ * long double from the problem data and shares no code with the solver. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "lcp_gen.h"
+#include "wham/lcp.h"
+
+/* ---- independent helpers ---------------------------------------------- */
+
+/* Worst violation of z >= 0, w >= 0, z.w = 0, w = M z + q (equality rows:
+ * |w| itself), relative to 1 + |q| + |M||z| of the row. Dense row-major M. */
+static double check_answer(int n, int nf, const double *M, const double *q, const double *z) {
+  int N = n + nf;
+  double worst = 0;
+  for (int i = 0; i < N; i++) {
+    long double w = q[i], a = fabs(q[i]);
+    for (int j = 0; j < N; j++) {
+      w += (long double)M[(size_t)i * N + j] * z[j];
+      a += fabsl((long double)M[(size_t)i * N + j] * z[j]);
+    }
+    double s = 1.0 + (double)a;
+    double v;
+    if (i < nf) {
+      v = fabs((double)w) / s;
+    } else {
+      double zi = z[i], wi = (double)w;
+      v = fmax(fmax(-zi, -wi) / s, fabs(zi * wi) / (s * (1.0 + fabs(zi))));
+      v = fmax(v, fmin(fabs(zi), fabs(wi)) / s);
+    }
+    if (!(v <= worst)) worst = v;
+  }
+  return worst;
+}
+
+/* Does {z >= 0, M z + q >= 0, z'(Mz+q) = 0} have a solution? Enumerates
+ * every complementary basis (n <= 20) with its own Gaussian elimination;
+ * solutions on singular principal blocks are not seen, which random
+ * problems do not have. */
+static int enumerate_has_solution(int n, const double *M, const double *q) {
+  double A[20 * 20], b[20], z[20];
+  int idx[20];
+  for (unsigned mask = 0; mask < (1u << n); mask++) {
+    int k = 0;
+    for (int i = 0; i < n; i++)
+      if (mask & (1u << i)) idx[k++] = i;
+    for (int r = 0; r < k; r++) {
+      for (int c = 0; c < k; c++) A[r * k + c] = M[idx[r] * n + idx[c]];
+      b[r] = -q[idx[r]];
+    }
+    int ok = 1;
+    for (int c = 0; c < k && ok; c++) {
+      int piv = c;
+      for (int r = c + 1; r < k; r++)
+        if (fabs(A[r * k + c]) > fabs(A[piv * k + c])) piv = r;
+      if (fabs(A[piv * k + c]) < 1e-12) { ok = 0; break; }
+      if (piv != c) {
+        for (int t = 0; t < k; t++) { double x = A[c * k + t]; A[c * k + t] = A[piv * k + t]; A[piv * k + t] = x; }
+        double x = b[c]; b[c] = b[piv]; b[piv] = x;
+      }
+      for (int r = c + 1; r < k; r++) {
+        double f = A[r * k + c] / A[c * k + c];
+        for (int t = c; t < k; t++) A[r * k + t] -= f * A[c * k + t];
+        b[r] -= f * b[c];
+      }
+    }
+    if (!ok) continue;
+    for (int c = k - 1; c >= 0; c--) {
+      double s = b[c];
+      for (int t = c + 1; t < k; t++) s -= A[c * k + t] * b[t];
+      b[c] = s / A[c * k + c];
+    }
+    for (int i = 0; i < n; i++) z[i] = 0;
+    for (int r = 0; r < k; r++) z[idx[r]] = b[r];
+    if (check_answer(n, 0, M, q, z) < 1e-9) return 1;
+  }
+  return 0;
+}
+
+/* Farkas: y >= 0, M'y <= 0 and q'y < 0 prove {z >= 0, Mz + q >= 0} empty. */
+static int farkas_certificate(int n, const double *M, const double *q, const double *y) {
+  double ymax = 0, qy = 0;
+  for (int i = 0; i < n; i++) {
+    if (y[i] < -1e-12) return 0;
+    ymax = fmax(ymax, fabs(y[i]));
+  }
+  if (ymax == 0) return 0;
+  double mmax = 0;
+  for (size_t k = 0; k < (size_t)n * n; k++) mmax = fmax(mmax, fabs(M[k]));
+  for (int j = 0; j < n; j++) {
+    double s = 0;
+    for (int i = 0; i < n; i++) s += M[(size_t)i * n + j] * y[i];
+    if (s > 1e-9 * mmax * ymax) return 0;
+  }
+  for (int i = 0; i < n; i++) qy += q[i] * y[i];
+  return qy < 0;
+}
+
+static uint64_t rng_state;
+static double urand(double lo, double hi) {
+  uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return lo + (hi - lo) * (double)(z >> 11) / 9007199254740992.0;
+}
+
+/* Dense row-major to CSC (test side). */
+typedef struct csc { int *p, *i; double *x; } csc;
+static csc to_csc(int N, const double *M) {
+  csc c;
+  c.p = malloc(sizeof(int) * (N + 1));
+  c.i = malloc(sizeof(int) * (size_t)(N * N + 1));
+  c.x = malloc(sizeof(double) * (size_t)(N * N + 1));
+  int k = 0;
+  for (int j = 0; j < N; j++) {
+    c.p[j] = k;
+    for (int i = 0; i < N; i++)
+      if (M[(size_t)i * N + j] != 0) { c.i[k] = i; c.x[k++] = M[(size_t)i * N + j]; }
+  }
+  c.p[N] = k;
+  return c;
+}
+static void csc_free(csc *c) { free(c->p); free(c->i); free(c->x); }
+
+/* Solve cold dense, cold sparse and warm (dense) from the cold basis; check
+ * they agree on the outcome and that each answer is right. Returns the
+ * outcome of the cold dense solve. */
+static wham_lcp_outcome solve_all_ways(const char *what, int n, int nf, const double *M, const double *q,
+                                       double *z_out, int *pivots) {
+  int N = n + nf;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+  ck_assert_ptr_nonnull(ws);
+  double *z = malloc(sizeof(double) * (N + 1)), *w = malloc(sizeof(double) * (N + 1));
+  double *z2 = malloc(sizeof(double) * (N + 1));
+  int *basis = malloc(sizeof(int) * (n + 1));
+  wham_lcp p = {n, nf, M, NULL, NULL, NULL, q};
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, w, basis, &r), WHAM_OK);
+  wham_lcp_outcome out = r.outcome;
+  if (pivots) *pivots = r.pivots;
+  if (out == WHAM_LCP_SOLVED) {
+    double v = check_answer(n, nf, M, q, z);
+    ck_assert_msg(v < 1e-9, "%s: dense answer violates the LCP by %g", what, v);
+    ck_assert_msg(r.residual <= 1e-9 * 1e6, "%s: residual %g", what, r.residual);
+    if (z_out) memcpy(z_out, z, sizeof(double) * N);
+  }
+  /* sparse */
+  csc c = to_csc(N, M);
+  wham_lcp ps = {n, nf, NULL, c.p, c.i, c.x, q};
+  o.backend = WHAM_LCP_BACKEND_SPARSE;
+  wham_lcp_report rs;
+  ck_assert_int_eq(wham_lcp_solve(ws, &ps, &o, NULL, z2, w, NULL, &rs), WHAM_OK);
+  ck_assert_int_eq(rs.backend_used, WHAM_LCP_BACKEND_SPARSE);
+  ck_assert_msg(rs.outcome == out, "%s: sparse says %s, dense %s", what, wham_lcp_outcome_name(rs.outcome),
+                wham_lcp_outcome_name(out));
+  if (rs.outcome == WHAM_LCP_SOLVED) {
+    double v = check_answer(n, nf, M, q, z2);
+    ck_assert_msg(v < 1e-9, "%s: sparse answer violates the LCP by %g", what, v);
+  }
+  /* warm start from the cold basis: one factorization, no pivots */
+  if (out == WHAM_LCP_SOLVED) {
+    o.backend = WHAM_LCP_BACKEND_DENSE;
+    wham_lcp_report rw;
+    ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z2, w, NULL, &rw), WHAM_OK);
+    ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
+    ck_assert_int_eq(rw.warm_used, 1);
+    ck_assert_int_eq(rw.pivots, 0);
+    ck_assert_msg(check_answer(n, nf, M, q, z2) < 1e-9, "%s: warm answer wrong", what);
+    o.backend = WHAM_LCP_BACKEND_SPARSE;
+    ck_assert_int_eq(wham_lcp_solve(ws, &ps, &o, basis, z2, w, NULL, &rw), WHAM_OK);
+    ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
+    ck_assert_int_eq(rw.warm_used, 1);
+    ck_assert_msg(check_answer(n, nf, M, q, z2) < 1e-9, "%s: sparse warm answer wrong", what);
+  }
+  csc_free(&c);
+  free(z);
+  free(w);
+  free(z2);
+  free(basis);
+  wham_lcp_workspace_destroy(ws);
+  return out;
+}
+
+/* ---- small LCPs with known answers --------------------------------------- */
+
+typedef struct known {
+  const char *name;
+  int n;
+  double M[16], q[4], z[4];
+} known;
+
+static const known KNOWN[] = {
+  {"deudeu_pd_2x2", 2, {2, 1, 1, 2}, {-5, -6}, {4.0 / 3, 7.0 / 3}},
+  {"q_nonnegative_z_zero", 3, {1, 2, 0, 0, 1, 3, 4, 0, 1}, {0, 1, 2}, {0, 0, 0}},
+  {"one_dimensional", 1, {4}, {-2}, {0.5}},
+  {"diagonal_mixed_signs", 3, {2, 0, 0, 0, 3, 0, 0, 0, 1}, {-4, 3, -1}, {2, 0, 1}},
+  {"cottle_dantzig_upper_triangular", 2, {1, 2, 0, 1}, {-3, -1}, {1, 1}},
+  {"degenerate_q_zero_row", 2, {1, 1, 1, 1}, {0, -1}, {0, 1}},
+};
+
+START_TEST(known_answers) {
+  const known *k = &KNOWN[_i];
+  double z[4];
+  wham_lcp_outcome o = solve_all_ways(k->name, k->n, 0, k->M, k->q, z, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", k->name, wham_lcp_outcome_name(o));
+  for (int i = 0; i < k->n; i++) ck_assert_double_eq_tol(z[i], k->z[i], 1e-12);
+}
+END_TEST
+
+/* ---- random positive definite and P-matrix problems ---------------------- */
+
+START_TEST(random_positive_definite) {
+  rng_state = 1000 + _i;
+  int n = 2 + _i % 30;
+  double *A = malloc(sizeof(double) * n * n), *M = malloc(sizeof(double) * n * n), *q = malloc(sizeof(double) * n);
+  for (int i = 0; i < n * n; i++) A[i] = urand(-1, 1);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      double s = 0;
+      for (int k = 0; k < n; k++) s += A[k * n + i] * A[k * n + j];
+      /* symmetric PD part plus a skew part keeps M positive definite */
+      M[i * n + j] = s + (i == j ? 0.1 : 0) + (i < j ? 0.5 : (i > j ? -0.5 : 0)) * A[i * n + j];
+    }
+  for (int i = 0; i < n; i++) q[i] = urand(-2, 1);
+  char name[64];
+  snprintf(name, sizeof name, "random_pd_%d_n%d", _i, n);
+  wham_lcp_outcome o = solve_all_ways(name, n, 0, M, q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", name, wham_lcp_outcome_name(o));
+  free(A);
+  free(M);
+  free(q);
+}
+END_TEST
+
+START_TEST(random_p_matrix) {
+  /* P^T U P with U upper triangular with a positive diagonal is a P-matrix */
+  rng_state = 5000 + _i;
+  int n = 2 + _i % 25;
+  double *U = calloc((size_t)n * n, sizeof(double)), *M = malloc(sizeof(double) * n * n), *q = malloc(sizeof(double) * n);
+  int *perm = malloc(sizeof(int) * n);
+  for (int i = 0; i < n; i++) {
+    U[i * n + i] = urand(0.5, 2);
+    for (int j = i + 1; j < n; j++) U[i * n + j] = urand(-3, 3);
+    perm[i] = i;
+  }
+  for (int i = n - 1; i > 0; i--) {
+    int j = (int)urand(0, i + 0.999);
+    int t = perm[i]; perm[i] = perm[j]; perm[j] = t;
+  }
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) M[i * n + j] = U[perm[i] * n + perm[j]];
+  for (int i = 0; i < n; i++) q[i] = urand(-2, 1);
+  char name[64];
+  snprintf(name, sizeof name, "random_p_%d_n%d", _i, n);
+  wham_lcp_outcome o = solve_all_ways(name, n, 0, M, q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", name, wham_lcp_outcome_name(o));
+  free(U);
+  free(M);
+  free(q);
+  free(perm);
+}
+END_TEST
+
+/* ---- frictional contact LCPs (Stewart-Trinkle, copositive-plus) ---------- */
+
+/* Solved answers are checked by check_answer (in solve_all_ways). A ray is
+ * checked by enumerating every complementary basis: Stewart-Trinkle M is
+ * copositive, but the sigma' U p_n term keeps it from copositive-plus, so
+ * Lemke's theorem alone does not prove such a problem unsolvable. */
+static void contact_case(const char *name, lcpgen_problem *g, int enumerate) {
+  double *M = lcpgen_dense(g);
+  ck_assert_ptr_nonnull(M);
+  wham_lcp_outcome o = solve_all_ways(name, g->n, 0, M, g->q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED || o == WHAM_LCP_RAY_TERMINATION, "%s: %s", name, wham_lcp_outcome_name(o));
+  if (enumerate) {
+    int has = enumerate_has_solution(g->n, M, g->q);
+    ck_assert_msg(has == (o == WHAM_LCP_SOLVED), "%s: enumeration says %s, wham %s", name,
+                  has ? "solvable" : "unsolvable", wham_lcp_outcome_name(o));
+  }
+  free(M);
+}
+
+/* Which outcome a contact problem has, without checks (to pick cases). */
+static wham_lcp_outcome quick_outcome(lcpgen_problem *g) {
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(g->n);
+  wham_lcp p = {g->n, 0, NULL, g->Mp, g->Mi, g->Mx, g->q};
+  wham_lcp_report r;
+  wham_lcp_solve(ws, &p, NULL, NULL, NULL, NULL, NULL, &r);
+  wham_lcp_workspace_destroy(ws);
+  return r.outcome;
+}
+
+START_TEST(contact_polygon_4) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon(_i, 4, &g), 0);
+  char name[64];
+  snprintf(name, sizeof name, "polygon4_seed%d", _i);
+  /* enumerate all 2^16 bases for the first cases and for every ray */
+  contact_case(name, &g, _i < 8 || quick_outcome(&g) == WHAM_LCP_RAY_TERMINATION);
+  lcpgen_free(&g);
+}
+END_TEST
+
+START_TEST(contact_polygon_5) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon(_i, 5, &g), 0);
+  char name[64];
+  snprintf(name, sizeof name, "polygon5_seed%d", _i);
+  /* 2^20 bases take a second: enumerate the first two solved and the first
+   * two rays (seeds 0-49) */
+  wham_lcp_outcome o = quick_outcome(&g);
+  contact_case(name, &g, _i == 0 || _i == 1 || (_i < 50 && o == WHAM_LCP_RAY_TERMINATION && (_i % 4) == 0));
+  lcpgen_free(&g);
+}
+END_TEST
+
+START_TEST(contact_stack_chain) {
+  int K = _i < 4 ? 1 + _i : 10;
+  lcpgen_problem g;
+  char name[64];
+  snprintf(name, sizeof name, "%s_K%d_seed%d", _i % 2 ? "chain" : "stack", K, _i);
+  ck_assert_int_eq(_i % 2 ? lcpgen_chain(_i, K, &g) : lcpgen_stack(_i, K, &g), 0);
+  contact_case(name, &g, 0);
+  lcpgen_free(&g);
+}
+END_TEST
+
+/* A sequence of time steps of a sliding box: warm starts agree with cold
+ * solves and reuse the previous basis in most steps. */
+START_TEST(sliding_sequence_warm) {
+  lcpgen_slide s;
+  lcpgen_slide_init(&s, 3 + _i);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(16);
+  double z[16], zc[16];
+  int basis[16], have = 0, reused = 0, steps = 300;
+  for (int k = 0; k < steps; k++) {
+    lcpgen_problem g;
+    ck_assert_int_eq(lcpgen_slide_problem(&s, &g), 0);
+    double *M = lcpgen_dense(&g);
+    wham_lcp p = {16, 0, M, NULL, NULL, NULL, g.q};
+    wham_lcp_report r, rc;
+    ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, have ? basis : NULL, z, NULL, basis, &r), WHAM_OK);
+    ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+    ck_assert_msg(check_answer(16, 0, M, g.q, z) < 1e-9, "step %d: warm answer wrong", k);
+    ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, zc, NULL, NULL, &rc), WHAM_OK);
+    ck_assert_int_eq(rc.outcome, WHAM_LCP_SOLVED);
+    /* the normal impulses and the velocity they give are unique */
+    for (int i = 0; i < 4; i++) ck_assert_double_eq_tol(z[i] + z[(i + 1) % 4], zc[i] + zc[(i + 1) % 4], 1e-6);
+    if (have && r.pivots == 0) reused++;
+    have = 1;
+    lcpgen_slide_advance(&s, z);
+    free(M);
+    lcpgen_free(&g);
+  }
+  ck_assert_msg(reused > steps / 2, "warm start reused the basis in only %d of %d steps", reused, steps);
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+/* ---- degenerate problems -------------------------------------------------- */
+
+/* Every ratio test ties: q = -1 with a matrix whose rows repeat. Without a
+ * degeneracy rule such problems may cycle; the lexicographic rule must end. */
+START_TEST(degenerate_ties) {
+  int n = 3 + _i;
+  double *M = malloc(sizeof(double) * n * n), *q = malloc(sizeof(double) * n);
+  for (int i = 0; i < n; i++) {
+    q[i] = _i % 2 ? -1.0 : (i % 2 ? 0.0 : -1.0);
+    for (int j = 0; j < n; j++) M[i * n + j] = (i == j ? 1.0 : 0.0) + ((i + j) % 3 == 0 ? 1.0 : 0.0) - (j > i ? 1.0 : 0.0);
+  }
+  char name[64];
+  snprintf(name, sizeof name, "degenerate_ties_%d", _i);
+  int piv;
+  wham_lcp_outcome o = solve_all_ways(name, n, 0, M, q, NULL, &piv);
+  ck_assert_msg(o == WHAM_LCP_SOLVED || o == WHAM_LCP_RAY_TERMINATION, "%s: %s", name, wham_lcp_outcome_name(o));
+  if (n <= 20) ck_assert_int_eq(enumerate_has_solution(n, M, q), o == WHAM_LCP_SOLVED);
+  free(M);
+  free(q);
+}
+END_TEST
+
+/* ---- Murty's exponential family (Murty 1988, ch. 6) ------------------------ */
+
+START_TEST(murty_exponential) {
+  int n = 2 + _i;
+  double *M = malloc(sizeof(double) * n * n), *q = malloc(sizeof(double) * n);
+  /* M lower triangular, 1 on the diagonal and 2 below; q = -1 */
+  for (int i = 0; i < n; i++) {
+    q[i] = -1;
+    for (int j = 0; j < n; j++) M[i * n + j] = i == j ? 1 : (j < i ? 2 : 0);
+  }
+  char name[64];
+  snprintf(name, sizeof name, "murty_exponential_n%d", n);
+  int piv;
+  wham_lcp_outcome o = solve_all_ways(name, n, 0, M, q, NULL, &piv);
+  ck_assert_int_eq(o, WHAM_LCP_SOLVED);
+  /* Lemke with d = 1 visits all 2^n bases of this family */
+  ck_assert_int_eq(piv, 1 << n);
+  free(M);
+  free(q);
+}
+END_TEST
+
+/* ---- ray termination -------------------------------------------------------- */
+
+typedef struct rayc {
+  const char *name;
+  int n;
+  double M[9], q[3];
+  int psd; /* positive semi-definite: the ray is a Farkas certificate */
+} rayc;
+
+static const rayc RAYS[] = {
+  {"negative_scalar", 1, {-1}, {-1}, 0},
+  {"psd_sum_negative", 2, {1, -1, -1, 1}, {-1, -1}, 1},
+  {"zero_matrix_negative_q", 2, {0, 0, 0, 0}, {1, -1}, 1},
+  {"pang_isolated_perturbed_column_major", 3, {0, -1, -1, 1, 0, 0, -1, 0, 0}, {-1e-4, -1, 1}, 0},
+};
+
+START_TEST(ray_termination) {
+  const rayc *c = &RAYS[_i];
+  wham_lcp_outcome o = solve_all_ways(c->name, c->n, 0, c->M, c->q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_RAY_TERMINATION, "%s: %s", c->name, wham_lcp_outcome_name(o));
+  ck_assert_int_eq(enumerate_has_solution(c->n, c->M, c->q), 0);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(c->n);
+  wham_lcp p = {c->n, 0, c->M, NULL, NULL, NULL, c->q};
+  wham_lcp_report r;
+  double z[3];
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+  const double *ray = wham_lcp_workspace_ray(ws, NULL);
+  ck_assert_ptr_nonnull(ray);
+  if (c->psd) ck_assert_msg(farkas_certificate(c->n, c->M, c->q, ray), "%s: ray is no Farkas certificate", c->name);
+  ck_assert(isnan(z[0]));
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+/* ---- the Siconos instances --------------------------------------------------- */
+
+typedef struct sic {
+  const char *file;
+  wham_lcp_outcome expect;
+} sic;
+
+static const sic SICONOS[] = {
+  {"lcp_CPS_1.dat", WHAM_LCP_SOLVED}, {"lcp_CPS_2.dat", WHAM_LCP_SOLVED},
+  {"lcp_CPS_4.dat", WHAM_LCP_SOLVED}, {"lcp_CPS_4bis.dat", WHAM_LCP_SOLVED},
+  {"lcp_CPS_5.dat", WHAM_LCP_SOLVED}, {"lcp_Pang_isolated_sol.dat", WHAM_LCP_SOLVED},
+  {"lcp_Pang_isolated_sol_perturbed.dat", WHAM_LCP_RAY_TERMINATION},
+  {"lcp_deudeu.dat", WHAM_LCP_SOLVED}, {"lcp_deudeu_block.dat", WHAM_LCP_SOLVED},
+  {"lcp_enum_fails.dat", WHAM_LCP_SOLVED}, {"lcp_exp_murty.dat", WHAM_LCP_SOLVED},
+  {"lcp_exp_murty2.dat", WHAM_LCP_SOLVED}, {"lcp_inf_sol_perturbed.dat", WHAM_LCP_SOLVED},
+  {"lcp_mmc.dat", WHAM_LCP_SOLVED}, {"lcp_ortiz.dat", WHAM_LCP_SOLVED},
+  {"lcp_ortiz_block.dat", WHAM_LCP_SOLVED}, {"lcp_tobenna.dat", WHAM_LCP_SOLVED},
+  {"lcp_trivial.dat", WHAM_LCP_SOLVED}, {"lcp_trivial_block.dat", WHAM_LCP_SOLVED},
+};
+
+START_TEST(siconos_instances) {
+  const sic *c = &SICONOS[_i];
+  char path[512], err[256];
+  snprintf(path, sizeof path, "%s/lcp/%s", WHAM_TEST_DATA, c->file);
+  wham_lcp_set *s;
+  ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_int_eq(wham_lcp_set_count(s), 1);
+  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  wham_lcp_outcome o = solve_all_ways(c->file, p->n, 0, p->M, p->q, NULL, NULL);
+  ck_assert_msg(o == c->expect, "%s: %s", c->file, wham_lcp_outcome_name(o));
+  if (o != WHAM_LCP_SOLVED && p->n <= 20) ck_assert_int_eq(enumerate_has_solution(p->n, p->M, p->q), 0);
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
+/* The block-storage files hold the same matrices as their dense twins. */
+START_TEST(siconos_block_equals_dense) {
+  const char *pairs[][2] = {{"lcp_deudeu.dat", "lcp_deudeu_block.dat"}, {"lcp_ortiz.dat", "lcp_ortiz_block.dat"},
+                            {"lcp_trivial.dat", "lcp_trivial_block.dat"}};
+  char a[512], b[512], err[256];
+  snprintf(a, sizeof a, "%s/lcp/%s", WHAM_TEST_DATA, pairs[_i][0]);
+  snprintf(b, sizeof b, "%s/lcp/%s", WHAM_TEST_DATA, pairs[_i][1]);
+  wham_lcp_set *sa, *sb;
+  ck_assert_msg(wham_lcp_set_read(a, &sa, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_msg(wham_lcp_set_read(b, &sb, err, sizeof err) == WHAM_OK, "%s", err);
+  const wham_lcp *pa = wham_lcp_set_get(sa, 0), *pb = wham_lcp_set_get(sb, 0);
+  ck_assert_int_eq(pa->n, pb->n);
+  for (int k = 0; k < pa->n * pa->n; k++) ck_assert_double_eq(pa->M[k], pb->M[k]);
+  for (int k = 0; k < pa->n; k++) ck_assert_double_eq(pa->q[k], pb->q[k]);
+  wham_lcp_set_destroy(sa);
+  wham_lcp_set_destroy(sb);
+}
+END_TEST
+
+/* ---- bad input -------------------------------------------------------------- */
+
+START_TEST(bad_inputs) {
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
+  double M[4] = {1, 0, 0, 1}, q[2] = {-1, -1}, z[2], w[2];
+  wham_lcp_report r;
+  wham_lcp p = {2, 0, M, NULL, NULL, NULL, q};
+  switch (_i) {
+    case 0: { double Mn[4] = {1, NAN, 0, 1}; p.M = Mn;
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
+    case 1: { double qi[2] = {INFINITY, -1}; p.q = qi;
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
+    case 2: p.n = -1;
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break;
+    case 3: p.q = NULL;
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break;
+    case 4: { int Mp[3] = {0, 1, 2}, Mi[2] = {0, 5}; double Mx[2] = {1, 1};
+      wham_lcp ps = {2, 0, NULL, Mp, Mi, Mx, q};
+      ck_assert_int_eq(wham_lcp_solve(ws, &ps, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
+    case 5: { double big[36] = {0}, qb[6] = {0}; wham_lcp pb = {6, 0, big, NULL, NULL, NULL, qb};
+      ck_assert_int_eq(wham_lcp_solve(ws, &pb, NULL, NULL, z, w, NULL, &r), WHAM_ERR_LIMIT); break; }
+    case 6: ck_assert_int_eq(wham_lcp_solve(NULL, &p, NULL, NULL, z, w, NULL, &r), WHAM_ERR_INVALID_ARG);
+      ck_assert_int_eq(wham_lcp_solve(ws, NULL, NULL, NULL, z, w, NULL, &r), WHAM_ERR_INVALID_ARG);
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, NULL, NULL), WHAM_ERR_INVALID_ARG); break;
+    case 7: { int Mp[3] = {0, 2, 1}, Mi[2] = {0, 1}; double Mx[2] = {1, 1};
+      wham_lcp ps = {2, 0, NULL, Mp, Mi, Mx, q};
+      ck_assert_int_eq(wham_lcp_solve(ws, &ps, NULL, NULL, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
+    case 8: { /* a mixed LCP whose equality block is singular */
+      double A[1] = {0}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
+      wham_mlcp m = {1, 1, A, C, D, B, a, b};
+      ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_SINGULAR_BASIS); break; }
+    case 9: { double An[1] = {NAN}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
+      wham_mlcp m = {1, 1, An, C, D, B, a, b};
+      ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
+  }
+  ck_assert(wham_lcp_workspace_create(-1) == NULL);
+  wham_lcp_workspace_destroy(NULL);
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+START_TEST(outcome_names) {
+  ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_SOLVED), "solved");
+  ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_RAY_TERMINATION), "ray");
+  ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_PIVOT_LIMIT), "pivot_limit");
+  ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_SINGULAR_BASIS), "singular");
+  ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_BAD_INPUT), "bad_input");
+}
+END_TEST
+
+START_TEST(pivot_limit) {
+  /* Murty n = 10 needs 1024 pivots */
+  int n = 10;
+  double M[100], q[10], z[10];
+  for (int i = 0; i < n; i++) {
+    q[i] = -1;
+    for (int j = 0; j < n; j++) M[i * n + j] = i == j ? 1 : (j < i ? 2 : 0);
+  }
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp p = {n, 0, M, NULL, NULL, NULL, q};
+  wham_lcp_options o = wham_lcp_options_default();
+  o.max_pivots = 100;
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_PIVOT_LIMIT);
+  ck_assert_int_eq(r.pivots, 100);
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+/* ---- mixed LCPs ------------------------------------------------------------- */
+
+/* The velocity form of a contact time step, eq. (13): free block = the
+ * body's velocities, A = mass matrix; its z must solve the pure LCP that
+ * eliminating the velocities gives (same M and q as the generator's). */
+START_TEST(mixed_random_pd) {
+  rng_state = 9000 + _i;
+  int nf = 1 + _i % 4, n = 2 + _i % 16, N = nf + n;
+  double *G = malloc(sizeof(double) * N * N), *M = malloc(sizeof(double) * N * N), *q = malloc(sizeof(double) * N);
+  for (int i = 0; i < N * N; i++) G[i] = urand(-1, 1);
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double s = 0;
+      for (int k = 0; k < N; k++) s += G[k * N + i] * G[k * N + j];
+      M[i * N + j] = s + (i == j ? 0.2 : 0);
+    }
+  for (int i = 0; i < N; i++) q[i] = urand(-2, 2);
+  char name[64];
+  snprintf(name, sizeof name, "mixed_pd_%d_nf%d_n%d", _i, nf, n);
+  wham_lcp_outcome o = solve_all_ways(name, n, nf, M, q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", name, wham_lcp_outcome_name(o));
+  /* the block form gives the same answer */
+  double *A = malloc(sizeof(double) * nf * nf), *C = malloc(sizeof(double) * nf * n);
+  double *D = malloc(sizeof(double) * n * nf), *B = malloc(sizeof(double) * n * n);
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double v = M[i * N + j];
+      if (i < nf && j < nf) A[i * nf + j] = v;
+      else if (i < nf) C[i * n + j - nf] = v;
+      else if (j < nf) D[(i - nf) * nf + j] = v;
+      else B[(i - nf) * n + j - nf] = v;
+    }
+  wham_mlcp m = {nf, n, A, C, D, B, q, q + nf};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+  double *u = malloc(sizeof(double) * nf), *z = malloc(sizeof(double) * n), *w = malloc(sizeof(double) * n);
+  double *all = malloc(sizeof(double) * N);
+  int *basis = malloc(sizeof(int) * n);
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, basis, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  memcpy(all, u, sizeof(double) * nf);
+  memcpy(all + nf, z, sizeof(double) * n);
+  ck_assert_msg(check_answer(n, nf, M, q, all) < 1e-9, "%s: block form answer wrong", name);
+  ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, basis, u, z, w, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(r.warm_used, 1);
+  free(A); free(C); free(D); free(B); free(u); free(z); free(w); free(all); free(basis);
+  wham_lcp_workspace_destroy(ws);
+  free(G);
+  free(M);
+  free(q);
+}
+END_TEST
+
+/* ---- the reader -------------------------------------------------------------- */
+
+START_TEST(text_format) {
+  char path[512], err[256];
+  snprintf(path, sizeof path, "%s/lcp/text_sample.lcp", WHAM_TEST_DATA);
+  wham_lcp_set *s;
+  ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_int_eq(wham_lcp_set_count(s), 3);
+  ck_assert_str_eq(wham_lcp_set_name(s, 1), "the same in sparse triplets");
+  ck_assert_str_eq(wham_lcp_set_name(s, 2), "trivial: q >= 0");
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(2);
+  double z[2];
+  for (int i = 0; i < 2; i++) {
+    wham_lcp_report r;
+    ck_assert_int_eq(wham_lcp_solve(ws, wham_lcp_set_get(s, i), NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+    ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+    ck_assert_double_eq_tol(z[0], 4.0 / 3, 1e-12);
+    ck_assert_double_eq_tol(z[1], 7.0 / 3, 1e-12);
+  }
+  ck_assert_ptr_nonnull(wham_lcp_set_get(s, 0)->M);
+  ck_assert_ptr_nonnull(wham_lcp_set_get(s, 1)->Mp);
+  wham_lcp_workspace_destroy(ws);
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
+typedef struct badfile {
+  const char *name, *text, *expect;
+} badfile;
+
+static const badfile BADFILES[] = {
+  {"word_in_matrix", "2\n1 2\n3 x\n1 1\n", ":3: expected a number for an entry of M"},
+  {"short_q", "# c\n2\n1 0\n0 1\n-1\n", ":6: end of file while reading an entry of q"},
+  {"index_out_of_range", "2 1\n0 7 1.0\n1 1\n", ":2: a column index must be an integer in [0, 1]"},
+  {"empty", "# nothing\n", ":1: no problem in file"},
+  {"negative_size", "-3\n", ":1: the size n must be an integer"},
+};
+
+START_TEST(text_format_errors) {
+  const badfile *b = &BADFILES[_i];
+  char path[] = "/tmp/wham_lcp_badXXXXXX";
+  int fd = mkstemp(path);
+  ck_assert_int_ge(fd, 0);
+  ck_assert_int_eq((int)write(fd, b->text, strlen(b->text)), (int)strlen(b->text));
+  close(fd);
+  wham_lcp_set *s = (wham_lcp_set *)1;
+  char err[256];
+  wham_status st = wham_lcp_set_read(path, &s, err, sizeof err);
+  unlink(path);
+  ck_assert_int_eq(st, WHAM_ERR_PARSE);
+  ck_assert_ptr_null(s);
+  ck_assert_msg(strstr(err, b->expect) != NULL, "%s: message \"%s\"", b->name, err);
+  ck_assert_int_eq(wham_lcp_set_read("/nonexistent/x.lcp", &s, err, sizeof err), WHAM_ERR_IO);
+}
+END_TEST
+
+static Suite *lcp_suite(void) {
+  Suite *s = suite_create("lcp");
+  TCase *t;
+#define CASE(fn, n, timeout)                 \
+  t = tcase_create(#fn);                     \
+  tcase_set_timeout(t, timeout);             \
+  tcase_add_loop_test(t, fn, 0, n);          \
+  suite_add_tcase(s, t)
+  CASE(known_answers, (int)(sizeof KNOWN / sizeof KNOWN[0]), 10);
+  CASE(random_positive_definite, 60, 20);
+  CASE(random_p_matrix, 60, 20);
+  CASE(contact_polygon_4, 200, 120);
+  CASE(contact_polygon_5, 200, 60);
+  CASE(contact_stack_chain, 8, 60);
+  CASE(sliding_sequence_warm, 4, 60);
+  CASE(degenerate_ties, 12, 60);
+  CASE(murty_exponential, 9, 30);
+  CASE(ray_termination, (int)(sizeof RAYS / sizeof RAYS[0]), 10);
+  CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
+  CASE(siconos_block_equals_dense, 3, 10);
+  CASE(bad_inputs, 10, 10);
+  CASE(outcome_names, 1, 10);
+  CASE(pivot_limit, 1, 10);
+  CASE(mixed_random_pd, 40, 20);
+  CASE(text_format, 1, 10);
+  CASE(text_format_errors, (int)(sizeof BADFILES / sizeof BADFILES[0]), 10);
+#undef CASE
+  return s;
+}
+
+int main(void) {
+  SRunner *sr = srunner_create(lcp_suite());
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
