@@ -20,6 +20,7 @@ wham_add_suite(contact test_contact.c)
 wham_add_suite(dynamics test_dynamics.c)
 wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+wham_add_suite(lcp test_lcp.c lcp_gen.c)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -66,13 +66,14 @@ typedef enum wham_lcp_backend {
 
 /// Solver settings; make them with wham_lcp_options_default().
 typedef struct wham_lcp_options {
-  int max_pivots;           ///< pivot limit; 0 = automatic, max(1000, 20 N) (default 0)
+  int max_pivots;           ///< pivot limit; 0 = automatic, max(5000, 50 N) (default 0)
   double zero_tol;          ///< relative pivot tolerance: entries below zero_tol * max|column| are zero (default 1e-11)
   double residual_tol;      ///< accept when the natural-map residual <= residual_tol * (1 + |q|_inf) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)
   int refactor_every;       ///< refactor the basis after this many pivots (default 100)
   int dense_max;            ///< AUTO picks dense up to this N (default 200)
   int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
+  int ray_retries;          ///< after a ray, try this many other covering vectors (default 2)
 } wham_lcp_options;
 
 /// The defaults documented on each field.
@@ -139,7 +140,8 @@ double wham_lcp_residual(const wham_lcp *p, const double *z);
 typedef struct wham_lcp_set wham_lcp_set;
 
 /// Read every problem of a file. Files ending in ".dat" are read as Siconos
-/// numerics LCP files (one problem; dense or sparse-block storage), others
+/// numerics LCP files (one problem; dense or sparse-block storage; the dense
+/// numbers fill M column by column, as Siconos' own reader does), others
 /// in wham's text format (several problems; "n" then M row by row then q, or
 /// "n nnz" then nnz lines "i j value" 0-based then q; the last "#" comment
 /// line before a problem names it). On failure returns WHAM_ERR_IO or
