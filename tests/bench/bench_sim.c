@@ -1,6 +1,10 @@
 /* bench_sim: steps per second of the plant on the paper scene and the cost
  * of one Phase 2 forward dynamics check at n = 4, beside the anchors of
- * issue 5 (>= 50,000 steps/s, aim 200x real time at 1 ms; < 10 us). */
+ * issue 5 (>= 50,000 steps/s, aim 200x real time at 1 ms; < 10 us).
+ *
+ * Times are the thread's CPU time (one core), so that other jobs on the
+ * machine do not count; each figure is the median of five runs, with the
+ * best beside it. */
 #include <stdio.h>
 #include <time.h>
 
@@ -9,37 +13,54 @@
 #include "wham/scene.h"
 #include "wham/sim.h"
 
+#define RUNS 5
+
 static double now(void) {
   struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static void sort(double *v, int n) {
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
+      double t = v[j];
+      v[j] = v[j - 1];
+      v[j - 1] = t;
+    }
 }
 
 static int bench_plant(const wham_scene *s, const char *label, const double tau[2], bool random_mu, int steps) {
   wham_sim_options o = wham_sim_options_default(s);
   if (random_mu) o.friction = WHAM_SIM_MU_RANDOM;
-  wham_sim *sim = wham_sim_create(s, &o, NULL);
-  if (!sim) return 1;
+  double sps[RUNS];
   long pivots = 0, warm = 0, contacts = 0;
-  double t0 = now();
-  for (int i = 0; i < steps; i++) {
-    if (wham_sim_step(sim, tau) != WHAM_OK) {
-      fprintf(stderr, "bench_sim: plant step %d failed\n", i);
-      wham_sim_destroy(sim);
-      return 1;
+  for (int run = 0; run < RUNS; run++) {
+    wham_sim *sim = wham_sim_create(s, &o, NULL);
+    if (!sim) return 1;
+    pivots = warm = contacts = 0;
+    double t0 = now();
+    for (int i = 0; i < steps; i++) {
+      if (wham_sim_step(sim, tau) != WHAM_OK) {
+        fprintf(stderr, "bench_sim: plant step %d failed\n", i);
+        wham_sim_destroy(sim);
+        return 1;
+      }
+      wham_sim_report r = wham_sim_last_report(sim);
+      pivots += r.lcp.pivots;
+      warm += r.lcp.warm_used;
+      contacts += r.n_contacts;
     }
-    wham_sim_report r = wham_sim_last_report(sim);
-    pivots += r.lcp.pivots;
-    warm += r.lcp.warm_used;
-    contacts += r.n_contacts;
+    sps[run] = steps / (now() - t0);
+    wham_sim_destroy(sim);
   }
-  double dt = now() - t0;
-  double sps = steps / dt;
-  printf("plant %-34s %8d steps  %9.0f steps/s  %6.1fx real time at 1 ms  (anchor >= 50000 steps/s: %s; "
-         "aim 200x: %s)  mean contacts %.2f, pivots/step %.2f, warm %.0f%%\n",
-         label, steps, sps, sps * o.dt, sps >= 50000 ? "met" : "NOT met", sps * o.dt >= 200 ? "met" : "not met",
-         (double)contacts / steps, (double)pivots / steps, 100.0 * warm / steps);
-  wham_sim_destroy(sim);
+  sort(sps, RUNS);
+  double med = sps[RUNS / 2], best = sps[RUNS - 1];
+  printf("plant %-34s %7d steps  %8.0f steps/s (best %8.0f)  %6.1fx real time at %g ms  "
+         "(anchor >= 50000 steps/s: %s; aim 200x: %s)  mean contacts %.2f, pivots/step %.2f, warm %.0f%%\n",
+         label, steps, med, best, med * o.dt, 1e3 * o.dt, med >= 50000 ? "met" : "NOT met",
+         med * o.dt >= 200 ? "met" : "not met", (double)contacts / steps, (double)pivots / steps,
+         100.0 * warm / steps);
   return 0;
 }
 
@@ -78,17 +99,24 @@ static int bench_dynamics(const wham_scene *s, bool warm, bool eliminate, int re
   }
   volatile double sink = 0.0;
   long pivots = 0;
-  double t0 = now();
-  for (int i = 0; i < reps; i++) {
-    p.tau_T = gh[WHAM_LEFT] - 0.5 + 1e-6 * (i & 7);
-    wham_dyn_step(ws, &p, &o, warm ? basis : NULL, &r);
-    sink += r.x_dot[0];
-    pivots += r.lcp.pivots;
+  double times[RUNS];
+  for (int run = 0; run < RUNS; run++) {
+    pivots = 0;
+    double t0 = now();
+    for (int i = 0; i < reps; i++) {
+      p.tau_T = gh[WHAM_LEFT] - 0.5 + 1e-6 * (i & 7);
+      wham_dyn_step(ws, &p, &o, warm ? basis : NULL, &r);
+      sink += r.x_dot[0];
+      pivots += r.lcp.pivots;
+    }
+    times[run] = 1e6 * (now() - t0) / reps;
   }
-  double us = 1e6 * (now() - t0) / reps;
-  printf("dynamics check n = 4, %-26s %-4s start: %7.3f us per check  (anchor < 10 us: %s)  "
+  sort(times, RUNS);
+  double us = times[RUNS / 2];
+  printf("dynamics check n = 4, %-26s %-4s start: %7.3f us per check (best %6.3f)  (anchor < 10 us: %s)  "
          "pivots %.1f, modes %s %s %s %s\n",
-         eliminate ? "v eliminated, LCP 16:" : "mixed LCP (13), 4 + 16:", warm ? "warm" : "cold", us, us < 10 ? "met" : "NOT met", (double)pivots / reps,
+         eliminate ? "v eliminated, LCP 16:" : "mixed LCP (13), 4 + 16:", warm ? "warm" : "cold", us, times[0],
+         us < 10 ? "met" : "NOT met", (double)pivots / reps,
          wham_contact_mode_name(r.mode[0]), wham_contact_mode_name(r.mode[1]), wham_contact_mode_name(r.mode[2]),
          wham_contact_mode_name(r.mode[3]));
   (void)sink;
@@ -110,11 +138,11 @@ int main(int argc, char **argv) {
   wham_scene_gravity_torques(&s, th, hold);
   double squeeze[2] = {hold[0] - 0.5, hold[1] + 0.2};
   int bad = 0;
-  bad |= bench_plant(&s, "holding torques, mu nominal", hold, false, 200000);
-  bad |= bench_plant(&s, "squeeze -0.5/+0.2 N m, mu random", squeeze, true, 200000);
-  bad |= bench_dynamics(&s, false, true, 200000);
-  bad |= bench_dynamics(&s, true, true, 200000);
-  bad |= bench_dynamics(&s, false, false, 100000);
-  bad |= bench_dynamics(&s, true, false, 100000);
+  bad |= bench_plant(&s, "holding torques, mu nominal", hold, false, 100000);
+  bad |= bench_plant(&s, "squeeze -0.5/+0.2 N m, mu random", squeeze, true, 100000);
+  bad |= bench_dynamics(&s, false, true, 50000);
+  bad |= bench_dynamics(&s, true, true, 50000);
+  bad |= bench_dynamics(&s, false, false, 50000);
+  bad |= bench_dynamics(&s, true, false, 50000);
   return bad;
 }
