@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wham/contact.h"
 #include "wham/scene.h"
 #include "wham/sim.h"
 #include "wham-sim/simtool.h"
@@ -302,6 +303,39 @@ START_TEST(energy_with_joint_work) {
 }
 END_TEST
 
+/* The shipped scenes under constant torques up to 0.6 N m off the holding
+ * torques, random friction: no step fails, and no body sinks into the
+ * object by more than 20 um (the worst seen is about 8 um, during impacts
+ * of a finger at several rad/s). The case (-0.6, 0) on the paper scene is
+ * where a tip used to cut into the object past a vertex-vertex meeting. */
+START_TEST(shipped_scenes_stay_apart) {
+  const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
+                         WHAM_SCENES "/pentagon.yaml"};
+  const double d[3] = {-0.6, 0.0, 0.6};
+  for (int k = 0; k < 3; k++) {
+    wham_scene s = load(paths[k]);
+    double th[2] = {s.finger[0].angle, s.finger[1].angle}, gh[2];
+    wham_scene_gravity_torques(&s, th, gh);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        wham_sim_options o = wham_sim_options_default(&s);
+        o.friction = WHAM_SIM_MU_RANDOM;
+        wham_sim *sim = wham_sim_create(&s, &o, NULL);
+        ck_assert_ptr_nonnull(sim);
+        double tau[2] = {gh[0] + d[a], gh[1] + d[b]}, worst = 0.0;
+        for (int i = 0; i < 3000; i++) {
+          wham_status st = wham_sim_step(sim, tau);
+          ck_assert_msg(st == WHAM_OK, "%s tau %g %g: step %d: %s", paths[k], tau[0], tau[1], i, wham_status_str(st));
+          wham_sim_state q = wham_sim_get_state(sim);
+          worst = fmax(worst, wham_config_penetration(&s, &q.q, NULL, NULL));
+        }
+        ck_assert_msg(worst < 2e-5, "%s tau %g %g: penetration %g m", paths[k], tau[0], tau[1], worst);
+        wham_sim_destroy(sim);
+      }
+  }
+}
+END_TEST
+
 /* Same scene, torques and seed: bit-identical state after 10,000 steps. */
 static uint64_t run_hash(const wham_scene *s, uint64_t seed, int steps) {
   wham_sim_options o = wham_sim_options_default(s);
@@ -510,6 +544,7 @@ int main(void) {
   tcase_add_test(tc, energy_does_not_grow);
   tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, determinism);
+  tcase_add_test(tc, shipped_scenes_stay_apart);
   tcase_add_test(tc, random_mu_per_contact);
   tcase_add_test(tc, bad_input_keeps_state);
   tcase_add_test(tc, paper_scene_contacts);

@@ -232,6 +232,51 @@ uint64_t wham_sim_state_hash(const wham_sim *sim) {
   return fnv_bytes(h, v, sizeof v);
 }
 
+/* Where two vertices meet, the contact search reports one contact: the
+ * object's vertex against one edge of the body. Alone it lets the body's
+ * vertex cut into the object's edge next to that vertex (a finger tip
+ * sliding round an object corner), so the plant adds the body's vertex
+ * against whichever of the object's two edges at the meeting separates
+ * them best (the larger gap). */
+static wham_status complete_vertex_vertex(const wham_scene *sc, const wham_config *q,
+                                          wham_contact *c, int *count) {
+  int n = *count;
+  for (int i = 0; i < n; i++) {
+    if (!c[i].vertex_vertex || c[i].kind != WHAM_CONTACT_OBJECT_VERTEX) continue;
+    const wham_polygon *B = c[i].body == WHAM_BODY_PALM ? &sc->palm[c[i].body_index]
+                                                          : &sc->finger[c[i].body == WHAM_BODY_LEFT ? 0 : 1].link;
+    const int no = sc->object.polygon.n;
+    /* the body vertex at the meeting: the end of the reported edge nearer the object vertex */
+    int e = c[i].body_feature, k0 = e, k1 = (e + 1) % B->n;
+    wham_pose bp = wham_body_pose(sc, q, c[i].body);
+    wham_vec2 p0 = wham_pose_apply(bp, B->v[k0]), p1 = wham_pose_apply(bp, B->v[k1]);
+    int k = wham_norm(wham_sub(p0, c[i].point)) <= wham_norm(wham_sub(p1, c[i].point)) ? k0 : k1;
+    int j = c[i].object_feature;
+    wham_contact best = c[i];
+    double best_gap = -INFINITY;
+    for (int t = 0; t < 2; t++) {
+      wham_contact cand = c[i];
+      cand.kind = WHAM_CONTACT_BODY_VERTEX;
+      cand.object_feature = t == 0 ? (j + no - 1) % no : j;
+      cand.body_feature = k;
+      cand.vertex_vertex = true;
+      cand = wham_contact_update(sc, q, &cand);
+      if (cand.gap > best_gap) {
+        best_gap = cand.gap;
+        best = cand;
+      }
+    }
+    bool dup = false;
+    for (int m = 0; m < *count; m++)
+      dup = dup || (c[m].body == best.body && c[m].body_index == best.body_index && c[m].kind == best.kind &&
+                    c[m].object_feature == best.object_feature && c[m].body_feature == best.body_feature);
+    if (dup) continue;
+    if (*count >= WHAM_MAX_CONTACTS) return WHAM_ERR_LIMIT;
+    c[(*count)++] = best;
+  }
+  return WHAM_OK;
+}
+
 /* The gap term of a normal or limit row: a gap may close in one step, a
  * penetration is removed by a share per step. */
 static double gap_term(double gap, double h, double pf) {
@@ -262,8 +307,14 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   for (int f = 0; f < 2; f++) fspeed = fmax(fspeed, fabs(st.theta_dot[f]) * sim->link_radius[f]);
   wham_contact_options copt = wham_contact_options_default();
   copt.margin = fmax(o->margin, 1.5 * h * (speed + fspeed));
+  /* a vertex may pass the end of an edge within one step (a tip sliding
+   * round a corner at speed): at speed, edges count a little past their
+   * ends, by the distance a point can travel in the step */
+  copt.edge_tol = fmax(copt.edge_tol, 1.5 * h * (speed + fspeed));
   int nc = 0;
   wham_status fst = wham_contacts_find(sc, &st.q, &copt, sim->found, WHAM_MAX_CONTACTS, &nc);
+  if (fst != WHAM_OK) return fst;
+  fst = complete_vertex_vertex(sc, &st.q, sim->found, &nc);
   if (fst != WHAM_OK) return fst;
 
   /* joint limits within their margin */
@@ -376,7 +427,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
     wham_status lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, rep->warm ? sim->prev_basis : NULL,
                                      sim->z, sim->w, sim->basis, &rep->lcp);
     if (lst != WHAM_OK) return lst;
-    if (rep->lcp.outcome == WHAM_LCP_RAY_TERMINATION) {
+    if (rep->lcp.outcome != WHAM_LCP_SOLVED) {
       /* The position terms (penetration recovery, curvature) can ask for
        * opening rates no motion meets at once, as in a wedged frictionless
        * grasp. Without them, keeping only the positive gaps, v+ = 0 is
@@ -396,6 +447,20 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
       if (lst != WHAM_OK) return lst;
       rep->lcp.pivots += pivots;
       rep->relaxed = true;
+      if (rep->lcp.outcome != WHAM_LCP_SOLVED) {
+        /* redundant contacts (an edge on an edge seen from both sides) can
+         * leave the basis singular or make Lemke stall on ties: a
+         * compliance of 1e-10 of the largest diagonal entry on the normal
+         * and limit rows separates them */
+        double dmax = 0.0;
+        for (int a = 0; a < N; a++) dmax = fmax(dmax, Mm[(size_t)a * N + a]);
+        for (int i = 0; i < nc; i++) Mm[(size_t)i * N + i] += 1e-10 * dmax;
+        for (int j = 0; j < nl; j++) Mm[(size_t)(4 * nc + j) * N + 4 * nc + j] += 1e-10 * dmax;
+        pivots = rep->lcp.pivots;
+        lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+        if (lst != WHAM_OK) return lst;
+        rep->lcp.pivots += pivots;
+      }
     }
     if (rep->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
     for (int k = 0; k < N; k++) {

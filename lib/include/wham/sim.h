@@ -96,8 +96,10 @@ typedef struct wham_sim_report {
   double limit_impulse[2];///< net joint-limit impulse on each joint, positive counter-clockwise [N m s]
   double tau[2];          ///< torques applied after saturation [N m]
   bool warm;              ///< a warm-start basis was offered
-  bool relaxed;           ///< the LCP with the position terms ended on a ray and was solved again
-                          ///< with only the positive gaps (no penetration recovery, no curvature term)
+  bool relaxed;           ///< the LCP with the position terms was not solved and was solved again
+                          ///< with only the positive gaps (no penetration recovery, no curvature term),
+                          ///< and once more with a compliance of 1e-10 of its largest diagonal entry on
+                          ///< the normal rows when that failed too
   wham_lcp_report lcp;    ///< what the solver did
 } wham_sim_report;
 
