@@ -535,7 +535,7 @@ END_TEST
 int main(void) {
   Suite *s = suite_create("sim");
   TCase *tc = tcase_create("sim");
-  tcase_set_timeout(tc, 60);
+  tcase_set_timeout(tc, 120); /* the sanitizer build runs the scene sweeps several times slower */
   tcase_add_test(tc, slope_slides_with_closed_form_acceleration);
   tcase_add_test(tc, slope_sticks);
   tcase_add_test(tc, drop_comes_to_rest);
