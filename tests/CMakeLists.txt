@@ -21,3 +21,41 @@ wham_add_suite(contact test_contact.c)
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Command-line refusal of bad scenes: every tests/data/scenes/bad_*.yaml whose
+# first line reads "# expect: LINE: TEXT" must make wham-inspect exit 2 with
+# FILE:LINE: and TEXT on stderr, and print nothing on stdout.
+file(GLOB _bad_scenes ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_*.yaml)
+foreach(_f ${_bad_scenes})
+  file(STRINGS ${_f} _first LIMIT_COUNT 1)
+  if(_first MATCHES "^# expect: ([0-9]+): (.*)$")
+    get_filename_component(_name ${_f} NAME_WE)
+    add_test(NAME cli_${_name}
+             COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect> -DINPUT=${_f}
+                     -DEXPECT_LINE=${CMAKE_MATCH_1} "-DEXPECT_TEXT=${CMAKE_MATCH_2}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+  endif()
+endforeach()
+# Inputs that cannot carry an expectation line of their own.
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${_gen})
+file(WRITE ${_gen}/empty.yaml "")
+string(ASCII 1 2 3 200 255 7 127 27 _garbage)
+file(WRITE ${_gen}/garbage.yaml "${_garbage}\n\t: - [ ] } {")
+foreach(_case empty garbage)
+  add_test(NAME cli_scene_${_case}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect> -DINPUT=${_gen}/${_case}.yaml
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+add_test(NAME cli_scene_missing_file
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml "-DEXPECT_TEXT=No such file"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_inspect_bad_config
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml "-DARGS=--config 1,2,nan,4,5"
+                 "-DEXPECT_TEXT=--config" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+# The main job's first tool runs on every shipped scene.
+foreach(_s paper_hexagon regular_hexagon pentagon)
+  add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
+endforeach()
