@@ -5,6 +5,7 @@ project(wham VERSION 0.1.0 LANGUAGES C CXX)
 option(WHAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WHAM_BUILD_TESTS "Build the Check test suites" ON)
 option(WHAM_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
+option(BUILD_SHARED_LIBS "Build libwham as a shared library" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -24,6 +25,9 @@ if(WHAM_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -49,3 +53,5 @@ if(WHAM_BUILD_TESTS)
   pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
   add_subdirectory(tests)
 endif()
+
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wham/scenes FILES_MATCHING PATTERN "*.yaml")

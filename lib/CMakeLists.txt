@@ -13,3 +13,24 @@ target_include_directories(wham
 target_link_libraries(wham
   PRIVATE Eigen3::Eigen PkgConfig::NLOPT PkgConfig::YAML ${SUITESPARSE_LIBRARIES}
   PUBLIC m)
+set_target_properties(wham PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# Install: the library, its public headers, a pkg-config file and a CMake
+# package (find_package(wham) gives wham::wham).
+install(TARGETS wham EXPORT whamTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/wham DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT whamTargets NAMESPACE wham:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wham)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(whamConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/whamConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wham)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/whamConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/whamConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/whamConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wham)
+# The .pc file finds its prefix from its own place, so an installed tree can move.
+file(RELATIVE_PATH WHAM_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(wham.pc.in ${CMAKE_CURRENT_BINARY_DIR}/wham.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wham.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

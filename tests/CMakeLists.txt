@@ -59,3 +59,10 @@ add_test(NAME cli_inspect_bad_config
 foreach(_s paper_hexagon regular_hexagon pentagon)
   add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
 endforeach()
+
+# The install rules cannot rot: an outside program builds and runs against
+# an installed copy, through find_package(wham) and through pkg-config.
+add_test(NAME install_outside_program
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/outside
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
