@@ -5,6 +5,7 @@ project(wham VERSION 0.1.0 LANGUAGES C CXX)
 option(WHAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WHAM_BUILD_TESTS "Build the Check test suites" ON)
 option(WHAM_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
+option(WHAM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(BUILD_SHARED_LIBS "Build libwham as a shared library" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -19,6 +20,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+if(WHAM_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WHAM_FUZZ needs clang: CC=clang CXX=clang++ cmake -DWHAM_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(WHAM_SANITIZE ON)
+endif()
 
 if(WHAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

@@ -18,6 +18,8 @@ endfunction()
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
 
+add_subdirectory(fuzz)
+
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

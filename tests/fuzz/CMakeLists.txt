@@ -1,0 +1,29 @@
+# Fuzz targets. Each target is one file defining LLVMFuzzerTestOneInput.
+#  - Always: a replay driver per target runs its corpus (the shipped files
+#    plus tests/fuzz/corpus/<target>, which keeps every input that once
+#    failed) as a ctest, so the sanitizer build replays it.
+#  - With -DWHAM_FUZZ=ON and clang: real libFuzzer binaries fuzz_<target>
+#    (see tools/fuzz.sh).
+
+# wham_add_fuzz(NAME SOURCE CORPUS_DIRS... [LIBS ...])
+function(wham_add_fuzz name source)
+  cmake_parse_arguments(F "" "" "LIBS;CORPUS" ${ARGN})
+  set(_dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  foreach(_d ${F_CORPUS})
+    if(EXISTS ${_d})
+      list(APPEND _dirs ${_d})
+    endif()
+  endforeach()
+  add_executable(replay_${name} ${source} replay_main.c)
+  target_link_libraries(replay_${name} PRIVATE wham ${F_LIBS})
+  add_test(NAME fuzz_corpus_${name}
+           COMMAND replay_${name} ${_dirs})
+  if(WHAM_FUZZ)
+    add_executable(fuzz_${name} ${source})
+    target_link_libraries(fuzz_${name} PRIVATE wham ${F_LIBS})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  endif()
+endfunction()
+
+wham_add_fuzz(scene fuzz_scene.c
+  CORPUS ${PROJECT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/../data/scenes)

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Run one libFuzzer target for a given time:  tools/fuzz.sh TARGET SECONDS
+# Targets: scene (more as tests/fuzz/CMakeLists.txt lists them). Builds a
+# clang + libFuzzer + ASan/UBSan tree in build-fuzz/ first. New inputs go to
+# build-fuzz/corpus/TARGET; crashes to build-fuzz/crash-*; copy a crash into
+# tests/fuzz/corpus/TARGET once fixed, so the ctest replay keeps it.
+set -e
+cd "$(dirname "$0")/.."
+T=${1:?usage: tools/fuzz.sh TARGET SECONDS}
+S=${2:-600}
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DWHAM_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DWHAM_BUILD_BENCH=OFF -DBUILD_SHARED_LIBS=OFF >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target "fuzz_$T"
+mkdir -p "build-fuzz/corpus/$T"
+SEEDS="tests/fuzz/corpus/$T"
+[ "$T" = scene ] && for d in scenes tests/data/scenes; do [ -d "$d" ] && SEEDS="$SEEDS $d"; done
+exec build-fuzz/tests/fuzz/fuzz_"$T" -max_total_time="$S" -artifact_prefix=build-fuzz/ \
+  -print_final_stats=1 "build-fuzz/corpus/$T" $SEEDS
