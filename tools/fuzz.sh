@@ -8,6 +8,11 @@ set -e
 cd "$(dirname "$0")/.."
 T=${1:?usage: tools/fuzz.sh TARGET SECONDS}
 S=${2:-600}
+if ! command -v clang >/dev/null 2>&1; then
+  echo "fuzz: installing clang and its libFuzzer runtime" >&2
+  if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends clang libclang-rt-14-dev
+fi
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DWHAM_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DWHAM_BUILD_BENCH=OFF -DBUILD_SHARED_LIBS=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target "fuzz_$T"
