@@ -1,6 +1,7 @@
 # libwham: the C core. One source file per module; linalg.cpp is the only C++.
 add_library(wham
   src/status.c
+  src/alloc.c
   src/geom.c
   src/scene.c
   src/contact.c
