@@ -2,6 +2,7 @@
 add_library(wham
   src/status.c
   src/geom.c
+  src/scene.c
   src/linalg.cpp
 )
 add_library(wham::wham ALIAS wham)

@@ -16,6 +16,7 @@ function(wham_add_suite name)
 endfunction()
 
 wham_add_suite(geom test_geom.c)
+wham_add_suite(scene test_scene.c)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -12,6 +12,7 @@
 #define WHAM_SCENE_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "wham/geom.h"
@@ -110,6 +111,16 @@ typedef struct wham_error {
   int line;
   char message[256];
 } wham_error;
+
+/// A scene with every optional value at its default (DESIGN.md, the
+/// comments above) and no bodies: no palm polygon, no finger, a zero object.
+/// A starting point for scenes built in code; the loader starts from it too.
+wham_scene wham_scene_default(void);
+
+/// Write "file:line: message" (or "file: message" when line is 0, or just the
+/// message when file is empty) into buf of the given size, always
+/// NUL-terminated. Returns the length the full text needs, like snprintf.
+int wham_error_format(const wham_error *err, char *buf, size_t size);
 
 /// Load and validate a scene file. On failure returns WHAM_ERR_IO,
 /// WHAM_ERR_PARSE or WHAM_ERR_INVALID_SCENE, fills *err (optional) and

@@ -1,0 +1,4 @@
+# expect: 0: the file is empty (it holds no YAML document)
+# status: parse
+
+# nothing else

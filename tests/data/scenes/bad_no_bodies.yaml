@@ -1,0 +1,14 @@
+# expect: 3: palm: the scene has no bodies
+name: bad
+palm: []
+object:
+  polygon: [[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]]
+  mass: 0.353
+  pose: [0.0, 0.02, 0.0]
+goal:
+  pose: [0.02, 0.05, 1.05]
+friction:
+  bounds: [0.0, 0.1]
+  nominal: 0.0
+trajectory: { tau_margin: 2.0, tau_caging: 0.5, segment_time: 0.5, dt: 0.001 }
+plant: { dt: 0.001, kp: 60.0, kd: 1.5 }
