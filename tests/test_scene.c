@@ -343,6 +343,17 @@ static void scan_bad_files(void) {
   qsort(bad_files, (size_t)n_bad, sizeof bad_files[0], cmp_names);
 }
 
+static char *read_all(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  ck_assert_ptr_nonnull(fp);
+  char *buf = malloc(1 << 16);
+  ck_assert_ptr_nonnull(buf);
+  *len = fread(buf, 1, 1 << 16, fp);
+  ck_assert(feof(fp));
+  fclose(fp);
+  return buf;
+}
+
 /* Every byte of the scene must be zero after a failed load. */
 static bool all_zero(const wham_scene *s) {
   const unsigned char *p = (const unsigned char *)s;
@@ -385,6 +396,94 @@ START_TEST(bad_scene_file) {
   ck_assert_msg(all_zero(&s), "%s: scene not zeroed", file);
   /* without an error struct as well */
   ck_assert_int_eq(wham_scene_load(path, &s, NULL), want_st);
+  /* and the same from memory */
+  size_t len;
+  char *text = read_all(path, &len);
+  wham_error err2;
+  ck_assert_int_eq(wham_scene_load_string(text, len, path, &s, &err2), want_st);
+  free(text);
+  ck_assert(memcmp(&err, &err2, sizeof err) == 0);
+  ck_assert(all_zero(&s));
+}
+END_TEST
+
+/* Every prefix of a good file and many random byte changes of it: each load
+ * either succeeds with a scene that validates or fails with a line inside
+ * the text, a message, and a zeroed scene. Under the sanitizers this walks
+ * the error paths of the parser and the walker for leaks and overruns. */
+static void check_outcome(const char *text, size_t len, const char *what) {
+  wham_scene s;
+  wham_error err;
+  memset(&s, 0xab, sizeof s);
+  wham_status st = wham_scene_load_string(text, len, "<fuzz>", &s, &err);
+  if (st == WHAM_OK) {
+    ck_assert_msg(wham_scene_validate(&s, &err) == WHAM_OK, "%s: loaded but invalid: %s", what, err.message);
+    return;
+  }
+  ck_assert_msg(st == WHAM_ERR_PARSE || st == WHAM_ERR_INVALID_SCENE, "%s: %s", what, wham_status_str(st));
+  int lines = 1;
+  for (size_t i = 0; i < len; i++) lines += text[i] == '\n';
+  ck_assert_msg(err.line >= 0 && err.line <= lines, "%s: line %d of %d", what, err.line, lines);
+  ck_assert_msg(err.message[0] != '\0', "%s: no message", what);
+  ck_assert_msg(all_zero(&s), "%s: scene not zeroed", what);
+}
+
+START_TEST(prefixes_and_mutations) {
+  size_t len;
+  char *text = read_all(DATA "/good_full.yaml", &len);
+  char what[64];
+  for (size_t k = 0; k <= len; k++) {
+    snprintf(what, sizeof what, "prefix %zu", k);
+    check_outcome(text, k, what);
+  }
+  static const char alphabet[] = " \t\n-:,[]{}#&*!|>'\"%@`0123456789.eE+xyz\x80\xff";
+  char *m = malloc(len);
+  ck_assert_ptr_nonnull(m);
+  srand(2);
+  int ok = 0;
+  for (int k = 0; k < 3000; k++) {
+    memcpy(m, text, len);
+    int changes = 1 + rand() % 3;
+    for (int j = 0; j < changes; j++) m[rand() % len] = alphabet[rand() % (int)(sizeof alphabet - 1)];
+    snprintf(what, sizeof what, "mutation %d", k);
+    check_outcome(m, len, what);
+    wham_scene s;
+    ok += wham_scene_load_string(m, len, "<fuzz>", &s, NULL) == WHAM_OK;
+  }
+  /* some changes land in comments or digits and leave a good scene */
+  ck_assert_int_gt(ok, 0);
+  ck_assert_int_lt(ok, 3000);
+  free(m);
+  free(text);
+}
+END_TEST
+
+/* The scenes shipped in scenes/ load and validate. */
+#define MAX_SHIPPED 64
+static char shipped[MAX_SHIPPED][256];
+static int n_shipped;
+
+static void scan_shipped(void) {
+  DIR *d = opendir(WHAM_SCENES);
+  if (!d) return;
+  struct dirent *e;
+  while ((e = readdir(d)) && n_shipped < MAX_SHIPPED) {
+    size_t l = strlen(e->d_name);
+    if (l > 5 && l < 256 && strcmp(e->d_name + l - 5, ".yaml") == 0)
+      snprintf(shipped[n_shipped++], sizeof shipped[0], "%s", e->d_name);
+  }
+  closedir(d);
+  qsort(shipped, (size_t)n_shipped, sizeof shipped[0], cmp_names);
+}
+
+START_TEST(shipped_scene) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, shipped[_i]);
+  wham_scene s;
+  wham_error err;
+  wham_status st = wham_scene_load(path, &s, &err);
+  ck_assert_msg(st == WHAM_OK, "%s:%d: %s", shipped[_i], err.line, err.message);
+  ck_assert_int_eq(wham_scene_validate(&s, &err), WHAM_OK);
 }
 END_TEST
 
@@ -458,6 +557,7 @@ END_TEST
 
 int main(void) {
   scan_bad_files();
+  scan_shipped();
   Suite *su = suite_create("scene");
   TCase *good = tcase_create("good");
   tcase_add_test(good, full_scene_values);
@@ -474,6 +574,10 @@ int main(void) {
   tcase_add_loop_test(bad, bad_scene_file, 0, n_bad);
   tcase_add_loop_test(bad, special_input, 0, (int)(sizeof specials / sizeof specials[0]));
   tcase_add_test(bad, null_arguments);
+  tcase_add_test(bad, prefixes_and_mutations);
+  TCase *ship = tcase_create("shipped");
+  tcase_add_loop_test(ship, shipped_scene, 0, n_shipped);
+  suite_add_tcase(su, ship);
   tcase_set_timeout(bad, 30);
   suite_add_tcase(su, bad);
   SRunner *sr = srunner_create(su);

@@ -138,7 +138,10 @@ static wham_status yaml_failure(ctx *c, const yaml_parser_t *p, const char *text
     return fail(c, WHAM_ERR_PARSE, line, "not a YAML text file: %s (byte %zu)",
                 p->problem ? p->problem : "unreadable characters", p->problem_offset);
   }
-  int line = (int)p->problem_mark.line + 1;
+  /* At the end of the text libyaml may mark the line after the last one. */
+  int line = (int)p->problem_mark.line + 1, last = line_of_offset(text, len, len);
+  if (len > 0 && text[len - 1] == '\n') last--;
+  if (line > last) line = last > 0 ? last : 1;
   if (p->context)
     return fail(c, WHAM_ERR_PARSE, line, "YAML syntax error: %s (%s on line %d)",
                 p->problem ? p->problem : "malformed text", p->context, (int)p->context_mark.line + 1);

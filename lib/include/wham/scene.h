@@ -107,9 +107,9 @@ typedef struct wham_scene {
 
 /// Where and why loading failed. `line` is 1-based, 0 when no line applies.
 typedef struct wham_error {
-  char file[512];
-  int line;
-  char message[256];
+  char file[512];    ///< the file (or the name given to wham_scene_load_string); "" when none applies
+  int line;          ///< 1-based line of the offending value, or of the mapping that lacks a key; 0 when none
+  char message[256]; ///< what is wrong, naming the key path ("object.polygon: the polygon runs clockwise; ...")
 } wham_error;
 
 /// A scene with every optional value at its default (DESIGN.md, the
@@ -125,6 +125,26 @@ int wham_error_format(const wham_error *err, char *buf, size_t size);
 /// Load and validate a scene file. On failure returns WHAM_ERR_IO,
 /// WHAM_ERR_PARSE or WHAM_ERR_INVALID_SCENE, fills *err (optional) and
 /// leaves *scene zeroed.
+///
+/// The file holds one YAML mapping (block or flow style) with exactly the
+/// keys of DESIGN.md, "Scene files"; a key it does not know is an error, so
+/// is a key given twice. Angles are in radians; `tilt_deg`, `angle_deg` and
+/// `limits_deg` give the same values in degrees (`tilt`, `angle`, `limits`
+/// in radians; never both). Required: name, palm (a list, empty only when
+/// there is a finger), object {polygon, mass, pose}, goal {pose} and
+/// friction {bounds}; in a finger: joint, link, mass, angle, limits and
+/// torque_limit. Numbers are plain decimals (no quotes, no hex, no .nan or
+/// .inf). Files larger than 1 MiB, nested deeper than 32 levels, with more
+/// than 100000 values, with aliases or with more than one document are
+/// refused (WHAM_ERR_PARSE).
+///
+/// The loader stores the object polygon about its centroid, turns the file's
+/// frame poses (object.pose, goal.pose) into centroid poses, sets each
+/// finger's com to the centroid of its link, computes the inertias the file
+/// omits (object about its centroid, link about its joint, uniform laminas)
+/// and g_eff = gravity cos(tilt). Then it runs wham_scene_validate, whose
+/// messages name the file and line of the offending value. On success *err
+/// is zeroed.
 wham_status wham_scene_load(const char *path, wham_scene *scene, wham_error *err);
 
 /// The same from a string in memory; `name` stands for the file in messages.
@@ -133,13 +153,28 @@ wham_status wham_scene_load_string(const char *text, size_t len, const char *nam
 
 /// Validate a scene built in code (polygons, masses, limits, friction,
 /// finiteness, no penetration at the initial configuration).
+///
+/// Checks: every polygon convex, counter-clockwise, finite, not degenerate;
+/// the object polygon about its centroid; masses, inertias and torque limits
+/// > 0; limits ordered with the initial angle inside; finger com at the link
+/// centroid; g_eff = gravity cos(tilt), gravity >= 0, |tilt| <= pi/2;
+/// 0 <= mu_min <= mu_max with nominal inside; tolerances, f_min, dt,
+/// segment_time, joint_speed and max_iterations > 0; tau_margin, tau_caging,
+/// kp, kd >= 0; at least one body; the object at its initial pose
+/// penetrating no palm polygon and no link (at its initial angle) by more
+/// than 1e-6 m. Messages name the key path; err->line is 0 and err->file is
+/// scene->path. Returns WHAM_OK or WHAM_ERR_INVALID_SCENE (WHAM_ERR_INVALID_ARG
+/// for a NULL scene).
 wham_status wham_scene_validate(const wham_scene *scene, wham_error *err);
 
-/// The initial configuration of the scene (object pose and joint angles).
+/// The initial configuration of the scene: the object centroid pose and the
+/// joint angles (0 for an absent finger).
 wham_config wham_scene_initial_config(const wham_scene *scene);
 
-/// Convert a pose of the file's polygon frame into the centroid pose and back.
+/// The centroid pose of an object whose file frame is at frame_pose:
+/// position frame_pose applied to object.frame_offset, the same phi [m, rad].
 wham_pose wham_scene_pose_from_frame(const wham_scene *scene, wham_pose frame_pose);
+/// The inverse: the pose of the file's polygon frame for a centroid pose [m, rad].
 wham_pose wham_scene_pose_to_frame(const wham_scene *scene, wham_pose centroid_pose);
 
 /// Holding torques g_h of the fingers against gravity at joint angles theta:
