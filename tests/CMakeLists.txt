@@ -17,6 +17,8 @@ endfunction()
 
 wham_add_suite(geom test_geom.c)
 wham_add_suite(scene test_scene.c)
+# the scene suite fails allocations on purpose through these wrappers
+target_link_options(test_scene PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -322,6 +322,68 @@ START_TEST(default_scene) {
 }
 END_TEST
 
+/* Every byte of the scene must be zero after a failed load. */
+static bool all_zero(const wham_scene *s) {
+  const unsigned char *p = (const unsigned char *)s;
+  for (size_t i = 0; i < sizeof *s; i++)
+    if (p[i]) return false;
+  return true;
+}
+
+/* ---- out of memory ----
+ * The suite is linked with --wrap=malloc,calloc,realloc (tests/CMakeLists.txt),
+ * so the loader's allocations pass through these wrappers, which can fail
+ * the k-th one. Each load below fails one allocation after another until a
+ * load runs through without a failure: every failure must come back as
+ * WHAM_ERR_NO_MEMORY with a zeroed scene, and the sanitizer build checks
+ * that nothing leaks on the way. */
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t n, size_t m);
+void *__real_realloc(void *p, size_t n);
+static long alloc_countdown = -1; /* fail the allocation when it reaches 0; -1: never */
+static long alloc_failed;
+
+static bool fail_now(void) {
+  if (alloc_countdown < 0) return false;
+  if (alloc_countdown-- > 0) return false;
+  alloc_failed++;
+  return true;
+}
+void *__wrap_malloc(size_t n) { return fail_now() ? NULL : __real_malloc(n); }
+void *__wrap_calloc(size_t n, size_t m) { return fail_now() ? NULL : __real_calloc(n, m); }
+void *__wrap_realloc(void *p, size_t n) { return fail_now() ? NULL : __real_realloc(p, n); }
+
+static void walk_allocations(const char *file, wham_status final) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", DATA, file);
+  for (long k = 0;; k++) {
+    ck_assert_msg(k < 100000, "%s: the loader never finished", file);
+    wham_scene s;
+    wham_error err;
+    memset(&s, 0xab, sizeof s);
+    long before = alloc_failed;
+    alloc_countdown = k;
+    wham_status st = wham_scene_load(path, &s, &err);
+    alloc_countdown = -1;
+    if (alloc_failed == before) { /* ran through: the real outcome */
+      ck_assert_msg(st == final, "%s: %s after %ld allocations", file, wham_status_str(st), k);
+      ck_assert_int_gt(k, 10); /* the wrappers did see the loader's allocations */
+      return;
+    }
+    ck_assert_msg(st == WHAM_ERR_NO_MEMORY, "%s: allocation %ld failed, got %s (%s)", file, k, wham_status_str(st),
+                  err.message);
+    ck_assert_msg(strstr(err.message, "out of memory"), "%s: '%s'", file, err.message);
+    ck_assert(all_zero(&s));
+  }
+}
+
+START_TEST(out_of_memory) {
+  walk_allocations("good_full.yaml", WHAM_OK);
+  walk_allocations("bad_clockwise_polygon.yaml", WHAM_ERR_INVALID_SCENE);
+  walk_allocations("bad_yaml_syntax.yaml", WHAM_ERR_PARSE);
+}
+END_TEST
+
 /* ---- the table of bad files ---- */
 
 #define MAX_BAD 128
@@ -354,13 +416,6 @@ static char *read_all(const char *path, size_t *len) {
   return buf;
 }
 
-/* Every byte of the scene must be zero after a failed load. */
-static bool all_zero(const wham_scene *s) {
-  const unsigned char *p = (const unsigned char *)s;
-  for (size_t i = 0; i < sizeof *s; i++)
-    if (p[i]) return false;
-  return true;
-}
 
 START_TEST(enough_bad_files) { ck_assert_int_ge(n_bad, 20); }
 END_TEST
@@ -575,6 +630,7 @@ int main(void) {
   tcase_add_loop_test(bad, special_input, 0, (int)(sizeof specials / sizeof specials[0]));
   tcase_add_test(bad, null_arguments);
   tcase_add_test(bad, prefixes_and_mutations);
+  tcase_add_test(bad, out_of_memory);
   TCase *ship = tcase_create("shipped");
   tcase_add_loop_test(ship, shipped_scene, 0, n_shipped);
   suite_add_tcase(su, ship);
