@@ -1,2 +1,6 @@
 # Benchmarks: built with WHAM_BUILD_BENCH, never run as timed tests. Each
 # prints its figures beside the anchors named in the issues.
+
+add_executable(bench_scene bench_scene.c)
+target_link_libraries(bench_scene PRIVATE wham)
+target_compile_definitions(bench_scene PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
