@@ -257,7 +257,9 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
 
 static const char *type_name(const node *n) {
   switch (n->type) {
-    case N_SCALAR: return "a single value";
+    case N_SCALAR:
+      if (n->plain && (n->len == 0 || strcmp(n->str, "~") == 0 || strcmp(n->str, "null") == 0)) return "nothing";
+      return n->plain ? "a single value" : "quoted text";
     case N_SEQ: return "a list";
     case N_MAP: return "a mapping";
   }
@@ -370,8 +372,7 @@ static wham_status get_num(ctx *c, const node *n, const char *path, double *out)
 /* A non-negative integer up to `max`. */
 static wham_status get_uint(ctx *c, const node *n, const char *path, uint64_t max, uint64_t *out) {
   if (n->type != N_SCALAR || !n->plain || is_null(n))
-    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: expected a whole number, found %s", path,
-                n->type == N_SCALAR ? "something else" : type_name(n));
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: expected a whole number, found %s", path, type_name(n));
   const char *p = n->str;
   if (*p == '+') p++;
   bool digits = *p != '\0';
