@@ -266,6 +266,7 @@ static void m_cw(wham_scene *s) {
 static void m_off_centre(wham_scene *s) { s->object.polygon.v[0].x += 0.01; }
 static void m_g_eff(wham_scene *s) { s->g_eff = 9.81; }
 static void m_com(wham_scene *s) { s->finger[1].com.x = 0.0; }
+static void m_small_inertia(wham_scene *s) { s->finger[1].inertia = 0.5 * s->finger[1].mass * 0.075 * 0.075; }
 static void m_limits(wham_scene *s) { s->finger[1].limits[0] = 3.0, s->finger[1].limits[1] = 2.9; }
 static void m_dive(wham_scene *s) { s->object.pose.y = 0.0; }
 static void m_sweep(wham_scene *s) { s->finger[0].angle = 0.3; }
@@ -281,6 +282,7 @@ static const mutation mutations[] = {
     {"object not about its centroid", m_off_centre, "must be stored about its centroid"},
     {"inconsistent g_eff", m_g_eff, "g_eff: must equal gravity*cos(tilt)"},
     {"wrong finger com", m_com, "fingers.right.com"},
+    {"link inertia below the parallel-axis bound", m_small_inertia, "fingers.right.inertia: "},
     {"reversed limits", m_limits, "fingers.right.limits: the limits are not ordered"},
     {"object sunk into the palm", m_dive, "penetrates palm[0] by 20 mm"},
     {"link swept into the object", m_sweep, "penetrates the left finger's link"},

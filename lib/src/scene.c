@@ -215,8 +215,7 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
         if (nd->type != N_SCALAR && depth > 0 && stack[depth - 1]->type == N_MAP && stack[depth - 1]->n % 2 == 1)
           nd->line = stack[depth - 1]->kid[stack[depth - 1]->n - 1]->line;
         if (depth == 0) {
-          node_free(top); /* cannot hold anything: one document, one top node */
-          top = nd;
+          top = nd; /* the one top node: a second document is refused above */
         } else if (!node_append(stack[depth - 1], nd)) {
           node_free(nd);
           st = fail(c, WHAM_ERR_NO_MEMORY, line, "out of memory while parsing");
@@ -244,10 +243,7 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
     node_free(top);
     return st;
   }
-  if (!top) {
-    node_free(top);
-    return fail(c, WHAM_ERR_PARSE, 0, "the file is empty (it holds no YAML document)");
-  }
+  if (!top) return fail(c, WHAM_ERR_PARSE, 0, "the file is empty (it holds no YAML document)");
   *root = top;
   return WHAM_OK;
 }
@@ -772,6 +768,14 @@ static wham_status check_finger(ctx *c, const wham_finger *f, int side) {
   if (!(wham_norm(wham_sub(com, f->com)) <= tol))
     return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_FINGER(side, FJ_LINK)),
                 "%s.com: must be the centroid of the link polygon (%g, %g) m", name, com.x, com.y);
+  /* parallel axis theorem: about the joint at least the inertia of a point
+   * mass at the com */
+  double point = f->mass * wham_dot(f->com, f->com);
+  if (!(f->inertia > point))
+    return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_FINGER(side, FJ_INERTIA)),
+                "%s.inertia: %g kg m^2 about the joint is not above %g kg m^2, that of the mass at the link's "
+                "centroid alone (parallel axis theorem)",
+                name, f->inertia, point);
   return WHAM_OK;
 }
 

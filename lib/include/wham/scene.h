@@ -157,7 +157,7 @@ wham_status wham_scene_load_string(const char *text, size_t len, const char *nam
 /// Checks: every polygon convex, counter-clockwise, finite, not degenerate;
 /// the object polygon about its centroid; masses, inertias and torque limits
 /// > 0; limits ordered with the initial angle inside; finger com at the link
-/// centroid; g_eff = gravity cos(tilt), gravity >= 0, |tilt| <= pi/2;
+/// centroid and finger inertia above mass |com|^2 (parallel axis theorem); g_eff = gravity cos(tilt), gravity >= 0, |tilt| <= pi/2;
 /// 0 <= mu_min <= mu_max with nominal inside; tolerances, f_min, dt,
 /// segment_time, joint_speed and max_iterations > 0; tau_margin, tau_caging,
 /// kp, kd >= 0; at least one body; the object at its initial pose
