@@ -14,6 +14,7 @@
 #include "wham/scene.h"
 
 #include <errno.h>
+#include <locale.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -357,8 +358,26 @@ static wham_status get_num(ctx *c, const node *n, const char *path, double *out)
                 path, n->str);
   if (strlen(n->str) != n->len || !decimal_syntax(n->str))
     return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' is not a decimal number", path, n->str);
-  errno = 0;
-  double v = strtod(n->str, NULL);
+  /* strtod reads the decimal point of the current locale (LC_NUMERIC);
+   * YAML's is always '.', so put the locale's in its place. */
+  char buf[160];
+  const char *dp = localeconv()->decimal_point;
+  size_t dl = dp && dp[0] ? strlen(dp) : 1, o = 0;
+  if (n->len + dl >= sizeof buf)
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: the number '%.40s...' is too long", path, n->str);
+  for (const char *q = n->str; *q; q++) {
+    if (*q == '.' && dp && dp[0]) {
+      memcpy(buf + o, dp, dl);
+      o += dl;
+    } else {
+      buf[o++] = *q;
+    }
+  }
+  buf[o] = '\0';
+  char *end;
+  double v = strtod(buf, &end);
+  if (*end != '\0')
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' could not be read as a number", path, n->str);
   if (!isfinite(v))
     return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' is out of the range of a double", path, n->str);
   *out = v;
