@@ -602,6 +602,36 @@ START_TEST(special_input) {
 }
 END_TEST
 
+/* Files read through several buffer sizes: a good scene padded with
+ * comments to 20000 bytes loads, one padded past 1 MiB is refused. */
+static void write_padded(const char *path, size_t pad, char *name, size_t name_size) {
+  size_t len;
+  char *text = read_all(DATA "/good_minimal.yaml", &len);
+  snprintf(name, name_size, "%s", path);
+  FILE *fp = fopen(name, "wb");
+  ck_assert_ptr_nonnull(fp);
+  fwrite(text, 1, len, fp);
+  for (size_t i = 0; i + 20 <= pad; i += 20) fputs("# padding padding..\n", fp);
+  fclose(fp);
+  free(text);
+}
+
+START_TEST(large_files) {
+  char name[256];
+  wham_scene s;
+  wham_error err;
+  write_padded("test_scene_padded.yaml", 20000, name, sizeof name);
+  ck_assert_int_eq(wham_scene_load(name, &s, &err), WHAM_OK);
+  ck_assert_str_eq(s.name, "minimal");
+  write_padded("test_scene_huge.yaml", 1100000, name, sizeof name);
+  ck_assert_int_eq(wham_scene_load(name, &s, &err), WHAM_ERR_PARSE);
+  ck_assert_ptr_nonnull(strstr(err.message, "larger than 1048576 bytes"));
+  ck_assert(all_zero(&s));
+  remove("test_scene_padded.yaml");
+  remove("test_scene_huge.yaml");
+}
+END_TEST
+
 START_TEST(null_arguments) {
   wham_scene s;
   wham_error err;
@@ -631,6 +661,7 @@ int main(void) {
   tcase_add_loop_test(bad, bad_scene_file, 0, n_bad);
   tcase_add_loop_test(bad, special_input, 0, (int)(sizeof specials / sizeof specials[0]));
   tcase_add_test(bad, null_arguments);
+  tcase_add_test(bad, large_files);
   tcase_add_test(bad, prefixes_and_mutations);
   tcase_add_test(bad, out_of_memory);
   TCase *ship = tcase_create("shipped");

@@ -978,17 +978,34 @@ wham_status wham_scene_load(const char *path, wham_scene *scene, wham_error *err
   if (!path || !scene) return fail(&c, WHAM_ERR_INVALID_ARG, 0, "no %s given", path ? "scene to fill" : "file name");
   FILE *fp = fopen(path, "rb");
   if (!fp) return fail(&c, WHAM_ERR_IO, 0, "cannot open the scene file: %s", strerror(errno));
-  /* Read at most one byte past the bound, so that a larger file is refused
-   * without reading it all. */
-  size_t cap = SCENE_MAX_BYTES + 1;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(fp);
-    return fail(&c, WHAM_ERR_NO_MEMORY, 0, "out of memory");
+  /* Read in growing chunks up to one byte past the bound, so that a larger
+   * file is refused without reading it all. */
+  size_t cap = 0, len = 0;
+  char *buf = NULL;
+  int read_errno = 0;
+  bool bad = false;
+  while (len <= SCENE_MAX_BYTES) {
+    if (len == cap) {
+      size_t ncap = cap ? 2 * cap : 8192;
+      if (ncap > SCENE_MAX_BYTES + 1) ncap = SCENE_MAX_BYTES + 1;
+      char *nb = realloc(buf, ncap);
+      if (!nb) {
+        free(buf);
+        fclose(fp);
+        return fail(&c, WHAM_ERR_NO_MEMORY, 0, "out of memory");
+      }
+      buf = nb;
+      cap = ncap;
+    }
+    errno = 0;
+    size_t got = fread(buf + len, 1, cap - len, fp);
+    len += got;
+    if (got == 0 || len < cap) {
+      read_errno = errno;
+      bad = ferror(fp) != 0;
+      if (bad || feof(fp)) break;
+    }
   }
-  size_t len = fread(buf, 1, cap, fp);
-  int read_errno = errno;
-  bool bad = ferror(fp) != 0;
   fclose(fp);
   if (bad) {
     free(buf);
