@@ -227,25 +227,46 @@ END_TEST
  * (so that it is the torque that holds the finger): compare with a central
  * difference of that energy, computed here from the link polygon. */
 START_TEST(gravity_torques_and_wrench) {
-  wham_scene s = load_ok("good_full.yaml");
-  for (int k = 0; k < 50; k++) {
-    double th[2] = {-3.0 + 0.12 * k, 2.5 - 0.1 * k}, g_h[2];
-    wham_scene_gravity_torques(&s, th, g_h);
-    for (int i = 0; i < 2; i++) {
-      const wham_finger *f = &s.finger[i];
-      double cy = 0.0, h = 1e-6;
-      for (int j = 0; j < f->link.n; j++) cy += f->link.v[j].x; /* vertex mean = centroid for a rectangle */
-      cy /= f->link.n;
-      double V1 = f->mass * s.g_eff * (f->joint.y + sin(th[i] + h) * cy);
-      double V0 = f->mass * s.g_eff * (f->joint.y + sin(th[i] - h) * cy);
-      ck_assert_double_eq_tol(g_h[i], (V1 - V0) / (2 * h), 1e-8);
+  /* the second scene's link lies off its x axis, so that com.y counts */
+  const char *text =
+      "name: offset-link\npalm: []\n"
+      "fingers: {left: {joint: [-0.1, 0.02], link: [[0, 0.01], [0.12, 0.01], [0.12, 0.03], [0, 0.03]],\n"
+      "                 mass: 0.2, angle: -1.0, limits: [-1.5, 1.5], torque_limit: 5}}\n"
+      "object: {polygon: [[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]], mass: 0.3, pose: [0, 0.2, 0]}\n"
+      "goal: {pose: [0, 0.2, 0]}\nfriction: {bounds: [0, 0.1]}\ntilt_deg: 30\n";
+  wham_scene scenes[2];
+  scenes[0] = load_ok("good_full.yaml");
+  wham_error err;
+  ck_assert_int_eq(wham_scene_load_string(text, strlen(text), "<offset>", &scenes[1], &err), WHAM_OK);
+  for (int sc = 0; sc < 2; sc++) {
+    const wham_scene *s = &scenes[sc];
+    for (int k = 0; k < 50; k++) {
+      double th[2] = {-3.0 + 0.12 * k, 2.5 - 0.1 * k}, g_h[2];
+      wham_scene_gravity_torques(s, th, g_h);
+      for (int i = 0; i < 2; i++) {
+        const wham_finger *f = &s->finger[i];
+        if (!f->present) {
+          ck_assert_double_eq(g_h[i], 0.0);
+          continue;
+        }
+        /* vertex mean = centroid for a rectangle */
+        double cx = 0.0, cy = 0.0, h = 1e-6;
+        for (int j = 0; j < f->link.n; j++) cx += f->link.v[j].x, cy += f->link.v[j].y;
+        cx /= f->link.n, cy /= f->link.n;
+        double V1 = f->mass * s->g_eff * (f->joint.y + sin(th[i] + h) * cx + cos(th[i] + h) * cy);
+        double V0 = f->mass * s->g_eff * (f->joint.y + sin(th[i] - h) * cx + cos(th[i] - h) * cy);
+        ck_assert_double_eq_tol(g_h[i], (V1 - V0) / (2 * h), 1e-8);
+      }
     }
   }
+  ck_assert_double_eq_tol(scenes[1].finger[0].com.y, 0.02, 1e-15);
   double g_O[3];
-  wham_scene_gravity_wrench(&s, g_O);
+  wham_scene_gravity_wrench(&scenes[0], g_O);
   ck_assert_double_eq(g_O[0], 0.0);
   ck_assert_double_eq_tol(g_O[1], -0.353 * 9.80 * cos(15 * DEG), 1e-12);
   ck_assert_double_eq(g_O[2], 0.0);
+  wham_scene_gravity_wrench(&scenes[1], g_O);
+  ck_assert_double_eq_tol(g_O[1], -0.3 * 9.81 * cos(30 * DEG), 1e-12);
 }
 END_TEST
 
