@@ -777,8 +777,9 @@ static wham_status check_finger(ctx *c, const wham_finger *f, int side) {
   if ((st = check_finite(c, &f->angle, 1, path, ang_line))) return st;
   if (f->angle < f->limits[0] || f->angle > f->limits[1])
     return fail(c, WHAM_ERR_INVALID_SCENE, ang_line,
-                "%s: the initial angle %g rad lies outside the joint limits [%g, %g] rad", path, f->angle, f->limits[0],
-                f->limits[1]);
+                "%s: the initial angle %g rad (%g deg) lies outside the joint limits [%g, %g] rad ([%g, %g] deg)",
+                path, f->angle, f->angle * 180.0 / WHAM_PI, f->limits[0], f->limits[1], f->limits[0] * 180.0 / WHAM_PI,
+                f->limits[1] * 180.0 / WHAM_PI);
   snprintf(path, sizeof path, "%s.torque_limit", name);
   if ((st = check_positive(c, f->torque_limit, path, "N m", LINE(F_FINGER(side, FJ_TORQUE))))) return st;
   /* derived value, for scenes built in code */

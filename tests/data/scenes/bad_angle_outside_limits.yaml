@@ -1,4 +1,4 @@
-# expect: 10: fingers.left.angle: the initial angle 2.96706 rad lies outside the joint limits [-0.3, 2.8] rad
+# expect: 10: fingers.left.angle: the initial angle 2.96706 rad (170 deg) lies outside the joint limits [-0.3, 2.8] rad ([-17.1887, 160.428] deg)
 name: bad
 palm:
   - [[-0.085, -0.03], [0.085, -0.03], [0.085, 0.0], [-0.085, 0.0]]
