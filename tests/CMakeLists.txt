@@ -17,6 +17,7 @@ endfunction()
 
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
+wham_add_suite(scene test_scene.c)
 
 add_subdirectory(fuzz)
 
@@ -32,9 +33,12 @@ foreach(_f ${_bad_scenes})
   file(STRINGS ${_f} _first LIMIT_COUNT 1)
   if(_first MATCHES "^# expect: ([0-9]+): (.*)$")
     get_filename_component(_name ${_f} NAME_WE)
+    string(REPLACE "\\;" "@SEMI@" _text "${CMAKE_MATCH_2}")
+    string(REPLACE ";" "@SEMI@" _text "${_text}")
+    set(_line ${CMAKE_MATCH_1})
     add_test(NAME cli_${_name}
              COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect> -DINPUT=${_f}
-                     -DEXPECT_LINE=${CMAKE_MATCH_1} "-DEXPECT_TEXT=${CMAKE_MATCH_2}"
+                     -DEXPECT_LINE=${_line} "-DEXPECT_TEXT=${_text}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
   endif()
 endforeach()

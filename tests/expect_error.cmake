@@ -21,6 +21,7 @@ endif()
 if(pos LESS 0)
   message(FATAL_ERROR "stderr does not name ${INPUT}:${EXPECT_LINE}: ${err}")
 endif()
+string(REPLACE "@SEMI@" ";" EXPECT_TEXT "${EXPECT_TEXT}")  # ';' travels escaped
 if(DEFINED EXPECT_TEXT AND NOT EXPECT_TEXT STREQUAL "")
   string(FIND "${err}" "${EXPECT_TEXT}" pos)
   if(pos LESS 0)
