@@ -71,4 +71,5 @@ endforeach()
 add_test(NAME install_outside_program
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/outside
                  -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
+                 -DSANITIZE=${WHAM_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)

@@ -1,6 +1,11 @@
 # Install the build tree into a private prefix, then build and run the
 # outside program against it twice: through find_package(wham) and through
-# pkg-config. -DBUILD_DIR, -DSRC_DIR, -DSCENE, -DWORK
+# pkg-config. -DBUILD_DIR, -DSRC_DIR, -DSCENE, -DWORK, -DSANITIZE (a
+# sanitized libwham needs a sanitized program).
+set(_san "")
+if(SANITIZE)
+  set(_san -fsanitize=address,undefined)
+endif()
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -8,6 +13,7 @@ if(rc)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC_DIR} -B ${WORK}/cm -DCMAKE_PREFIX_PATH=${WORK}/prefix
+                        "-DCMAKE_C_FLAGS=${_san}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc)
   message(FATAL_ERROR "configuring against find_package(wham) failed:\n${out}\n${err}")
@@ -30,7 +36,7 @@ if(rc)
   message(FATAL_ERROR "pkg-config does not know wham")
 endif()
 separate_arguments(flags UNIX_COMMAND "${flags}")
-execute_process(COMMAND cc -std=c11 ${SRC_DIR}/main.c -o ${WORK}/outside-pc ${flags}
+execute_process(COMMAND cc -std=c11 ${_san} ${SRC_DIR}/main.c -o ${WORK}/outside-pc ${flags}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc)
   message(FATAL_ERROR "building with pkg-config failed:\n${err}")
