@@ -3,6 +3,8 @@ add_library(wham
   src/status.c
   src/geom.c
   src/linalg.cpp
+  src/nlopt_qp.c
+  src/statics.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

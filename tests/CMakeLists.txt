@@ -16,6 +16,7 @@ function(wham_add_suite name)
 endfunction()
 
 wham_add_suite(geom test_geom.c)
+wham_add_suite(statics test_statics.c)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

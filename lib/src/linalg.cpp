@@ -16,7 +16,9 @@ extern "C" wham_status wham_linalg_solve(int n, const double *A, const double *b
     Eigen::Map<const RowMat> a(A, n, n);
     Eigen::Map<const Eigen::VectorXd> bb(b, n);
     Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
-    double rc = lu.rcond();
+    // rcond() of a rank-deficient LU estimates from a solve that zeroes the
+    // missing pivots and can look well conditioned: report 0 instead.
+    double rc = lu.isInvertible() ? lu.rcond() : 0.0;
     if (rcond) *rcond = rc;
     if (!(rc >= rcond_min) || !lu.isInvertible()) return WHAM_ERR_SINGULAR;
     Eigen::VectorXd sol = lu.solve(bb);
@@ -70,6 +72,21 @@ extern "C" wham_status wham_linalg_lstsq(int m, int n, const double *A, const do
     Eigen::VectorXd sol = cod.solve(bb);
     if (!sol.allFinite()) return WHAM_ERR_NUMERIC;
     Eigen::Map<Eigen::VectorXd>(x, n) = sol;
+    return WHAM_OK;
+  } catch (const std::bad_alloc &) {
+    return WHAM_ERR_NO_MEMORY;
+  } catch (...) {
+    return WHAM_ERR_SOLVER;
+  }
+}
+
+extern "C" wham_status wham_linalg_det(int n, const double *A, double *det) {
+  if (n <= 0 || !A || !det) return WHAM_ERR_INVALID_ARG;
+  try {
+    Eigen::Map<const RowMat> a(A, n, n);
+    double d = Eigen::PartialPivLU<Eigen::MatrixXd>(a).determinant();
+    if (!std::isfinite(d)) return WHAM_ERR_NUMERIC;
+    *det = d;
     return WHAM_OK;
   } catch (const std::bad_alloc &) {
     return WHAM_ERR_NO_MEMORY;

@@ -27,6 +27,9 @@ int wham_linalg_rank(int m, int n, const double *A, double tol);
  * orthogonal decomposition. */
 wham_status wham_linalg_lstsq(int m, int n, const double *A, const double *b, double *x);
 
+/* Determinant of a square n x n matrix by LU with partial pivoting. */
+wham_status wham_linalg_det(int n, const double *A, double *det);
+
 #ifdef __cplusplus
 }
 #endif
