@@ -1,2 +1,5 @@
 # Benchmarks: built with WHAM_BUILD_BENCH, never run as timed tests. Each
 # prints its figures beside the anchors named in the issues.
+
+add_executable(bench_statics bench_statics.c)
+target_link_libraries(bench_statics PRIVATE wham)
