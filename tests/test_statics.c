@@ -722,11 +722,37 @@ START_TEST(closed_form_nlopt_reference_agree) {
 }
 END_TEST
 
-/* Five contacts (a third support point on the palm edge): NLopt only,
- * checked against the vertex enumeration. */
-START_TEST(nlopt_five_contacts) {
-  srand(99);
-  int nonempty = 0, total = 0;
+/* Other contact counts through NLopt, checked against the vertex
+ * enumeration: 3 (one palm vertex dropped: the range is at most a point),
+ * 5 and 6 (extra support points along the bottom edge, an edge-edge palm
+ * contact written as more than two points). */
+static const int OTHER_N[] = {3, 5, 6};
+
+/* contacts of the four-contact case rearranged to n; xi carried along */
+static void reshape_contacts(tsys *s, const int *xi4, int n, int *xi) {
+  tcon c[8];
+  int x[8];
+  memcpy(c, s->c, sizeof c);
+  for (int i = 0; i < 4; i++) x[i] = xi4[i];
+  if (n == 3) {
+    s->c[0] = c[0], s->c[1] = c[2], s->c[2] = c[3];
+    xi[0] = x[0], xi[1] = x[2], xi[2] = x[3];
+  } else {
+    for (int i = 0; i < 4; i++) xi[i] = x[i];
+    for (int e = 0; e < n - 4; e++) {
+      double w = (e + 1.0) / (n - 3.0);
+      s->c[4 + e] = (tcon){B_PALM, {(1 - w) * c[0].r.x + w * c[1].r.x, 0.0}, {0, 1}};
+      xi[4 + e] = x[0];
+    }
+  }
+  s->nc = n;
+}
+
+START_TEST(nlopt_other_contact_counts) {
+  const int n = OTHER_N[_i];
+  srand(99 + n);
+  int nonempty = 0, total = 0, nlopt3_ok = 0;
+  double worst = 0.0;
   while (total < 100) {
     tcase k;
     random_case(&k);
@@ -738,28 +764,97 @@ START_TEST(nlopt_five_contacts) {
     build_problem(&s, k.vel, 7.0, 0.001, &p4);
     wham_statics_fk_result fk;
     if (wham_statics_fk(&p4, 0.5, NULL, &fk) != WHAM_OK) continue;
-    /* the extra contact: midpoint of the bottom edge, sliding with the others on the palm */
-    s.c[4] = (tcon){B_PALM, {0.5 * (s.c[0].r.x + s.c[1].r.x), 0.0}, {0, 1}};
-    s.nc = 5;
+    int xi[8];
+    reshape_contacts(&s, fk.xi, n, xi);
     wham_statics_problem p;
     build_problem(&s, k.vel, 7.0, 0.001, &p);
-    for (int i = 0; i < 4; i++) p.xi[i] = fk.xi[i];
-    p.xi[4] = fk.xi[0];
-    double mu[5];
-    for (int i = 0; i < 5; i++) mu[i] = urand(0.0, 0.3);
+    for (int i = 0; i < n; i++) p.xi[i] = xi[i];
+    double mu[8];
+    for (int i = 0; i < n; i++) mu[i] = urand(0.0, 0.3);
     wham_statics_range_report rn;
+    wham_statics_method meth = n == 3 ? WHAM_STATICS_CLOSED_FORM : WHAM_STATICS_NLOPT;
     ck_assert_int_eq(wham_statics_torque_range(&p, mu, WHAM_STATICS_AUTO, NULL, &rn), WHAM_OK);
-    ck_assert_int_eq(rn.method, WHAM_STATICS_NLOPT);
+    ck_assert_int_eq(rn.method, meth);
     wham_torque_range ref = {true, 0, 0};
     if (reference_range(&s, 1 - k.vel, mu, p.xi, p.f_min, 7.0, &ref.lo, &ref.hi)) ref.empty = false;
     total++;
-    if (!ref.empty && ref.hi - ref.lo < 1e-7) continue;
-    ck_assert_msg(same_range(rn.range, ref, 1e-8), "nlopt [%.12g %.12g]%d vs reference [%.12g %.12g]%d",
-                  rn.range.lo, rn.range.hi, rn.range.empty, ref.lo, ref.hi, ref.empty);
+    if (n > 3 && !ref.empty && ref.hi - ref.lo < 1e-7) continue;
+    ck_assert_msg(same_range(rn.range, ref, 1e-8), "n %d: nlopt [%.12g %.12g]%d vs reference [%.12g %.12g]%d",
+                  n, rn.range.lo, rn.range.hi, rn.range.empty, ref.lo, ref.hi, ref.empty);
     check_range_forces(&s, &p, mu, &rn);
-    nonempty += !rn.range.empty;
+    if (n == 3) {
+      /* NLopt on the square system: the right answer or a status, never a wrong range */
+      wham_statics_range_report r3;
+      wham_status st3 = wham_statics_torque_range(&p, mu, WHAM_STATICS_NLOPT, NULL, &r3);
+      if (st3 == WHAM_OK) {
+        ck_assert_msg(same_range(r3.range, ref, 1e-8), "n 3: nlopt [%.12g %.12g]%d vs reference [%.12g %.12g]%d",
+                      r3.range.lo, r3.range.hi, r3.range.empty, ref.lo, ref.hi, ref.empty);
+        nlopt3_ok++;
+      }
+    }
+    if (rn.range.empty) continue;
+    nonempty++;
+    double sc = fmax(1.0, fmax(fabs(ref.lo), fabs(ref.hi)));
+    worst = fmax(worst, fmax(fabs(rn.range.lo - ref.lo), fabs(rn.range.hi - ref.hi)) / sc);
+    /* the smallest-norm compressive forces inside the range */
+    wham_statics_forces_report fr;
+    double tau = 0.5 * (rn.range.lo + rn.range.hi);
+    ck_assert_int_eq(wham_statics_forces(&p, mu, tau, WHAM_STATICS_AUTO, NULL, &fr), WHAM_OK);
+    ck_assert_int_eq(fr.method, n < 4 ? WHAM_STATICS_CLOSED_FORM : WHAM_STATICS_NLOPT);
+    ck_assert(fr.compressive);
+    ck_assert_double_lt(balance_residual(&s, 1 - k.vel, mu, p.xi, fr.f, tau), 1e-9);
   }
-  ck_assert_int_gt(nonempty, total / 4);
+  fprintf(stderr, "n = %d: AUTO vs vertex enumeration: %d of %d nonempty, largest relative difference %.3g\n",
+          n, nonempty, total, worst);
+  if (n == 3) fprintf(stderr, "n = 3: NLopt concluded on %d of %d (the others: a status)\n", nlopt3_ok, total);
+  ck_assert_int_gt(nonempty, n == 3 ? 0 : total / 4);
+}
+END_TEST
+
+/* For n != 4 the corner intersection is reported as not proven; look for
+ * interior coefficients where it fails, and check what the report says. */
+START_TEST(robust_corners_five_contacts) {
+  srand(7);
+  int total = 0, nonempty = 0, violations = 0, grid = 0;
+  while (total < 20) {
+    tcase k;
+    random_case(&k);
+    tgeo g;
+    tconf c;
+    if (!make_case(&k, &g, &c)) continue;
+    tsys s = system_at(&g, &c);
+    wham_statics_problem p4;
+    build_problem(&s, k.vel, 7.0, 0.001, &p4);
+    wham_statics_fk_result fk;
+    if (wham_statics_fk(&p4, 0.5, NULL, &fk) != WHAM_OK) continue;
+    int xi[8];
+    reshape_contacts(&s, fk.xi, 5, xi);
+    wham_statics_problem p;
+    build_problem(&s, k.vel, 7.0, 0.001, &p);
+    for (int i = 0; i < 5; i++) p.xi[i] = xi[i];
+    wham_statics_bounds_report br;
+    ck_assert_int_eq(wham_statics_friction_ranges(&p, 0.0, 0.2, WHAM_STATICS_AUTO, true, NULL, &br),
+                     WHAM_OK);
+    ck_assert(!br.robust_exact);
+    ck_assert_int_eq(br.corners, 32);
+    total++;
+    if (br.robust.empty) continue;
+    nonempty++;
+    ck_assert_double_ge(br.robust.lo, br.intersection.lo - 1e-12);
+    ck_assert_double_le(br.robust.hi, br.intersection.hi + 1e-12);
+    for (int code = 0; code < 243; code++) {
+      double mu[5];
+      for (int i = 0, cc = code; i < 5; i++, cc /= 3) mu[i] = 0.2 * (cc % 3) / 2.0;
+      wham_statics_range_report rr;
+      ck_assert_int_eq(wham_statics_torque_range(&p, mu, WHAM_STATICS_AUTO, NULL, &rr), WHAM_OK);
+      grid++;
+      if (rr.range.empty || rr.range.lo > br.robust.lo + 1e-8 || rr.range.hi < br.robust.hi - 1e-8)
+        violations++;
+    }
+  }
+  fprintf(stderr, "n = 5 corner intersection: %d of %d nonempty, %d of %d grid points outside it\n",
+          nonempty, total, violations, grid);
+  ck_assert_int_gt(nonempty, 0);
 }
 END_TEST
 
@@ -1087,7 +1182,8 @@ int main(void) {
   TCase *tr = tcase_create("ranges");
   tcase_set_timeout(tr, 120);
   tcase_add_test(tr, closed_form_nlopt_reference_agree);
-  tcase_add_test(tr, nlopt_five_contacts);
+  tcase_add_loop_test(tr, nlopt_other_contact_counts, 0, 3);
+  tcase_add_test(tr, robust_corners_five_contacts);
   tcase_add_loop_test(tr, forces_at_torque, 0, NCASES);
   tcase_add_loop_test(tr, mirror_symmetry, 0, NCASES);
   tcase_add_loop_test(tr, mu_zero_is_frictionless, 0, NCASES);

@@ -211,8 +211,34 @@ wham_torque_range wham_torque_range_intersect(wham_torque_range a, wham_torque_r
   return range_make(a.lo > b.lo ? a.lo : b.lo, a.hi < b.hi ? a.hi : b.hi);
 }
 
+/* n = 3: eq. (5) is four equations in (f_1, f_2, f_3, tau), so the range
+ * is the single solution when it satisfies the bounds, else empty. */
+static wham_status range_point(const wham_statics_problem *p, const double *M, double rcond_min,
+                               wham_statics_range_report *rep) {
+  double A[16], x[4];
+  double r0[4] = {-p->g_O[0], -p->g_O[1], -p->g_O[2], -g_torque(p)};
+  for (int r = 0; r < 4; r++) {
+    for (int i = 0; i < 3; i++) A[r * 4 + i] = M[r * 3 + i];
+    A[r * 4 + 3] = r == 3 ? -1.0 : 0.0;
+  }
+  wham_status st = wham_linalg_solve(4, A, r0, x, rcond_min, &rep->rcond);
+  if (st != WHAM_OK) return st;
+  rep->method = WHAM_STATICS_CLOSED_FORM;
+  rep->residual = 0.0;
+  bool ok = fabs(x[3]) <= p->tau_limit;
+  for (int i = 0; i < 3; i++) ok = ok && x[i] >= p->f_min;
+  rep->range = ok ? range_make(x[3], x[3]) : range_empty();
+  if (ok) {
+    memcpy(rep->f_lo, x, sizeof(double) * 3);
+    memcpy(rep->f_hi, x, sizeof(double) * 3);
+    rep->residual = residual_m(p, M, x, x[3]);
+  }
+  return WHAM_OK;
+}
+
 static wham_status range_closed(const wham_statics_problem *p, const double *M, double rcond_min,
                                 wham_statics_range_report *rep) {
+  if (p->n == 3) return range_point(p, M, rcond_min, rep);
   double a[4], b[4];
   wham_status st = affine_forces(p, M, rcond_min, a, b, &rep->rcond);
   if (st != WHAM_OK) return st;
@@ -330,12 +356,12 @@ wham_status wham_statics_torque_range(const wham_statics_problem *p, const doubl
   if (method != WHAM_STATICS_AUTO && method != WHAM_STATICS_CLOSED_FORM &&
       method != WHAM_STATICS_NLOPT)
     return WHAM_ERR_INVALID_ARG;
-  if (method == WHAM_STATICS_CLOSED_FORM && p->n != 4) return WHAM_ERR_INVALID_ARG;
+  if (method == WHAM_STATICS_CLOSED_FORM && p->n != 4 && p->n != 3) return WHAM_ERR_INVALID_ARG;
   wham_statics_options o = opt ? *opt : wham_statics_options_default();
   memset(rep, 0, sizeof *rep);
   double M[4 * NMAX];
   equilibrium_matrix(p, mu, M);
-  if (method != WHAM_STATICS_NLOPT && p->n == 4) {
+  if (method != WHAM_STATICS_NLOPT && (p->n == 4 || p->n == 3)) {
     wham_status st = range_closed(p, M, o.rcond_min, rep);
     if (st == WHAM_OK || method == WHAM_STATICS_CLOSED_FORM) return st;
     if (st != WHAM_ERR_SINGULAR) return st;
@@ -364,6 +390,14 @@ wham_status wham_statics_forces(const wham_statics_problem *p, const double *mu,
     st = wham_linalg_solve(4, M, rhs, rep->f, o.rcond_min, NULL);
     if (st == WHAM_OK) rep->method = WHAM_STATICS_CLOSED_FORM;
     else if (method == WHAM_STATICS_CLOSED_FORM || st != WHAM_ERR_SINGULAR) return st;
+  }
+  if (st != WHAM_OK && n < 4) {
+    /* more equations than forces: the least-squares solution, whose
+     * residual says whether eq. (5) can hold at this tau at all */
+    double rhs[4] = {-p->g_O[0], -p->g_O[1], -p->g_O[2], tau - g_torque(p)};
+    st = wham_linalg_lstsq(4, n, M, rhs, rep->f);
+    if (st != WHAM_OK) return st;
+    rep->method = WHAM_STATICS_CLOSED_FORM;
   }
   if (st != WHAM_OK) {
     /* smallest-norm compressive forces: min 1/2 |f|^2 s.t. M f = r(tau), f >= f_min */

@@ -131,8 +131,9 @@ wham_torque_range wham_torque_range_intersect(wham_torque_range a, wham_torque_r
 
 /// How the torque range is computed.
 typedef enum wham_statics_method {
-  WHAM_STATICS_AUTO = 0,        ///< closed form when n = 4 and the equilibrium matrix is nonsingular, else NLopt
-  WHAM_STATICS_CLOSED_FORM = 1, ///< n = 4 only: f_n is affine in tau_T, the range an interval intersection
+  WHAM_STATICS_AUTO = 0,        ///< closed form when n = 3 or 4 and the system is nonsingular, else NLopt
+  WHAM_STATICS_CLOSED_FORM = 1, ///< n = 4: f_n is affine in tau_T, the range an interval intersection;
+                                ///< n = 3: eq. (5) fixes (f_n, tau_T), the range is that point or empty
   WHAM_STATICS_NLOPT = 2        ///< the linear programs of eq. (7) by NLopt's SLSQP, any n
 } wham_statics_method;
 
@@ -155,7 +156,7 @@ typedef struct wham_statics_range_report {
 ///
 /// An empty range is an outcome (rep->range.empty), not an error.
 /// Returns WHAM_ERR_SINGULAR for the closed form with a singular equilibrium
-/// matrix, WHAM_ERR_INVALID_ARG for the closed form with n != 4 or a bad
+/// matrix, WHAM_ERR_INVALID_ARG for the closed form with n not 3 or 4, or a bad
 /// argument, WHAM_ERR_SOLVER / WHAM_ERR_LIMIT when NLopt fails, or stops
 /// at a point that satisfies the constraints but disagrees between the two
 /// programs. A rolling contact (xi = 0) carries no friction, as
@@ -178,7 +179,9 @@ typedef struct wham_statics_forces_report {
 /// equilibrium matrix the unique solution of eq. (5) (closed form, whatever
 /// its signs); otherwise, through NLopt, the smallest-norm f >= f_min that
 /// satisfies eq. (5), or the closest point NLopt reaches when there is none
-/// (then compressive is false or residual large). Returns WHAM_ERR_SINGULAR
+/// (then compressive is false or residual large); for n < 4, where eq. (5)
+/// has more rows than unknowns, the least-squares solution (method
+/// CLOSED_FORM; the residual says whether tau is attainable). Returns WHAM_ERR_SINGULAR
 /// when the closed form is asked for and the matrix is singular.
 wham_status wham_statics_forces(const wham_statics_problem *p, const double *mu, double tau,
                                 wham_statics_method method, const wham_statics_options *opt,
