@@ -418,6 +418,43 @@ static int reference_range(const tsys *s, int T, const double *mu, const int *xi
   return found;
 }
 
+/* det of the 4 x 4 balance matrix of the object and the torque finger,
+ * with columns (n_i - mu_i xi_i t_i, moment, finger moment) */
+static double equilibrium_det(const tsys *s, int T, const double *mu, const int *xi) {
+  double A[16];
+  int body_T = T == WHAM_LEFT ? B_LEFT : B_RIGHT;
+  for (int i = 0; i < 4; i++) {
+    wham_vec2 nn = s->c[i].n, t = tv(-nn.y, nn.x);
+    double k = mu[i] * xi[i];
+    wham_vec2 F = tv(nn.x - k * t.x, nn.y - k * t.y);
+    A[0 * 4 + i] = F.x;
+    A[1 * 4 + i] = F.y;
+    A[2 * 4 + i] = tcross(tsub(s->c[i].r, s->centroid), F);
+    A[3 * 4 + i] = s->c[i].body == body_T ? tcross(tsub(s->c[i].r, s->joint[T]), F) : 0.0;
+  }
+  double det = 1.0;
+  for (int k = 0; k < 4; k++) {
+    int p = k;
+    for (int i = k + 1; i < 4; i++)
+      if (fabs(A[i * 4 + k]) > fabs(A[p * 4 + k])) p = i;
+    if (A[p * 4 + k] == 0.0) return 0.0;
+    if (p != k) {
+      det = -det;
+      for (int j = 0; j < 4; j++) {
+        double t = A[k * 4 + j];
+        A[k * 4 + j] = A[p * 4 + j];
+        A[p * 4 + j] = t;
+      }
+    }
+    det *= A[k * 4 + k];
+    for (int i = k + 1; i < 4; i++) {
+      double m = A[i * 4 + k] / A[k * 4 + k];
+      for (int j = k; j < 4; j++) A[i * 4 + j] -= m * A[k * 4 + j];
+    }
+  }
+  return det;
+}
+
 /* ---- helpers ----------------------------------------------------------- */
 
 static void problem_of_case(const tcase *k, tgeo *g, tconf *c, tsys *s, wham_statics_problem *p,
@@ -1010,7 +1047,7 @@ START_TEST(robust_range_on_grid) {
   }
   ck_assert(same_range(I, wham_torque_range_intersect(br.mu_min, br.mu_max), 0.0));
   /* grid: 5 values per contact, 625 combinations, plus random interior points */
-  wham_torque_range all = {false, -p.tau_limit, p.tau_limit};
+  wham_torque_range all = {false, -p.tau_limit, p.tau_limit}, grid_all = all;
   int checked = 0;
   for (int code = 0; code < 625 + 200; code++) {
     double mu[4];
@@ -1028,6 +1065,7 @@ START_TEST(robust_range_on_grid) {
     ck_assert_int_eq(wham_statics_torque_range(&p, mu, WHAM_STATICS_AUTO, NULL, &rr), WHAM_OK);
     check_range_forces(&s, &p, mu, &rr);
     if (corner) all = wham_torque_range_intersect(all, rr.range);
+    grid_all = wham_torque_range_intersect(grid_all, rr.range);
     if (br.robust_exact && !R.empty) {
       ck_assert_msg(!rr.range.empty, "%s: robust range but empty T(mu)", k->name);
       ck_assert_double_le(rr.range.lo, R.lo + 1e-10);
@@ -1040,6 +1078,21 @@ START_TEST(robust_range_on_grid) {
     }
   }
   if (br.robust_exact) ck_assert(same_range(all, R, 1e-12));
+  /* the corner test of det M, redone here: exact iff one strict sign */
+  int pos = 0, neg = 0;
+  for (int corner = 0; corner < 16; corner++) {
+    double mu[4];
+    for (int i = 0; i < 4; i++) mu[i] = (corner >> i) & 1 ? hi_mu : lo_mu;
+    double d = equilibrium_det(&s, 1 - k->vel, mu, p.xi);
+    pos += d > 0;
+    neg += d < 0;
+  }
+  ck_assert_int_eq(br.robust_exact, pos == 16 || neg == 16);
+  if (!br.robust_exact) {
+    /* M(mu) is singular inside the box: no torque holds at every grid point */
+    ck_assert(R.empty);
+    ck_assert_msg(grid_all.empty, "%s: grid intersection [%g %g]", k->name, grid_all.lo, grid_all.hi);
+  }
   if (br.robust_exact && !R.empty) ck_assert_int_eq(checked, 825);
   if (!R.empty) ck_assert_int_eq(br.intersection_wider, !same_range(I, R, 1e-9));
 }
@@ -1049,7 +1102,7 @@ END_TEST
  * than the robust range; count how often, and check each such report. */
 START_TEST(intersection_wider_found) {
   srand(4242);
-  int wider = 0, robust_nonempty = 0, total = 0;
+  int wider = 0, robust_nonempty = 0, total = 0, det_change = 0, det_change_corners_nonempty = 0;
   while (total < 300) {
     tcase k;
     random_case(&k);
@@ -1067,6 +1120,32 @@ START_TEST(intersection_wider_found) {
                      WHAM_OK);
     total++;
     robust_nonempty += !br.robust.empty;
+    if (!br.robust_exact) {
+      wham_torque_range acc = {false, -7, 7};
+      for (int corner = 0; corner < 16; corner++) {
+        double mu[4];
+        for (int i = 0; i < 4; i++) mu[i] = (corner >> i) & 1 ? 0.3 : 0.0;
+        wham_statics_range_report rr;
+        ck_assert_int_eq(wham_statics_torque_range(&p, mu, WHAM_STATICS_AUTO, NULL, &rr), WHAM_OK);
+        acc = wham_torque_range_intersect(acc, rr.range);
+      }
+      wham_torque_range g = acc;
+      for (int code = 0; code < 6561 && !acc.empty; code++) {
+        double mu[4];
+        for (int i = 0, cc = code; i < 4; i++, cc /= 9) mu[i] = 0.3 * (cc % 9) / 8.0;
+        wham_statics_range_report rr;
+        ck_assert_int_eq(wham_statics_torque_range(&p, mu, WHAM_STATICS_AUTO, NULL, &rr), WHAM_OK);
+        g = wham_torque_range_intersect(g, rr.range);
+      }
+      /* det M changes sign in the box: the library says empty; when the
+       * corners alone would leave torques, a 9^4 grid must cut them down */
+      ck_assert(br.robust.empty);
+      det_change++;
+      if (!acc.empty) {
+        det_change_corners_nonempty++;
+        ck_assert(g.empty || g.hi - g.lo < acc.hi - acc.lo);
+      }
+    }
     if (br.intersection_wider) {
       wider++;
       /* a torque in the intersection but outside the robust range fails at some corner */
@@ -1086,6 +1165,8 @@ START_TEST(intersection_wider_found) {
   }
   fprintf(stderr, "intersection wider than robust in %d of %d configurations (%d robust nonempty)\n",
           wider, total, robust_nonempty);
+  fprintf(stderr, "det M changes sign over [0, 0.3]^4 in %d of %d; corner intersection nonempty in %d of those\n",
+          det_change, total, det_change_corners_nonempty);
   ck_assert_int_gt(robust_nonempty, 0);
 }
 END_TEST

@@ -221,9 +221,12 @@ typedef struct wham_statics_bounds_report {
 /// holds at all 2^4 corners, for every tau: the robust range is the
 /// intersection of the corner ranges. D is itself multilinear, so it keeps
 /// its sign over the box iff it has the same strict sign at every corner;
-/// when it does not, M(mu) is singular somewhere inside, f_j changes sign
-/// through infinity there, and the robust range is reported empty
-/// (robust_exact false). For n != 4 the set of forces for a fixed tau is a
+/// when it does not, M(mu) is singular on a surface through the box. Near
+/// it f = adj(M) r(tau) / det M grows like v (u^T r(tau)) / det M (v, u the
+/// right and left null vectors), with opposite signs on the two sides, so
+/// every tau but the one with u^T r(tau) = 0 fails at some mu in the box:
+/// the robust range is reported empty (robust_exact false), which is exact
+/// up to that single torque. For n != 4 the set of forces for a fixed tau is a
 /// polytope whose shape depends on mu and no such argument holds; the
 /// corner intersection is reported with robust_exact false (the tests
 /// check it on interior grids).
