@@ -1038,6 +1038,16 @@ START_TEST(robust_range_on_grid) {
                    WHAM_OK);
   ck_assert(br.has_robust);
   ck_assert_int_eq(br.corners, 16);
+  /* the same through NLopt at every corner */
+  wham_statics_bounds_report bn;
+  ck_assert_int_eq(wham_statics_friction_ranges(&p, lo_mu, hi_mu, WHAM_STATICS_NLOPT, true, NULL, &bn),
+                   WHAM_OK);
+  ck_assert_int_eq(bn.robust_exact, br.robust_exact);
+  ck_assert_msg(same_range(bn.robust, br.robust, 1e-8), "%s: nlopt [%.12g %.12g]%d closed [%.12g %.12g]%d",
+                k->name, bn.robust.lo, bn.robust.hi, bn.robust.empty, br.robust.lo, br.robust.hi,
+                br.robust.empty);
+  ck_assert(same_range(bn.intersection, br.intersection, 1e-8));
+  ck_assert_int_eq(bn.intersection_wider, br.intersection_wider);
   ck_assert_double_lt(br.residual, 1e-9);
   wham_torque_range I = br.intersection, R = br.robust;
   if (!R.empty) {

@@ -281,6 +281,67 @@ static bool feasible(const wham_statics_problem *p, const double *M, const doubl
   return fabs(tau) <= p->tau_limit + tol;
 }
 
+/* KKT test of an LP answer x of  min c^T x  s.t.  A x = b,  lb <= x <= ub
+ * (A is 4 x N): with the bounds that x meets taken as active, c restricted
+ * to the free variables must be A_F^T y for some y, and the reduced costs
+ * c - A^T y must point out of the active bounds. SLSQP on a linear program
+ * can stop short (its quasi-Newton model of a zero Hessian degenerates);
+ * this certificate tells a finished answer from one to restart. A
+ * degenerate vertex (fewer than 4 free variables) may fail the test
+ * spuriously; that costs restarts, not a wrong answer. */
+static bool lp_optimal(int N, const double *A, const double *c, const double *lb,
+                       const double *ub, const double *x) {
+  double AT[(NMAX + 1) * 4], cf[NMAX + 1], y[4];
+  int state[NMAX + 1], nf = 0;
+  for (int j = 0; j < N; j++) {
+    double atol = 1e-9 * (1.0 + fabs(x[j]));
+    state[j] = x[j] - lb[j] <= atol ? -1 : (ub[j] - x[j] <= atol ? 1 : 0);
+    if (state[j] == 0) {
+      for (int r = 0; r < 4; r++) AT[nf * 4 + r] = A[r * N + j];
+      cf[nf++] = c[j];
+    }
+  }
+  if (nf == 0) {
+    y[0] = y[1] = y[2] = y[3] = 0.0;
+  } else {
+    if (wham_linalg_lstsq(nf, 4, AT, cf, y) != WHAM_OK) return false;
+    for (int k = 0; k < nf; k++) {
+      double s = -cf[k];
+      for (int r = 0; r < 4; r++) s += AT[k * 4 + r] * y[r];
+      if (!(fabs(s) <= 1e-9)) return false;
+    }
+  }
+  for (int j = 0; j < N; j++) {
+    if (state[j] == 0) continue;
+    double d = c[j];
+    for (int r = 0; r < 4; r++) d -= A[r * N + j] * y[r];
+    if (state[j] < 0 && d < -1e-9) return false;
+    if (state[j] > 0 && d > 1e-9) return false;
+  }
+  return true;
+}
+
+/* One of the two programs of eq. (7), from x: solve, then restart SLSQP
+ * from its answer (a fresh quasi-Newton model) until the KKT test passes,
+ * at most three times. *found tells whether x satisfies the constraints. */
+static wham_status lp_solve(const wham_statics_problem *p, const double *M, wham_qp *qp,
+                            const wham_qp_options *qo, double tol, double *x, bool *found,
+                            int *evaluations) {
+  const int n = p->n;
+  *found = false;
+  for (int pass = 0; pass < 4; pass++) {
+    wham_qp_report qr;
+    wham_status st = wham_qp_solve(qp, qo, x, &qr);
+    *evaluations += qr.evaluations;
+    if (st != WHAM_OK && st != WHAM_ERR_LIMIT) return st;
+    *found = feasible(p, M, x, x[n], tol);
+    if (!*found) return st;
+    if (lp_optimal(qp->n, qp->A_eq, qp->c, qp->lb, qp->ub, x)) return WHAM_OK;
+    if (st == WHAM_ERR_LIMIT) return st;
+  }
+  return WHAM_OK;
+}
+
 /* The linear programs of eq. (7) over x = (f_1..f_n, tau). */
 static wham_status range_nlopt(const wham_statics_problem *p, const double *M,
                                const wham_statics_options *o, wham_statics_range_report *rep) {
@@ -304,38 +365,37 @@ static wham_status range_nlopt(const wham_statics_problem *p, const double *M,
   c[n] = 1.0;
 
   /* Start from the smallest-norm solution of the equalities. */
-  wham_status st = wham_linalg_lstsq(4, N, A, beq, x);
+  double x0[NMAX + 1];
+  wham_status st = wham_linalg_lstsq(4, N, A, beq, x0);
   if (st != WHAM_OK)
-    for (int j = 0; j < N; j++) x[j] = 0.0;
+    for (int j = 0; j < N; j++) x0[j] = 0.0;
+  memcpy(x, x0, sizeof(double) * N);
 
   wham_qp qp = {N, 4, c, NULL, A, beq, lb, ub};
   wham_qp_options qo = wham_qp_options_default();
   qo.xtol_rel = o->nlopt_xtol_rel;
   qo.maxeval = o->nlopt_maxeval;
-  wham_qp_report qr;
   double tol = o->feas_tol * rhs_scale(p);
+  bool found = false;
 
   rep->method = WHAM_STATICS_NLOPT;
   rep->rcond = 0.0;
   rep->residual = 0.0;
-  st = wham_qp_solve(&qp, &qo, x, &qr);
-  rep->evaluations = qr.evaluations;
-  if (st != WHAM_OK && st != WHAM_ERR_LIMIT) return st;
-  if (!feasible(p, M, x, x[n], tol)) {
+  st = lp_solve(p, M, &qp, &qo, tol, x, &found, &rep->evaluations);
+  if (st != WHAM_OK) return st;
+  if (!found) {
     /* SLSQP found no point of the polyhedron: the range is empty. */
-    if (st == WHAM_ERR_LIMIT) return st;
     rep->range = range_empty();
     return WHAM_OK;
   }
-  if (st == WHAM_ERR_LIMIT) return st;
   double lo = x[n];
   memcpy(rep->f_lo, x, sizeof(double) * n);
 
-  c[n] = -1.0; /* maximise tau, from the minimiser */
-  st = wham_qp_solve(&qp, &qo, x, &qr);
-  rep->evaluations += qr.evaluations;
+  c[n] = -1.0; /* maximise tau, from the same start */
+  memcpy(x, x0, sizeof(double) * N);
+  st = lp_solve(p, M, &qp, &qo, tol, x, &found, &rep->evaluations);
   if (st != WHAM_OK) return st;
-  if (!feasible(p, M, x, x[n], tol)) return WHAM_ERR_SOLVER;
+  if (!found) return WHAM_ERR_SOLVER;
   double hi = x[n];
   memcpy(rep->f_hi, x, sizeof(double) * n);
   if (hi < lo) {
@@ -464,12 +524,14 @@ wham_status wham_statics_friction_ranges(const wham_statics_problem *p, double m
     acc = wham_torque_range_intersect(acc, rr.range);
     if (rr.residual > rep->residual) rep->residual = rr.residual;
     if (n == 4) {
-      double M[16], det = 0.0;
+      /* the sign of det M, zero when below 1e-12 of Hadamard's bound */
+      double M[16], det = 0.0, bound = 1.0;
       equilibrium_matrix(p, mu, M);
       if ((st = wham_linalg_det(4, M, &det)) != WHAM_OK) return st;
-      int s = det > 0.0 ? 1 : (det < 0.0 ? -1 : 0);
-      if (s == 0 || rr.method != WHAM_STATICS_CLOSED_FORM || (sign != 0 && s != sign))
-        sign_constant = false;
+      for (int i = 0; i < 4; i++)
+        bound *= sqrt(M[i] * M[i] + M[4 + i] * M[4 + i] + M[8 + i] * M[8 + i] + M[12 + i] * M[12 + i]);
+      int s = fabs(det) <= 1e-12 * bound ? 0 : (det > 0.0 ? 1 : -1);
+      if (s == 0 || (sign != 0 && s != sign)) sign_constant = false;
       sign = s;
     }
   }
