@@ -713,7 +713,7 @@ START_TEST(closed_form_nlopt_reference_agree) {
   srand(20240611);
   int nonempty = 0, total = 0;
   double worst = 0.0;
-  while (total < 300) {
+  while (total < 1000) {
     tcase k;
     random_case(&k);
     tgeo g;

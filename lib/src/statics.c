@@ -437,7 +437,7 @@ wham_status wham_statics_forces(const wham_statics_problem *p, const double *mu,
   if (method != WHAM_STATICS_AUTO && method != WHAM_STATICS_CLOSED_FORM &&
       method != WHAM_STATICS_NLOPT)
     return WHAM_ERR_INVALID_ARG;
-  if (method == WHAM_STATICS_CLOSED_FORM && p->n != 4) return WHAM_ERR_INVALID_ARG;
+  if (method == WHAM_STATICS_CLOSED_FORM && p->n > 4) return WHAM_ERR_INVALID_ARG;
   wham_statics_options o = opt ? *opt : wham_statics_options_default();
   memset(rep, 0, sizeof *rep);
   const int n = p->n;

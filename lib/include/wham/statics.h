@@ -175,14 +175,16 @@ typedef struct wham_statics_forces_report {
   wham_statics_method method; ///< the method used
 } wham_statics_forces_report;
 
-/// The contact forces at torque tau: for n = 4 with a nonsingular
-/// equilibrium matrix the unique solution of eq. (5) (closed form, whatever
-/// its signs); otherwise, through NLopt, the smallest-norm f >= f_min that
-/// satisfies eq. (5), or the closest point NLopt reaches when there is none
-/// (then compressive is false or residual large); for n < 4, where eq. (5)
-/// has more rows than unknowns, the least-squares solution (method
-/// CLOSED_FORM; the residual says whether tau is attainable). Returns WHAM_ERR_SINGULAR
-/// when the closed form is asked for and the matrix is singular.
+/// The contact forces at torque tau. For n = 4 with a nonsingular
+/// equilibrium matrix: the unique solution of eq. (5) (closed form, whatever
+/// its signs). For n < 4, where eq. (5) has more rows than unknowns: the
+/// least-squares solution, whatever the method asked for (reported as
+/// CLOSED_FORM; the residual says whether tau is attainable). Otherwise,
+/// through NLopt: the smallest-norm f >= f_min satisfying eq. (5), or the
+/// closest point NLopt reaches when there is none (then compressive is
+/// false). Returns WHAM_ERR_SINGULAR when the closed form is asked for with
+/// n = 4 and the matrix is singular, WHAM_ERR_INVALID_ARG when it is asked
+/// for with n > 4.
 wham_status wham_statics_forces(const wham_statics_problem *p, const double *mu, double tau,
                                 wham_statics_method method, const wham_statics_options *opt,
                                 wham_statics_forces_report *rep);
