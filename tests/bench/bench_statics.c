@@ -1,9 +1,12 @@
 /* Benchmark of the statics module: the median time of one applicable torque
  * range as Phase 2 needs it at every control step (both bounds tau_min and
  * tau_max, at mu_min and at mu_max, and their intersection, eq. 8), by the
- * closed form and by NLopt, and of the 16-corner robust range. Single
- * thread; printed beside the anchor of issue 4 (under 20 us median). */
+ * closed form and by NLopt, of the 16-corner robust range, and of one
+ * forward kinematics solve. One thread pinned to one core; printed beside
+ * the anchor of issue 4 (under 20 us median). */
+#define _GNU_SOURCE /* sched_setaffinity, sched_getcpu */
 #include <math.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -79,7 +82,28 @@ static void time_ranges(const char *label, const wham_statics_problem *p, wham_s
   free(t);
 }
 
+static void time_fk(const wham_statics_problem *p, int samples, int reps) {
+  double *t = malloc(sizeof(double) * samples);
+  if (!t) exit(1);
+  wham_statics_fk_result fk;
+  for (int s = 0; s < samples; s++) {
+    double t0 = now_us();
+    for (int k = 0; k < reps; k++)
+      if (wham_statics_fk(p, -0.5, NULL, &fk) != WHAM_OK) exit(1);
+    t[s] = (now_us() - t0) / reps;
+  }
+  qsort(t, samples, sizeof(double), cmp_double);
+  printf("%-34s median %8.2f us  p90 %8.2f us  (%d samples x %d calls)\n", "forward kinematics (eq. 4, 2)",
+         t[samples / 2], t[(samples * 9) / 10], samples, reps);
+  free(t);
+}
+
 int main(void) {
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  int cpu = sched_getcpu();
+  CPU_SET(cpu >= 0 ? cpu : 0, &one);
+  if (sched_setaffinity(0, sizeof one, &one) != 0) fprintf(stderr, "bench_statics: not pinned\n");
   wham_statics_problem p;
   bench_problem(&p);
   printf("statics: one torque range = tau_min and tau_max at mu_min = 0 and mu_max = 0.1, "
@@ -87,5 +111,6 @@ int main(void) {
   time_ranges("closed form", &p, WHAM_STATICS_CLOSED_FORM, false, 2001, 20);
   time_ranges("NLopt (SLSQP)", &p, WHAM_STATICS_NLOPT, false, 201, 2);
   time_ranges("closed form + robust (16 corners)", &p, WHAM_STATICS_CLOSED_FORM, true, 501, 5);
+  time_fk(&p, 2001, 20);
   return 0;
 }

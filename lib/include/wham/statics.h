@@ -211,6 +211,8 @@ typedef struct wham_statics_bounds_report {
 /// T(mu_min), T(mu_max), their intersection (eq. 8) and, when robust is
 /// true, the robust range over all per-contact coefficients in
 /// [mu_min, mu_max] (needs n <= WHAM_STATICS_MAX_ROBUST, else WHAM_ERR_LIMIT).
+/// With mu_min = mu_max (Phase 1's nominal mu*) every field is T(mu*).
+/// Every range is computed by `method` (AUTO: closed form where it applies).
 ///
 /// Why corners suffice for n = 4. For a fixed tau, tau is in T(mu) iff the
 /// unique f = M(mu)^-1 r(tau) has every f_j >= f_min. Column i of M depends
