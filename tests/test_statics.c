@@ -519,9 +519,13 @@ START_TEST(fk_matches_finite_differences) {
   }
   scale = sqrt(scale);
   ck_assert_double_gt(scale, 1e-3);
-  for (int j = 0; j < 4; j++)
+  double worst = 0.0;
+  for (int j = 0; j < 4; j++) {
     ck_assert_msg(rel_err(a[j], d[j], scale) < 1e-6, "%s: component %d fk %.12g fd %.12g",
                   k->name, j, a[j], d[j]);
+    worst = fmax(worst, rel_err(a[j], d[j], scale));
+  }
+  fprintf(stderr, "%s: FK vs finite differences, relative error %.2g\n", k->name, worst);
   ck_assert_double_eq(fk.joint_velocity[V], 1.0);
   ck_assert_double_eq(fk.joint_velocity[T], fk.torque_finger_velocity);
 }
@@ -712,7 +716,7 @@ static int same_range(wham_torque_range a, wham_torque_range b, double rel) {
 START_TEST(closed_form_nlopt_reference_agree) {
   srand(20240611);
   int nonempty = 0, total = 0;
-  double worst = 0.0;
+  double worst = 0.0, res_closed = 0.0, res_nlopt = 0.0;
   while (total < 1000) {
     tcase k;
     random_case(&k);
@@ -748,12 +752,20 @@ START_TEST(closed_form_nlopt_reference_agree) {
     check_range_forces(&s, &p, mu, &rn);
     if (!rc.range.empty) {
       nonempty++;
+      int T = 1 - k.vel;
+      res_closed = fmax(res_closed, fmax(balance_residual(&s, T, mu, p.xi, rc.f_lo, rc.range.lo),
+                                         balance_residual(&s, T, mu, p.xi, rc.f_hi, rc.range.hi)));
+      if (!rn.range.empty)
+        res_nlopt = fmax(res_nlopt, fmax(balance_residual(&s, T, mu, p.xi, rn.f_lo, rn.range.lo),
+                                         balance_residual(&s, T, mu, p.xi, rn.f_hi, rn.range.hi)));
       double sc = fmax(1.0, fmax(fabs(rc.range.lo), fabs(rc.range.hi)));
       worst = fmax(worst, fmax(fabs(rn.range.lo - rc.range.lo), fabs(rn.range.hi - rc.range.hi)) / sc);
     }
   }
   fprintf(stderr, "closed form vs NLopt: %d of %d ranges nonempty, largest relative difference %.3g\n",
           nonempty, total, worst);
+  fprintf(stderr, "largest balance residual of the end forces: closed form %.2g, NLopt %.2g (N, N m)\n",
+          res_closed, res_nlopt);
   ck_assert_int_gt(nonempty, total / 4);
   ck_assert_double_lt(worst, 1e-8);
 }

@@ -76,8 +76,8 @@ typedef struct wham_statics_options {
                          ///< is rolling (xi = 0) [m/s]; default 1e-12
   double slide_tol_rel;  ///< see slide_tol_abs [1]; default 1e-9
   double feas_tol;       ///< largest equilibrium residual and bound violation accepted from
-                         ///< NLopt, relative to 1 + the largest |entry| of the right-hand
-                         ///< side [1]; default 1e-9
+                         ///< NLopt and by the compressive test of wham_statics_forces,
+                         ///< relative to 1 + max(tau_limit, |g_O|, |g_T|) [1]; default 1e-9
   double nlopt_xtol_rel; ///< NLopt relative step tolerance [1]; default 1e-13
   int nlopt_maxeval;     ///< NLopt evaluation limit per solve; default 500
 } wham_statics_options;
