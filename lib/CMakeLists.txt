@@ -6,6 +6,8 @@ add_library(wham
   src/scene.c
   src/contact.c
   src/linalg.cpp
+  src/nlopt_qp.c
+  src/statics.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

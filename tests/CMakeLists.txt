@@ -18,6 +18,7 @@ endfunction()
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
 wham_add_suite(scene test_scene.c)
+wham_add_suite(statics test_statics.c)
 
 add_subdirectory(fuzz)
 

@@ -4,3 +4,5 @@
 add_executable(bench_scene bench_scene.c)
 target_link_libraries(bench_scene PRIVATE wham)
 target_compile_definitions(bench_scene PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_executable(bench_statics bench_statics.c)
+target_link_libraries(bench_statics PRIVATE wham)
