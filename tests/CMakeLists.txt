@@ -19,6 +19,7 @@ wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
+wham_add_suite(statics_scenes test_statics_scenes.c)
 
 add_subdirectory(fuzz)
 
@@ -74,3 +75,15 @@ add_test(NAME install_outside_program
                  -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
                  -DSANITIZE=${WHAM_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
+
+# wham-inspect's JSON keys are a contract.
+add_test(NAME cli_inspect_json_keys
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --vel-finger left --joint-speed -0.5"
+                 "-DKEYS=contacts.0.body;contacts.0.kind;contacts.0.object_feature;contacts.0.body_feature;contacts.0.point;contacts.0.normal;contacts.0.gap;Gn;Gt;Jn;Jt;fk.object_velocity;fk.torque_finger_velocity;fk.sliding_velocity;torque_range.mu_min;torque_range.mu_max;torque_range.intersection;torque_range.robust;status"
+                 "-DEQUALS=contacts.0.body=palm;contacts.2.body=left;contacts.3.body=right;contacts.0.kind=object_vertex;status=ok"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+add_test(NAME cli_inspect_bad_vel_finger
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml "-DARGS=--vel-finger middle"
+                 "-DEXPECT_TEXT=--vel-finger" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)

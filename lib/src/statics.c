@@ -21,6 +21,7 @@
 
 #include "linalg.h"
 #include "nlopt_qp.h"
+#include "wham/contact.h"
 #include "wham/scene.h"
 
 #define NMAX WHAM_STATICS_MAX_CONTACTS
@@ -565,4 +566,22 @@ bool wham_statics_transition_possible(wham_torque_range before, wham_torque_rang
   wham_torque_range c = wham_torque_range_intersect(before, after);
   if (common) *common = c;
   return !c.empty;
+}
+
+wham_status wham_statics_problem_from_contacts(wham_statics_problem *p, const wham_scene *s,
+                                               const wham_config *q, const wham_contact *c, int n,
+                                               int vel_finger) {
+  if (!p || !s || !q || !c || n < 1 || n > WHAM_STATICS_MAX_CONTACTS) return WHAM_ERR_INVALID_ARG;
+  if (vel_finger != WHAM_LEFT && vel_finger != WHAM_RIGHT) return WHAM_ERR_INVALID_ARG;
+  int tf = vel_finger == WHAM_LEFT ? WHAM_RIGHT : WHAM_LEFT;
+  if (!s->finger[WHAM_LEFT].present || !s->finger[WHAM_RIGHT].present) return WHAM_ERR_INVALID_ARG;
+  double Gn[3 * WHAM_STATICS_MAX_CONTACTS], Gt[3 * WHAM_STATICS_MAX_CONTACTS];
+  double Jn[2 * WHAM_STATICS_MAX_CONTACTS], Jt[2 * WHAM_STATICS_MAX_CONTACTS];
+  wham_status st = wham_contact_matrices(s, q, c, n, Gn, Gt, Jn, Jt);
+  if (st != WHAM_OK) return st;
+  double g_O[3], g_h[2];
+  wham_scene_gravity_wrench(s, g_O);
+  wham_scene_gravity_torques(s, q->theta, g_h);
+  return wham_statics_problem_init(p, n, Gn, Gt, Jn, Jt, g_O, g_h, vel_finger,
+                                   s->finger[tf].torque_limit, s->statics.f_min);
 }

@@ -1,8 +1,137 @@
 #include "inspect.h"
 
+#include <string.h>
+
 #include "cli.h"
 #include "json.h"
 #include "wham/contact.h"
+#include "wham/statics.h"
+
+/* What --vel-finger adds: eq. (4), eq. (2) and the torque ranges. */
+typedef struct statics_out {
+  bool asked;
+  wham_status status;       /* WHAM_OK, or why there is no answer */
+  const char *why;          /* words for the status */
+  bool fk_ok;               /* the forward kinematics has an answer */
+  double joint_speed;
+  wham_statics_fk_result fk;
+  wham_statics_bounds_report ranges;
+} statics_out;
+
+static void compute_statics(const wham_scene *s, const wham_config *q, const wham_contact *c, int n,
+                            const inspect_args *a, statics_out *o) {
+  o->asked = a->vel_finger >= 0;
+  if (!o->asked) return;
+  o->joint_speed = a->have_joint_speed ? a->joint_speed : s->planner.joint_speed;
+  o->why = "ok";
+  if (n != 4) {
+    o->status = WHAM_ERR_INVALID_ARG;
+    o->why = "the quasi-static model needs exactly four contacts";
+    return;
+  }
+  wham_statics_problem p;
+  o->status = wham_statics_problem_from_contacts(&p, s, q, c, n, a->vel_finger);
+  if (o->status != WHAM_OK) {
+    o->why = "the scene needs both fingers";
+    return;
+  }
+  wham_statics_options opt = wham_statics_options_default();
+  o->status = wham_statics_fk(&p, o->joint_speed, &opt, &o->fk);
+  o->fk_ok = o->status == WHAM_OK;
+  if (o->status != WHAM_OK) {
+    o->why = o->status == WHAM_ERR_SINGULAR ? "singular configuration" : wham_status_str(o->status);
+    return;
+  }
+  memcpy(p.xi, o->fk.xi, sizeof p.xi);
+  o->status = wham_statics_friction_ranges(&p, s->friction.mu_min, s->friction.mu_max,
+                                           WHAM_STATICS_AUTO, true, &opt, &o->ranges);
+  if (o->status != WHAM_OK) o->why = wham_status_str(o->status);
+}
+
+static void print_range_text(FILE *out, const char *name, wham_torque_range r) {
+  if (r.empty)
+    fprintf(out, "  %-22s empty\n", name);
+  else
+    fprintf(out, "  %-22s [%9.5f, %9.5f] N m\n", name, r.lo, r.hi);
+}
+
+static void print_statics_text(FILE *out, const wham_scene *s, int n, const statics_out *o, int vf) {
+  fprintf(out, "\nquasi-static model, %s finger velocity-controlled at %g rad/s:\n",
+          vf == WHAM_LEFT ? "left" : "right", o->joint_speed);
+  if (!o->fk_ok) {
+    fprintf(out, "  no answer: %s\n", o->why);
+    return;
+  }
+  const double *v = o->fk.object_velocity;
+  fprintf(out, "  object velocity        (%.6f m/s, %.6f m/s, %.6f rad/s)\n", v[0], v[1], v[2]);
+  fprintf(out, "  torque finger velocity %.6f rad/s\n", o->fk.torque_finger_velocity);
+  for (int i = 0; i < n; i++)
+    fprintf(out, "  contact %d sliding      %+.6f m/s (%s)\n", i, o->fk.sliding_velocity[i],
+            o->fk.xi[i] > 0 ? "+" : o->fk.xi[i] < 0 ? "-" : "rolling");
+  if (o->status != WHAM_OK) {
+    fprintf(out, "  torque range: %s\n", o->why);
+    return;
+  }
+  fprintf(out, "  applicable torque of the %s finger (limit %g N m):\n",
+          vf == WHAM_LEFT ? "right" : "left", s->finger[vf == WHAM_LEFT ? WHAM_RIGHT : WHAM_LEFT].torque_limit);
+  char name[64];
+  snprintf(name, sizeof name, "T(mu_min = %g)", s->friction.mu_min);
+  print_range_text(out, name, o->ranges.mu_min);
+  snprintf(name, sizeof name, "T(mu_max = %g)", s->friction.mu_max);
+  print_range_text(out, name, o->ranges.mu_max);
+  print_range_text(out, "intersection (eq. 8)", o->ranges.intersection);
+  print_range_text(out, "robust (per contact)", o->ranges.robust);
+  if (o->ranges.intersection_wider)
+    fprintf(out, "  note: the two-endpoint intersection is wider than the per-contact robust range\n");
+}
+
+static void json_range(wham_json *j, wham_torque_range r) {
+  if (r.empty) {
+    wham_json_null(j);
+  } else {
+    double v[2] = {r.lo, r.hi};
+    wham_json_numbers(j, v, 2);
+  }
+}
+
+static void print_statics_json(wham_json *j, int n, const statics_out *o) {
+  wham_json_key(j, "fk");
+  if (!o->fk_ok) {
+    wham_json_null(j);
+  } else {
+    wham_json_begin_object(j);
+    wham_json_key(j, "object_velocity");
+    wham_json_numbers(j, o->fk.object_velocity, 3);
+    wham_json_key(j, "torque_finger_velocity");
+    wham_json_number(j, o->fk.torque_finger_velocity);
+    wham_json_key(j, "sliding_velocity");
+    wham_json_numbers(j, o->fk.sliding_velocity, n);
+    wham_json_key(j, "xi");
+    wham_json_begin_array(j);
+    for (int i = 0; i < n; i++) wham_json_int(j, o->fk.xi[i]);
+    wham_json_end_array(j);
+    wham_json_end_object(j);
+  }
+  wham_json_key(j, "torque_range");
+  if (o->status != WHAM_OK) {
+    wham_json_null(j);
+  } else {
+    wham_json_begin_object(j);
+    wham_json_key(j, "mu_min");
+    json_range(j, o->ranges.mu_min);
+    wham_json_key(j, "mu_max");
+    json_range(j, o->ranges.mu_max);
+    wham_json_key(j, "intersection");
+    json_range(j, o->ranges.intersection);
+    wham_json_key(j, "robust");
+    json_range(j, o->ranges.robust);
+    wham_json_key(j, "intersection_wider");
+    wham_json_bool(j, o->ranges.intersection_wider);
+    wham_json_end_object(j);
+  }
+  wham_json_key(j, "status");
+  wham_json_string(j, o->why);
+}
 
 static void print_matrix(FILE *out, const char *name, const double *m, int rows, int cols) {
   fprintf(out, "%s (%d x %d):\n", name, rows, cols);
@@ -15,7 +144,7 @@ static void print_matrix(FILE *out, const char *name, const double *m, int rows,
 
 static void print_text(FILE *out, const wham_scene *s, const wham_config *q, wham_pose frame,
                        const wham_contact *c, int n, const double *Gn, const double *Gt,
-                       const double *Jn, const double *Jt) {
+                       const double *Jn, const double *Jt, const statics_out *so, int vf) {
   fprintf(out, "scene %s (%s)\n", s->name, s->path);
   fprintf(out, "gravity %.4g m/s^2, tilt %.4g deg, in-plane %.4f m/s^2\n", s->gravity,
           s->tilt * 180.0 / WHAM_PI, s->g_eff);
@@ -54,11 +183,12 @@ static void print_text(FILE *out, const wham_scene *s, const wham_config *q, wha
     print_matrix(out, "Jn", Jn, n, 2);
     print_matrix(out, "Jt", Jt, n, 2);
   }
+  if (so->asked) print_statics_text(out, s, n, so, vf);
 }
 
 static void print_json(FILE *out, const wham_scene *s, const wham_config *q, wham_pose frame,
                        const wham_contact *c, int n, const double *Gn, const double *Gt,
-                       const double *Jn, const double *Jt) {
+                       const double *Jn, const double *Jt, const statics_out *so) {
   wham_json j;
   wham_json_init(&j, out);
   wham_json_begin_object(&j);
@@ -103,6 +233,7 @@ static void print_json(FILE *out, const wham_scene *s, const wham_config *q, wha
   wham_json_matrix(&j, Jn, n, 2);
   wham_json_key(&j, "Jt");
   wham_json_matrix(&j, Jt, n, 2);
+  if (so->asked) print_statics_json(&j, n, so);
   wham_json_end_object(&j);
   wham_json_finish(&j);
 }
@@ -138,9 +269,12 @@ int inspect_run(const inspect_args *a, FILE *out, FILE *err) {
   double Gn[3 * WHAM_MAX_CONTACTS], Gt[3 * WHAM_MAX_CONTACTS];
   double Jn[2 * WHAM_MAX_CONTACTS], Jt[2 * WHAM_MAX_CONTACTS];
   wham_contact_matrices(&s, &q, c, n, Gn, Gt, Jn, Jt);
+  statics_out so;
+  memset(&so, 0, sizeof so);
+  compute_statics(&s, &q, c, n, a, &so);
   if (a->json)
-    print_json(out, &s, &q, frame, c, n, Gn, Gt, Jn, Jt);
+    print_json(out, &s, &q, frame, c, n, Gn, Gt, Jn, Jt, &so);
   else
-    print_text(out, &s, &q, frame, c, n, Gn, Gt, Jn, Jt);
+    print_text(out, &s, &q, frame, c, n, Gn, Gt, Jn, Jt, &so, a->vel_finger);
   return WHAM_EXIT_OK;
 }

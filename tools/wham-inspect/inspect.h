@@ -13,6 +13,9 @@ typedef struct inspect_args {
   double config[5];     /* x, y, phi of the object's file frame, theta_left, theta_right */
   bool json;
   double margin;        /* contact margin [m] */
+  int vel_finger;       /* -1: no statics; WHAM_LEFT / WHAM_RIGHT: --vel-finger */
+  bool have_joint_speed;
+  double joint_speed;   /* --joint-speed [rad/s]; default the scene's planner.joint_speed */
 } inspect_args;
 
 /* Load, find contacts, print. Returns a tool exit code (0, 1 or 2). */

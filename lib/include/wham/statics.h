@@ -24,6 +24,8 @@
 
 #include <stdbool.h>
 
+#include "wham/contact.h"
+#include "wham/scene.h"
 #include "wham/status.h"
 
 #ifdef __cplusplus
@@ -249,6 +251,15 @@ wham_status wham_statics_tau_static(wham_torque_range range, double tau_margin, 
 /// intersect; *common (optional) receives the intersection.
 bool wham_statics_transition_possible(wham_torque_range before, wham_torque_range after,
                                       wham_torque_range *common);
+
+/// Fill a problem from a contact set of a scene at configuration q: the
+/// matrices of wham_contact_matrices, gravity from the scene
+/// (wham_scene_gravity_wrench, wham_scene_gravity_torques at q), the torque
+/// finger's torque_limit and statics.f_min. Returns WHAM_ERR_INVALID_ARG when
+/// a finger is missing or n is out of range.
+wham_status wham_statics_problem_from_contacts(wham_statics_problem *p, const wham_scene *s,
+                                               const wham_config *q, const wham_contact *c, int n,
+                                               int vel_finger);
 
 #ifdef __cplusplus
 }
