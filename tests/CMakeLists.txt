@@ -20,3 +20,5 @@ wham_add_suite(geom test_geom.c)
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
