@@ -22,3 +22,8 @@ if(WHAM_BUILD_BENCH)
 endif()
 
 wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
+find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
+wham_add_suite(logger test_logger.c LIBS wham_node)
+target_compile_definitions(test_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
+                           LCM_LOGPLAYER_BIN="${LCM_LOGPLAYER}")
+add_dependencies(test_logger wham-logger)

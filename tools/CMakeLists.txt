@@ -7,3 +7,6 @@ function(wham_add_tool name)
   target_link_libraries(${name} PRIVATE wham ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 endfunction()
+
+add_subdirectory(node)
+wham_add_tool(wham-logger wham-logger/main.c LIBS wham_node)

@@ -1,0 +1,175 @@
+/* wham-logger's logic: an LCM subscriber that writes events with the
+ * eventlog API. Writing in the handler keeps the order of arrival; LCM's
+ * per-subscription queue is made unbounded so that a burst (a plan and a
+ * trajectory among thousands of states) is never dropped while a write
+ * waits on the disk. */
+#include "wham_logger.h"
+
+#include <errno.h>
+#include <lcm/eventlog.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "wham_channels.h"
+#include "wham_node.h"
+
+wham_logger_options wham_logger_options_default(void) {
+  wham_logger_options o = {
+      .out_path = "wham.lcmlog",
+      .channels = WHAM_CHANNELS_ALL,
+      .timeout_s = 0.0,
+      .stop_on_end_of_run = true,
+      .heartbeat_period_s = 0.5,
+      .process_name = "wham-logger",
+      .ready = NULL,
+      .ready_user = NULL,
+  };
+  return o;
+}
+
+typedef struct logger {
+  lcm_eventlog_t *log;
+  const wham_logger_options *opt;
+  wham_logger_report *rep;
+  bool end_of_run;
+  int write_errno; /* set when a write failed */
+  int32_t pid;
+} logger;
+
+static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  logger *lg = user;
+  if (lg->write_errno || (lg->end_of_run && lg->opt->stop_on_end_of_run)) return;
+  lcm_eventlog_event_t ev = {
+      .eventnum = lg->rep->events,
+      .timestamp = rbuf->recv_utime,
+      .channellen = (int32_t)strlen(channel),
+      .datalen = (int32_t)rbuf->data_size,
+      .channel = (char *)channel,
+      .data = rbuf->data,
+  };
+  errno = 0;
+  if (lcm_eventlog_write_event(lg->log, &ev) != 0) {
+    lg->write_errno = errno ? errno : EIO;
+    return;
+  }
+  lg->rep->events++;
+  lg->rep->bytes += rbuf->data_size;
+  if (strcmp(channel, WHAM_CHANNEL_STATUS) != 0) return;
+  wham_status_t st;
+  if (wham_msg_decode(&wham_msg_status, rbuf->data, rbuf->data_size, &st) != WHAM_OK) {
+    lg->rep->bad_status++;
+    return;
+  }
+  if (st.pid == lg->pid && strcmp(st.process, lg->opt->process_name) == 0) lg->rep->own_events++;
+  if (st.end_of_run && !lg->end_of_run) {
+    lg->end_of_run = true;
+    snprintf(lg->rep->ended_by, sizeof lg->rep->ended_by, "%s", st.process);
+  }
+  wham_msg_release(&wham_msg_status, &st);
+}
+
+static void set_err(char *err, size_t n, const char *fmt, const char *a, const char *b) {
+  if (err && n) snprintf(err, n, fmt, a, b);
+}
+
+wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_logger_report *rep_out, char *err,
+                            size_t err_size) {
+  wham_logger_report rep_local;
+  wham_logger_report *rep = rep_out ? rep_out : &rep_local;
+  memset(rep, 0, sizeof *rep);
+  if (err && err_size) err[0] = 0;
+  if (!lcm || !opt || !opt->out_path || !*opt->out_path || !opt->channels || !*opt->channels ||
+      !(opt->timeout_s >= 0) || !(opt->heartbeat_period_s >= 0) || !opt->process_name) {
+    set_err(err, err_size, "%s%s", "invalid logger options", "");
+    return WHAM_ERR_INVALID_ARG;
+  }
+  double t0 = wham_node_monotonic_s();
+  lcm_eventlog_t *log = lcm_eventlog_create(opt->out_path, "w");
+  if (!log) {
+    set_err(err, err_size, "cannot create %s: %s", opt->out_path, strerror(errno));
+    return WHAM_ERR_IO;
+  }
+  logger lg = {.log = log, .opt = opt, .rep = rep, .pid = (int32_t)getpid()};
+  lcm_subscription_t *sub = lcm_subscribe(lcm, opt->channels, on_message, &lg);
+  if (!sub) {
+    lcm_eventlog_destroy(log);
+    set_err(err, err_size, "cannot subscribe to channels '%s'%s", opt->channels, "");
+    return WHAM_ERR_IO;
+  }
+  lcm_subscription_set_queue_capacity(sub, 0);
+
+  wham_heartbeat *hb = NULL;
+  if (opt->heartbeat_period_s > 0) {
+    hb = wham_heartbeat_create(lcm, opt->process_name, opt->heartbeat_period_s);
+    if (!hb) {
+      lcm_unsubscribe(lcm, sub);
+      lcm_eventlog_destroy(log);
+      set_err(err, err_size, "%s%s", "out of memory", "");
+      return WHAM_ERR_NO_MEMORY;
+    }
+    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, 0, "recording");
+  }
+
+  if (opt->ready) opt->ready(lcm, opt->ready_user);
+  wham_status result = WHAM_OK;
+  double last_flush = t0;
+  for (;;) {
+    if (lg.write_errno) break;
+    if (lg.end_of_run && opt->stop_on_end_of_run) {
+      rep->outcome = WHAM_LOGGER_END_OF_RUN;
+      break;
+    }
+    double now = wham_node_monotonic_s();
+    if (opt->timeout_s > 0 && now - t0 >= opt->timeout_s) {
+      rep->outcome = WHAM_LOGGER_TIMEOUT;
+      break;
+    }
+    int wait_ms = 200;
+    if (hb) {
+      wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->events - rep->own_events, "recording");
+      if (wham_heartbeat_poll(hb) != WHAM_OK) wham_node_log("cannot publish a heartbeat");
+      int due = wham_heartbeat_due_ms(hb);
+      if (due < wait_ms) wait_ms = due;
+    }
+    /* a log that stays open for hours holds all but the last half second */
+    if (now - last_flush >= 0.5) {
+      fflush(log->f);
+      last_flush = now;
+    }
+    if (opt->timeout_s > 0) {
+      int left = (int)ceil((opt->timeout_s - (now - t0)) * 1000.0);
+      if (left < wait_ms) wait_ms = left < 0 ? 0 : left;
+    }
+    wham_node_event ev = wham_node_handle(lcm, wait_ms);
+    if (ev == WHAM_NODE_STOP) {
+      rep->outcome = WHAM_LOGGER_SIGNAL;
+      rep->stop_signal = wham_node_stop_signal();
+      break;
+    }
+    if (ev == WHAM_NODE_ERROR) {
+      set_err(err, err_size, "%s%s", "lcm_handle failed", "");
+      result = WHAM_ERR_IO;
+      break;
+    }
+  }
+  /* what has arrived is recorded before the file closes */
+  if (result == WHAM_OK && !lg.write_errno && rep->outcome != WHAM_LOGGER_END_OF_RUN) wham_node_drain(lcm);
+
+  if (hb) {
+    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_DONE, rep->events - rep->own_events, "log closed");
+    wham_heartbeat_destroy(hb);
+  }
+  lcm_unsubscribe(lcm, sub);
+  int flush_failed = fflush(log->f) != 0 || ferror(log->f);
+  int flush_errno = errno;
+  lcm_eventlog_destroy(log);
+  if (lg.write_errno || flush_failed) {
+    set_err(err, err_size, "cannot write %s: %s", opt->out_path,
+            strerror(lg.write_errno ? lg.write_errno : flush_errno));
+    result = WHAM_ERR_IO;
+  }
+  rep->duration_s = wham_node_monotonic_s() - t0;
+  return result;
+}
