@@ -54,6 +54,7 @@ add_custom_command(
   VERBATIM)
 add_custom_target(wham_lcmtypes_python ALL DEPENDS ${_py_out})
 set(WHAM_LCMTYPES_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
+set(WHAM_LCM_TYPES ${WHAM_LCM_TYPES} PARENT_SCOPE)
 
 find_package(Java COMPONENTS Development QUIET)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)

@@ -27,3 +27,17 @@ wham_add_suite(logger test_logger.c LIBS wham_node)
 target_compile_definitions(test_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
                            LCM_LOGPLAYER_BIN="${LCM_LOGPLAYER}")
 add_dependencies(test_logger wham-logger)
+# The lcm package from PyPI decodes what the C encoder wrote (skipped without it).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_decode COMMAND ${Python3_EXECUTABLE}
+           ${PROJECT_SOURCE_DIR}/lcmtypes/test_python_decode.py $<TARGET_FILE:test_messages>
+           ${WHAM_LCMTYPES_PYTHON_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_decode.lcmlog)
+  set_tests_properties(python_decode PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# The jar for lcm-spy holds every type.
+if(TARGET wham_lcmtypes_java)
+  add_test(NAME java_types_jar COMMAND ${CMAKE_COMMAND} -DJAR_EXE=${Java_JAR_EXECUTABLE}
+           -DJAR=${CMAKE_BINARY_DIR}/lcmtypes/wham_types.jar "-DTYPES=${WHAM_LCM_TYPES}"
+           -P ${PROJECT_SOURCE_DIR}/lcmtypes/check_jar.cmake)
+endif()
