@@ -222,11 +222,65 @@ WHAM_MSG_TYPE(config)
 WHAM_MSG_TYPE(contact)
 WHAM_MSG_TYPE(subgoal)
 WHAM_MSG_TYPE(plan)
-WHAM_MSG_TYPE(trajectory)
 WHAM_MSG_TYPE(command)
 WHAM_MSG_TYPE(state)
 WHAM_MSG_TYPE(status)
 WHAM_MSG_TYPE(scene)
+
+/* trajectory_t has the one variable int8_t array (mode). For an empty one,
+ * the generated code calls memcpy() with a NULL pointer (the array of an
+ * empty message, and lcm_malloc(0) when decoding), which C leaves undefined
+ * and UBSan rejects. The encoder is given a non-NULL dummy and an empty
+ * trajectory is decoded here. */
+static uint64_t be64(const unsigned char *b) {
+  uint64_t u = 0;
+  for (int i = 0; i < 8; i++) u = (u << 8) | b[i];
+  return u;
+}
+
+static uint32_t be32(const unsigned char *b) {
+  return ((uint32_t)b[0] << 24) | ((uint32_t)b[1] << 16) | ((uint32_t)b[2] << 8) | (uint32_t)b[3];
+}
+
+static int trajectory_size_thunk(const void *m) { return wham_trajectory_t_encoded_size(m); }
+
+static int trajectory_encode_thunk(void *b, int o, int n, const void *m) {
+  wham_trajectory_t t = *(const wham_trajectory_t *)m;
+  int8_t dummy = 0;
+  if (!t.mode) t.mode = &dummy;
+  return wham_trajectory_t_encode(b, o, n, &t);
+}
+
+static int trajectory_decode_thunk(const void *b, int o, int n, void *m) {
+  /* layout after wham_msg_check(): fingerprint 8, utime 8, scene (int32
+   * length with its NUL, bytes), vel_finger 1, dt 8, tau_limit 8, num_samples 4 */
+  const unsigned char *p = (const unsigned char *)b + o;
+  size_t slen = be32(p + 16);
+  size_t at = 20 + slen; /* vel_finger */
+  if (be32(p + at + 1 + 8 + 8) != 0) return wham_trajectory_t_decode(b, o, n, m);
+  wham_trajectory_t *t = m;
+  memset(t, 0, sizeof *t);
+  uint64_t u = be64(p + 8);
+  memcpy(&t->utime, &u, sizeof u);
+  t->scene = malloc(slen);
+  if (!t->scene) return -1;
+  memcpy(t->scene, p + 20, slen);
+  t->vel_finger = (int8_t)p[at];
+  u = be64(p + at + 1);
+  memcpy(&t->dt, &u, sizeof u);
+  u = be64(p + at + 9);
+  memcpy(&t->tau_limit, &u, sizeof u);
+  t->num_samples = 0;
+  return (int)(at + 1 + 8 + 8 + 4);
+}
+
+static int trajectory_cleanup_thunk(void *m) { return wham_trajectory_t_decode_cleanup(m); }
+
+const wham_msg_type wham_msg_trajectory = {"wham.trajectory_t",      sizeof(wham_trajectory_t),
+                                           __wham_trajectory_t_get_hash, walk_trajectory,
+                                           ok_trajectory,            trajectory_size_thunk,
+                                           trajectory_encode_thunk,  trajectory_decode_thunk,
+                                           trajectory_cleanup_thunk};
 
 const wham_msg_type *const wham_msg_all[WHAM_MSG_NUM_TYPES] = {
     &wham_msg_config, &wham_msg_contact, &wham_msg_subgoal, &wham_msg_plan,  &wham_msg_trajectory,

@@ -4,7 +4,7 @@
 set -e
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
 PKGS="build-essential cmake pkg-config git
-  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  liblcm-dev liblcm-bin liblcm-java libjchart2d-java libglib2.0-dev
   libeigen3-dev libsuitesparse-dev libnlopt-dev libyaml-dev
   check libsubunit-dev libcairo2-dev"
 missing=
