@@ -482,7 +482,7 @@ START_TEST(executable_over_udpm) {
 }
 END_TEST
 
-/* --help exits 0; bad usage exits 2 with a message; an unwritable file exits 1. */
+/* --help exits 0; bad usage, URL or pattern exits 2; an unwritable file or a timeout exits 1. */
 START_TEST(executable_usage) {
   char url[128];
   ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
@@ -496,6 +496,10 @@ START_TEST(executable_usage) {
   ck_assert_int_eq(wait_exit(spawn(bad3, 1), 10), 2);
   char *bad4[] = {WHAM_LOGGER_BIN, "--lcm-url", url, "--out", "/nonexistent-dir/x.lcmlog", NULL};
   ck_assert_int_eq(wait_exit(spawn(bad4, 1), 10), 1);
+  char *bad5[] = {WHAM_LOGGER_BIN, "--lcm-url", "nosuchprovider://", "--out", "/dev/null", NULL};
+  ck_assert_int_eq(wait_exit(spawn(bad5, 1), 10), 2);
+  char *bad6[] = {WHAM_LOGGER_BIN, "--lcm-url", url, "--channels", "(", "--out", "/dev/null", NULL};
+  ck_assert_int_eq(wait_exit(spawn(bad6, 1), 10), 2);
   char *to[] = {WHAM_LOGGER_BIN, "--lcm-url", url, "--out", "/dev/null", "--timeout", "0.2", NULL};
   ck_assert_int_eq(wait_exit(spawn(to, 1), 10), 1);
 }

@@ -15,7 +15,7 @@
 #define WHAM_CHANNEL_STATE "WHAM_STATE"
 /// wham.status_t: heartbeats and the end of the run.
 #define WHAM_CHANNEL_STATUS "WHAM_STATUS"
-/// POSIX extended regular expression matching every channel above (LCM anchors it at both ends).
+/// Regular expression (for lcm_subscribe(), which anchors it at both ends) matching every channel above.
 #define WHAM_CHANNELS_ALL "WHAM_.*"
 
 #endif

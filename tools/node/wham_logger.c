@@ -95,8 +95,9 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
   lcm_subscription_t *sub = lcm_subscribe(lcm, opt->channels, on_message, &lg);
   if (!sub) {
     lcm_eventlog_destroy(log);
-    set_err(err, err_size, "cannot subscribe to channels '%s'%s", opt->channels, "");
-    return WHAM_ERR_IO;
+    /* LCM refuses a pattern GLib cannot compile, and says why on stderr */
+    set_err(err, err_size, "cannot subscribe to channels '%s'%s", opt->channels, " (is it a valid regular expression?)");
+    return WHAM_ERR_INVALID_ARG;
   }
   lcm_subscription_set_queue_capacity(sub, 0);
 

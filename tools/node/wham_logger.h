@@ -19,8 +19,9 @@ extern "C" {
 typedef struct wham_logger_options {
   /// Log file to write; created, or truncated when it exists. Default "wham.lcmlog".
   const char *out_path;
-  /// POSIX extended regular expression of the channels to record; LCM
-  /// anchors it at both ends. Default "WHAM_.*" (every wham channel).
+  /// Regular expression of the channels to record, in the syntax of LCM's
+  /// lcm_subscribe() (GLib's, Perl-like), which anchors it at both ends.
+  /// Default "WHAM_.*" (every wham channel).
   const char *channels;
   /// s of wall time after which recording stops; 0 for no limit. Default 0.
   double timeout_s;
@@ -67,8 +68,8 @@ typedef struct wham_logger_report {
 /// message that has already arrived; the file is flushed and closed on every
 /// return. Its heartbeat counts in its tick the events recorded from others.
 /// Returns WHAM_OK with *rep filled (rep may be NULL); WHAM_ERR_INVALID_ARG
-/// for a NULL lcm or opt, an empty path or channel pattern or a negative
-/// timeout; WHAM_ERR_IO when the file cannot be created or written or LCM
+/// for a NULL lcm or opt, an empty path, a negative timeout or a channel
+/// pattern that LCM refuses; WHAM_ERR_IO when the file cannot be created or written or LCM
 /// fails (then err, when not NULL, holds a message of at most err_size bytes
 /// and *rep what was done until then).
 wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_logger_report *rep, char *err,

@@ -28,11 +28,11 @@ const char *wham_node_url(const char *cli_url) {
 
 lcm_t *wham_node_lcm_create(const char *url, char *err, size_t err_size) {
   lcm_t *lcm = lcm_create(url);
-  if (!lcm && err && err_size)
-    snprintf(err, err_size,
-             "cannot open LCM URL %s (a udpm URL needs a multicast route, e.g. "
-             "'ip route add 224.0.0.0/4 dev lo')",
-             url ? url : "(LCM's default)");
+  if (!lcm && err && err_size) {
+    int udpm = !url || strncmp(url, "udpm://", 7) == 0;
+    snprintf(err, err_size, "cannot open LCM URL %s%s", url ? url : "(LCM's default, udpm)",
+             udpm ? " (udpm needs a multicast route, e.g. 'ip route add 224.0.0.0/4 dev lo')" : "");
+  }
   return lcm;
 }
 

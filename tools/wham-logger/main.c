@@ -15,13 +15,16 @@ static const char usage[] =
     "\n"
     "  --lcm-url URL     LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)\n"
     "  --out FILE        log file, overwritten if it exists (default wham.lcmlog)\n"
-    "  --channels REGEX  channels to record, a POSIX regular expression matched\n"
-    "                    against the whole name (default WHAM_.*)\n"
+    "  --channels REGEX  channels to record, a regular expression matched against\n"
+    "                    the whole name, as lcm_subscribe() does (default WHAM_.*)\n"
     "  --timeout S       stop after S seconds (default: none)\n"
     "  --help            show this text\n"
     "\n"
+    "While recording it publishes a WHAM_STATUS heartbeat (process wham-logger,\n"
+    "state running, tick = events recorded from other processes) every 0.5 s.\n"
+    "\n"
     "Exit status: 0 when the run ended or a signal stopped it, 1 on a timeout or\n"
-    "when the file cannot be written, 2 on bad usage.\n";
+    "when the file cannot be written, 2 on bad usage, URL or channel pattern.\n";
 
 static int bad_usage(const char *what, const char *arg) {
   fprintf(stderr, "wham-logger: %s%s%s\n%s", what, arg ? " " : "", arg ? arg : "", usage);
