@@ -1,2 +1,7 @@
 # Benchmarks: built with WHAM_BUILD_BENCH, never run as timed tests. Each
 # prints its figures beside the anchors named in the issues.
+
+add_executable(bench_logger bench_logger.c)
+target_link_libraries(bench_logger PRIVATE wham_node)
+target_compile_definitions(bench_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>")
+add_dependencies(bench_logger wham-logger)
