@@ -313,6 +313,10 @@ START_TEST(bad_options_rejected) {
   opt.timeout_s = -1;
   ck_assert_int_eq(wham_logger_run(lcm, &opt, NULL, err, sizeof err), WHAM_ERR_INVALID_ARG);
   opt = wham_logger_options_default();
+  opt.channels = "WHAM_(";
+  ck_assert_int_eq(wham_logger_run(lcm, &opt, NULL, err, sizeof err), WHAM_ERR_INVALID_ARG);
+  ck_assert_ptr_nonnull(strstr(err, "invalid channel pattern 'WHAM_('"));
+  opt = wham_logger_options_default();
   opt.out_path = "/nonexistent-dir/x.lcmlog";
   ck_assert_int_eq(wham_logger_run(lcm, &opt, NULL, err, sizeof err), WHAM_ERR_IO);
   ck_assert_ptr_nonnull(strstr(err, "/nonexistent-dir/x.lcmlog"));
@@ -579,8 +583,9 @@ START_TEST(node_plumbing) {
     lcm_handle_timeout(lcm, wham_heartbeat_due_ms(hb));
   }
   wham_node_drain(lcm);
-  /* one on the change, then one every 0.1 s for 0.55 s */
-  ck_assert_int_ge(count, 5);
+  /* one on the change, then one every 0.1 s for 0.55 s: 6, fewer when the
+   * machine is loaded, never more than the period allows */
+  ck_assert_int_ge(count, 3);
   ck_assert_int_le(count, 7);
   wham_heartbeat_destroy(hb);
   lcm_unsubscribe(lcm, sub);

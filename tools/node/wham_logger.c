@@ -6,6 +6,7 @@
 #include "wham_logger.h"
 
 #include <errno.h>
+#include <glib.h>
 #include <lcm/eventlog.h>
 #include <math.h>
 #include <stdio.h>
@@ -85,6 +86,20 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
     set_err(err, err_size, "%s%s", "invalid logger options", "");
     return WHAM_ERR_INVALID_ARG;
   }
+  /* lcm_subscribe() compiles "^PATTERN$" with GLib and, in LCM 1.3.1, leaks
+   * on a pattern it cannot compile: compile it here first, the same way, to
+   * refuse it with GLib's reason. */
+  gchar *anchored = g_strdup_printf("^%s$", opt->channels);
+  GError *rerr = NULL;
+  GRegex *re = g_regex_new(anchored, (GRegexCompileFlags)0, (GRegexMatchFlags)0, &rerr);
+  g_free(anchored);
+  if (!re) {
+    set_err(err, err_size, "invalid channel pattern '%s': %s", opt->channels, rerr ? rerr->message : "?");
+    if (rerr) g_error_free(rerr);
+    return WHAM_ERR_INVALID_ARG;
+  }
+  g_regex_unref(re);
+
   double t0 = wham_node_monotonic_s();
   lcm_eventlog_t *log = lcm_eventlog_create(opt->out_path, "w");
   if (!log) {
@@ -95,9 +110,8 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
   lcm_subscription_t *sub = lcm_subscribe(lcm, opt->channels, on_message, &lg);
   if (!sub) {
     lcm_eventlog_destroy(log);
-    /* LCM refuses a pattern GLib cannot compile, and says why on stderr */
-    set_err(err, err_size, "cannot subscribe to channels '%s'%s", opt->channels, " (is it a valid regular expression?)");
-    return WHAM_ERR_INVALID_ARG;
+    set_err(err, err_size, "cannot subscribe to channels '%s'%s", opt->channels, "");
+    return WHAM_ERR_IO;
   }
   lcm_subscription_set_queue_capacity(sub, 0);
 
