@@ -321,6 +321,17 @@ START_TEST(bad_options_rejected) {
   ck_assert_int_eq(wham_logger_run(lcm, &opt, NULL, err, sizeof err), WHAM_ERR_IO);
   ck_assert_ptr_nonnull(strstr(err, "/nonexistent-dir/x.lcmlog"));
   ck_assert_int_eq(wham_logger_run(NULL, &opt, NULL, err, sizeof err), WHAM_ERR_INVALID_ARG);
+  /* a full disk: the logger stops at the first flush that fails and says so */
+  opt = wham_logger_options_default();
+  opt.out_path = "/dev/full";
+  opt.heartbeat_period_s = 0.05;
+  opt.timeout_s = 10;
+  wham_logger_report rep;
+  double t0 = wham_node_monotonic_s();
+  ck_assert_int_eq(wham_logger_run(lcm, &opt, &rep, err, sizeof err), WHAM_ERR_IO);
+  ck_assert(wham_node_monotonic_s() - t0 < 5);
+  ck_assert_int_gt(rep.events, 0);
+  ck_assert_ptr_nonnull(strstr(err, "cannot write /dev/full"));
   lcm_destroy(lcm);
 }
 END_TEST

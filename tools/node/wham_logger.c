@@ -150,7 +150,10 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
     }
     /* a log that stays open for hours holds all but the last half second */
     if (now - last_flush >= 0.5) {
-      fflush(log->f);
+      if (fflush(log->f) != 0) {
+        lg.write_errno = errno ? errno : EIO; /* a full disk shows here first */
+        break;
+      }
       last_flush = now;
     }
     if (opt->timeout_s > 0) {
