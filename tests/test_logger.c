@@ -520,12 +520,26 @@ START_TEST(executable_usage) {
 }
 END_TEST
 
-/* Counts the heartbeats of this process. */
+/* Counts the heartbeats of this process and keeps the last one's fields. */
+typedef struct beats {
+  int count;
+  int8_t state, end_of_run;
+  int64_t tick;
+  char message[32];
+} beats;
+
 static void on_count(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   (void)ch;
+  beats *b = u;
   wham_status_t st;
   if (wham_msg_decode(&wham_msg_status, rb->data, rb->data_size, &st) != WHAM_OK) return;
-  if (strcmp(st.process, "wham-test") == 0 && st.pid == (int32_t)getpid()) (*(int *)u)++;
+  if (strcmp(st.process, "wham-test") == 0 && st.pid == (int32_t)getpid()) {
+    b->count++;
+    b->state = st.state;
+    b->end_of_run = st.end_of_run;
+    b->tick = st.tick;
+    snprintf(b->message, sizeof b->message, "%s", st.message);
+  }
   wham_msg_release(&wham_msg_status, &st);
 }
 
@@ -577,8 +591,8 @@ START_TEST(node_plumbing) {
   ck_assert_int_eq(wham_node_stop_signal(), 0);
 
   /* the heartbeat publishes at its period and on a change of state */
-  int count = 0;
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_count, &count);
+  beats hbs = {0};
+  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_count, &hbs);
   ck_assert_ptr_null(wham_heartbeat_create(lcm, "x", 0));
   ck_assert_ptr_null(wham_heartbeat_create(NULL, "x", 0.5));
   wham_heartbeat_destroy(NULL);
@@ -596,9 +610,26 @@ START_TEST(node_plumbing) {
   wham_node_drain(lcm);
   /* one on the change, then one every 0.1 s for 0.55 s: 6, fewer when the
    * machine is loaded, never more than the period allows */
-  ck_assert_int_ge(count, 3);
-  ck_assert_int_le(count, 7);
+  ck_assert_int_ge(hbs.count, 3);
+  ck_assert_int_le(hbs.count, 7);
+  ck_assert_int_eq(hbs.state, WHAM_STATUS_T_STATE_RUNNING);
+  ck_assert_int_eq(hbs.tick, 5);
+  ck_assert_str_eq(hbs.message, "go");
+  ck_assert_int_eq(hbs.end_of_run, 0);
+  /* a change of state publishes at once; the end of the run is flagged */
+  int before = hbs.count;
+  ck_assert_int_eq(wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_DONE, 9, "done"), WHAM_OK);
+  ck_assert_int_eq(wham_heartbeat_publish(hb, true), WHAM_OK);
+  wham_node_drain(lcm);
+  ck_assert_int_eq(hbs.count, before + 2);
+  ck_assert_int_eq(hbs.state, WHAM_STATUS_T_STATE_DONE);
+  ck_assert_int_eq(hbs.tick, 9);
+  ck_assert_int_eq(hbs.end_of_run, 1);
   wham_heartbeat_destroy(hb);
+  /* publishing refuses what a receiver would reject */
+  wham_status_t bad = {.process = NULL, .message = ""};
+  ck_assert_int_eq(wham_node_publish(lcm, WHAM_CHANNEL_STATUS, &wham_msg_status, &bad), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_node_publish(NULL, WHAM_CHANNEL_STATUS, &wham_msg_status, &bad), WHAM_ERR_INVALID_ARG);
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
 
