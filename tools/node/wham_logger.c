@@ -175,10 +175,6 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
   /* what has arrived is recorded before the file closes */
   if (result == WHAM_OK && !lg.write_errno && rep->outcome != WHAM_LOGGER_END_OF_RUN) wham_node_drain(lcm);
 
-  if (hb) {
-    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_DONE, rep->events - rep->own_events, "log closed");
-    wham_heartbeat_destroy(hb);
-  }
   lcm_unsubscribe(lcm, sub);
   int flush_failed = fflush(log->f) != 0 || ferror(log->f);
   int flush_errno = errno;
@@ -187,6 +183,12 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
     set_err(err, err_size, "cannot write %s: %s", opt->out_path,
             strerror(lg.write_errno ? lg.write_errno : flush_errno));
     result = WHAM_ERR_IO;
+  }
+  if (hb) {
+    int ok = result == WHAM_OK;
+    wham_heartbeat_set(hb, ok ? WHAM_STATUS_T_STATE_DONE : WHAM_STATUS_T_STATE_FAILED,
+                       rep->events - rep->own_events, ok ? "log closed" : (err && *err ? err : "failed"));
+    wham_heartbeat_destroy(hb);
   }
   rep->duration_s = wham_node_monotonic_s() - t0;
   return result;
