@@ -87,3 +87,24 @@ add_test(NAME cli_inspect_bad_vel_finger
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
                  -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml "-DARGS=--vel-finger middle"
                  "-DEXPECT_TEXT=--vel-finger" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
+find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
+wham_add_suite(logger test_logger.c LIBS wham_node)
+target_compile_definitions(test_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
+                           LCM_LOGPLAYER_BIN="${LCM_LOGPLAYER}")
+add_dependencies(test_logger wham-logger)
+# The lcm package from PyPI decodes what the C encoder wrote (skipped without it).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_decode COMMAND ${Python3_EXECUTABLE}
+           ${PROJECT_SOURCE_DIR}/lcmtypes/test_python_decode.py $<TARGET_FILE:test_messages>
+           ${WHAM_LCMTYPES_PYTHON_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_decode.lcmlog
+           ${PROJECT_SOURCE_DIR}/lcmtypes)
+  set_tests_properties(python_decode PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# The jar for lcm-spy holds every type.
+if(TARGET wham_lcmtypes_java)
+  add_test(NAME java_types_jar COMMAND ${CMAKE_COMMAND} -DJAR_EXE=${Java_JAR_EXECUTABLE}
+           -DJAR=${CMAKE_BINARY_DIR}/lcmtypes/wham_types.jar "-DTYPES=${WHAM_LCM_TYPES}"
+           -P ${PROJECT_SOURCE_DIR}/lcmtypes/check_jar.cmake)
+endif()
