@@ -5,6 +5,8 @@ project(wham VERSION 0.1.0 LANGUAGES C CXX)
 option(WHAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WHAM_BUILD_TESTS "Build the Check test suites" ON)
 option(WHAM_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
+option(WHAM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(BUILD_SHARED_LIBS "Build libwham as a shared library" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -19,11 +21,22 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
+if(WHAM_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WHAM_FUZZ needs clang: CC=clang CXX=clang++ cmake -DWHAM_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(WHAM_SANITIZE ON)
+endif()
+
 if(WHAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -38,6 +51,9 @@ foreach(_ss klu amd colamd btf suitesparseconfig)
   list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_ss}_LIBRARY})
 endforeach()
 
+# Debian's lcm-gen (1.3.1, the same release as liblcm): a newer lcm-gen that
+# a Python package may have put first on PATH writes other code.
+find_program(LCM_GEN lcm-gen PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_subdirectory(lib)
@@ -49,3 +65,5 @@ if(WHAM_BUILD_TESTS)
   pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
   add_subdirectory(tests)
 endif()
+
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wham/scenes FILES_MATCHING PATTERN "*.yaml")

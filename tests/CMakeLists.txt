@@ -21,7 +21,94 @@ wham_add_suite(dynamics test_dynamics.c)
 wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 wham_add_suite(lcp test_lcp.c lcp_gen.c)
+wham_add_suite(scene test_scene.c)
+wham_add_suite(statics test_statics.c)
+wham_add_suite(statics_scenes test_statics_scenes.c)
+
+add_subdirectory(fuzz)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# Command-line refusal of bad scenes: every tests/data/scenes/bad_*.yaml whose
+# first line reads "# expect: LINE: TEXT" must make wham-inspect exit 2 with
+# FILE:LINE: and TEXT on stderr, and print nothing on stdout.
+file(GLOB _bad_scenes ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_*.yaml)
+foreach(_f ${_bad_scenes})
+  file(STRINGS ${_f} _first LIMIT_COUNT 1)
+  if(_first MATCHES "^# expect: ([0-9]+): (.*)$")
+    get_filename_component(_name ${_f} NAME_WE)
+    string(REPLACE "\\;" "@SEMI@" _text "${CMAKE_MATCH_2}")
+    string(REPLACE ";" "@SEMI@" _text "${_text}")
+    set(_line ${CMAKE_MATCH_1})
+    add_test(NAME cli_${_name}
+             COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect> -DINPUT=${_f}
+                     -DEXPECT_LINE=${_line} "-DEXPECT_TEXT=${_text}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+  endif()
+endforeach()
+# Inputs that cannot carry an expectation line of their own.
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${_gen})
+file(WRITE ${_gen}/empty.yaml "")
+string(ASCII 1 2 3 200 255 7 127 27 _garbage)
+file(WRITE ${_gen}/garbage.yaml "${_garbage}\n\t: - [ ] } {")
+foreach(_case empty garbage)
+  add_test(NAME cli_scene_${_case}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect> -DINPUT=${_gen}/${_case}.yaml
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+add_test(NAME cli_scene_missing_file
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml "-DEXPECT_TEXT=No such file"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_inspect_bad_config
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml "-DARGS=--config 1,2,nan,4,5"
+                 "-DEXPECT_TEXT=--config" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+# The main job's first tool runs on every shipped scene.
+foreach(_s paper_hexagon regular_hexagon pentagon)
+  add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
+endforeach()
+
+# The install rules cannot rot: an outside program builds and runs against
+# an installed copy, through find_package(wham) and through pkg-config.
+add_test(NAME install_outside_program
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/outside
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
+                 -DSANITIZE=${WHAM_SANITIZE}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
+
+# wham-inspect's JSON keys are a contract.
+add_test(NAME cli_inspect_json_keys
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --vel-finger left --joint-speed -0.5"
+                 "-DKEYS=contacts.0.body;contacts.0.kind;contacts.0.object_feature;contacts.0.body_feature;contacts.0.point;contacts.0.normal;contacts.0.gap;Gn;Gt;Jn;Jt;fk.object_velocity;fk.torque_finger_velocity;fk.sliding_velocity;torque_range.mu_min;torque_range.mu_max;torque_range.intersection;torque_range.robust;status"
+                 "-DEQUALS=contacts.0.body=palm;contacts.2.body=left;contacts.3.body=right;contacts.0.kind=object_vertex;status=ok"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+add_test(NAME cli_inspect_bad_vel_finger
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
+                 -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml "-DARGS=--vel-finger middle"
+                 "-DEXPECT_TEXT=--vel-finger" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
+find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
+wham_add_suite(logger test_logger.c LIBS wham_node)
+target_compile_definitions(test_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
+                           LCM_LOGPLAYER_BIN="${LCM_LOGPLAYER}")
+add_dependencies(test_logger wham-logger)
+# The lcm package from PyPI decodes what the C encoder wrote (skipped without it).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_decode COMMAND ${Python3_EXECUTABLE}
+           ${PROJECT_SOURCE_DIR}/lcmtypes/test_python_decode.py $<TARGET_FILE:test_messages>
+           ${WHAM_LCMTYPES_PYTHON_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_decode.lcmlog
+           ${PROJECT_SOURCE_DIR}/lcmtypes)
+  set_tests_properties(python_decode PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# The jar for lcm-spy holds every type.
+if(TARGET wham_lcmtypes_java)
+  add_test(NAME java_types_jar COMMAND ${CMAKE_COMMAND} -DJAR_EXE=${Java_JAR_EXECUTABLE}
+           -DJAR=${CMAKE_BINARY_DIR}/lcmtypes/wham_types.jar "-DTYPES=${WHAM_LCM_TYPES}"
+           -P ${PROJECT_SOURCE_DIR}/lcmtypes/check_jar.cmake)
 endif()

@@ -13,7 +13,10 @@
  * any failure the caller's scene is zeroed. */
 #include "wham/scene.h"
 
+#include "wham/alloc.h"
+
 #include <errno.h>
+#include <locale.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,15 +108,15 @@ typedef struct node {
 static void node_free(node *n) {
   if (!n) return;
   for (int i = 0; i < n->n; i++) node_free(n->kid[i]);
-  free(n->kid);
-  free(n->str);
-  free(n);
+  wham_free(n->kid);
+  wham_free(n->str);
+  wham_free(n);
 }
 
 static bool node_append(node *parent, node *kid) {
   if (parent->n == parent->cap) {
     int cap = parent->cap ? 2 * parent->cap : 8;
-    node **k = realloc(parent->kid, (size_t)cap * sizeof *k);
+    node **k = wham_realloc(parent->kid, (size_t)cap * sizeof *k);
     if (!k) return false;
     parent->kid = k;
     parent->cap = cap;
@@ -138,7 +141,10 @@ static wham_status yaml_failure(ctx *c, const yaml_parser_t *p, const char *text
     return fail(c, WHAM_ERR_PARSE, line, "not a YAML text file: %s (byte %zu)",
                 p->problem ? p->problem : "unreadable characters", p->problem_offset);
   }
-  int line = (int)p->problem_mark.line + 1;
+  /* At the end of the text libyaml may mark the line after the last one. */
+  int line = (int)p->problem_mark.line + 1, last = line_of_offset(text, len, len);
+  if (len > 0 && text[len - 1] == '\n') last--;
+  if (line > last) line = last > 0 ? last : 1;
   if (p->context)
     return fail(c, WHAM_ERR_PARSE, line, "YAML syntax error: %s (%s on line %d)",
                 p->problem ? p->problem : "malformed text", p->context, (int)p->context_mark.line + 1);
@@ -186,7 +192,7 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
                     SCENE_MAX_NODES);
           break;
         }
-        nd = calloc(1, sizeof *nd);
+        nd = wham_calloc(1, sizeof *nd);
         if (!nd) {
           st = fail(c, WHAM_ERR_NO_MEMORY, line, "out of memory while parsing");
           break;
@@ -196,9 +202,9 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
           nd->type = N_SCALAR;
           nd->plain = ev.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
           nd->len = ev.data.scalar.length;
-          nd->str = malloc(nd->len + 1);
+          nd->str = wham_malloc(nd->len + 1);
           if (!nd->str) {
-            free(nd);
+            wham_free(nd);
             st = fail(c, WHAM_ERR_NO_MEMORY, line, "out of memory while parsing");
             break;
           }
@@ -207,9 +213,12 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
         } else {
           nd->type = ev.type == YAML_SEQUENCE_START_EVENT ? N_SEQ : N_MAP;
         }
+        /* A list or mapping that is the value of a key starts, for the
+         * user, on the line of its key (libyaml marks its first item). */
+        if (nd->type != N_SCALAR && depth > 0 && stack[depth - 1]->type == N_MAP && stack[depth - 1]->n % 2 == 1)
+          nd->line = stack[depth - 1]->kid[stack[depth - 1]->n - 1]->line;
         if (depth == 0) {
-          node_free(top); /* cannot hold anything: one document, one top node */
-          top = nd;
+          top = nd; /* the one top node: a second document is refused above */
         } else if (!node_append(stack[depth - 1], nd)) {
           node_free(nd);
           st = fail(c, WHAM_ERR_NO_MEMORY, line, "out of memory while parsing");
@@ -237,10 +246,7 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
     node_free(top);
     return st;
   }
-  if (!top) {
-    node_free(top);
-    return fail(c, WHAM_ERR_PARSE, 0, "the file is empty (it holds no YAML document)");
-  }
+  if (!top) return fail(c, WHAM_ERR_PARSE, 0, "the file is empty (it holds no YAML document)");
   *root = top;
   return WHAM_OK;
 }
@@ -250,7 +256,9 @@ static wham_status build_tree(ctx *c, const char *text, size_t len, node **root)
 
 static const char *type_name(const node *n) {
   switch (n->type) {
-    case N_SCALAR: return "a single value";
+    case N_SCALAR:
+      if (n->plain && (n->len == 0 || strcmp(n->str, "~") == 0 || strcmp(n->str, "null") == 0)) return "nothing";
+      return n->plain ? "a single value" : "quoted text";
     case N_SEQ: return "a list";
     case N_MAP: return "a mapping";
   }
@@ -352,8 +360,26 @@ static wham_status get_num(ctx *c, const node *n, const char *path, double *out)
                 path, n->str);
   if (strlen(n->str) != n->len || !decimal_syntax(n->str))
     return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' is not a decimal number", path, n->str);
-  errno = 0;
-  double v = strtod(n->str, NULL);
+  /* strtod reads the decimal point of the current locale (LC_NUMERIC);
+   * YAML's is always '.', so put the locale's in its place. */
+  char buf[160];
+  const char *dp = localeconv()->decimal_point;
+  size_t dl = dp && dp[0] ? strlen(dp) : 1, o = 0;
+  if (n->len + dl >= sizeof buf)
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: the number '%.40s...' is too long", path, n->str);
+  for (const char *q = n->str; *q; q++) {
+    if (*q == '.' && dp && dp[0]) {
+      memcpy(buf + o, dp, dl);
+      o += dl;
+    } else {
+      buf[o++] = *q;
+    }
+  }
+  buf[o] = '\0';
+  char *end;
+  double v = strtod(buf, &end);
+  if (*end != '\0')
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' could not be read as a number", path, n->str);
   if (!isfinite(v))
     return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: '%.40s' is out of the range of a double", path, n->str);
   *out = v;
@@ -363,8 +389,7 @@ static wham_status get_num(ctx *c, const node *n, const char *path, double *out)
 /* A non-negative integer up to `max`. */
 static wham_status get_uint(ctx *c, const node *n, const char *path, uint64_t max, uint64_t *out) {
   if (n->type != N_SCALAR || !n->plain || is_null(n))
-    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: expected a whole number, found %s", path,
-                n->type == N_SCALAR ? "something else" : type_name(n));
+    return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: expected a whole number, found %s", path, type_name(n));
   const char *p = n->str;
   if (*p == '+') p++;
   bool digits = *p != '\0';
@@ -754,8 +779,9 @@ static wham_status check_finger(ctx *c, const wham_finger *f, int side) {
   if ((st = check_finite(c, &f->angle, 1, path, ang_line))) return st;
   if (f->angle < f->limits[0] || f->angle > f->limits[1])
     return fail(c, WHAM_ERR_INVALID_SCENE, ang_line,
-                "%s: the initial angle %g rad lies outside the joint limits [%g, %g] rad", path, f->angle, f->limits[0],
-                f->limits[1]);
+                "%s: the initial angle %g rad (%g deg) lies outside the joint limits [%g, %g] rad ([%g, %g] deg)",
+                path, f->angle, f->angle * 180.0 / WHAM_PI, f->limits[0], f->limits[1], f->limits[0] * 180.0 / WHAM_PI,
+                f->limits[1] * 180.0 / WHAM_PI);
   snprintf(path, sizeof path, "%s.torque_limit", name);
   if ((st = check_positive(c, f->torque_limit, path, "N m", LINE(F_FINGER(side, FJ_TORQUE))))) return st;
   /* derived value, for scenes built in code */
@@ -764,6 +790,14 @@ static wham_status check_finger(ctx *c, const wham_finger *f, int side) {
   if (!(wham_norm(wham_sub(com, f->com)) <= tol))
     return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_FINGER(side, FJ_LINK)),
                 "%s.com: must be the centroid of the link polygon (%g, %g) m", name, com.x, com.y);
+  /* parallel axis theorem: about the joint at least the inertia of a point
+   * mass at the com */
+  double point = f->mass * wham_dot(f->com, f->com);
+  if (!(f->inertia > point))
+    return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_FINGER(side, FJ_INERTIA)),
+                "%s.inertia: %g kg m^2 about the joint is not above %g kg m^2, that of the mass at the link's "
+                "centroid alone (parallel axis theorem)",
+                name, f->inertia, point);
   return WHAM_OK;
 }
 
@@ -903,13 +937,13 @@ wham_status wham_scene_validate(const wham_scene *scene, wham_error *err) {
 
 wham_status wham_scene_load_string(const char *text, size_t len, const char *name, wham_scene *scene, wham_error *err) {
   if (err) memset(err, 0, sizeof *err);
-  ctx *c = calloc(1, sizeof *c);
-  wham_scene *s = calloc(1, sizeof *s);
+  ctx *c = wham_calloc(1, sizeof *c);
+  wham_scene *s = wham_calloc(1, sizeof *s);
   wham_status st = WHAM_OK;
   if (scene) memset(scene, 0, sizeof *scene);
   if (!c || !s) {
-    free(c);
-    free(s);
+    wham_free(c);
+    wham_free(s);
     if (err) snprintf(err->message, sizeof err->message, "out of memory");
     return WHAM_ERR_NO_MEMORY;
   }
@@ -932,8 +966,8 @@ wham_status wham_scene_load_string(const char *text, size_t len, const char *nam
     node_free(root);
   }
   if (st == WHAM_OK) *scene = *s;
-  free(s);
-  free(c);
+  wham_free(s);
+  wham_free(c);
   return st;
 }
 
@@ -947,28 +981,45 @@ wham_status wham_scene_load(const char *path, wham_scene *scene, wham_error *err
   if (!path || !scene) return fail(&c, WHAM_ERR_INVALID_ARG, 0, "no %s given", path ? "scene to fill" : "file name");
   FILE *fp = fopen(path, "rb");
   if (!fp) return fail(&c, WHAM_ERR_IO, 0, "cannot open the scene file: %s", strerror(errno));
-  /* Read at most one byte past the bound, so that a larger file is refused
-   * without reading it all. */
-  size_t cap = SCENE_MAX_BYTES + 1;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(fp);
-    return fail(&c, WHAM_ERR_NO_MEMORY, 0, "out of memory");
+  /* Read in growing chunks up to one byte past the bound, so that a larger
+   * file is refused without reading it all. */
+  size_t cap = 0, len = 0;
+  char *buf = NULL;
+  int read_errno = 0;
+  bool bad = false;
+  while (len <= SCENE_MAX_BYTES) {
+    if (len == cap) {
+      size_t ncap = cap ? 2 * cap : 8192;
+      if (ncap > SCENE_MAX_BYTES + 1) ncap = SCENE_MAX_BYTES + 1;
+      char *nb = wham_realloc(buf, ncap);
+      if (!nb) {
+        wham_free(buf);
+        fclose(fp);
+        return fail(&c, WHAM_ERR_NO_MEMORY, 0, "out of memory");
+      }
+      buf = nb;
+      cap = ncap;
+    }
+    errno = 0;
+    size_t got = fread(buf + len, 1, cap - len, fp);
+    len += got;
+    if (got == 0 || len < cap) {
+      read_errno = errno;
+      bad = ferror(fp) != 0;
+      if (bad || feof(fp)) break;
+    }
   }
-  size_t len = fread(buf, 1, cap, fp);
-  int read_errno = errno;
-  bool bad = ferror(fp) != 0;
   fclose(fp);
   if (bad) {
-    free(buf);
+    wham_free(buf);
     return fail(&c, WHAM_ERR_IO, 0, "cannot read the scene file: %s", strerror(read_errno));
   }
   if (len > SCENE_MAX_BYTES) {
-    free(buf);
+    wham_free(buf);
     return fail(&c, WHAM_ERR_PARSE, 0, "the file is larger than %u bytes; scene files are small", SCENE_MAX_BYTES);
   }
   wham_status st = wham_scene_load_string(buf, len, path, scene, err);
-  free(buf);
+  wham_free(buf);
   return st;
 }
 

@@ -3,3 +3,13 @@
 add_executable(bench_sim bench_sim.c)
 target_link_libraries(bench_sim PRIVATE wham)
 target_compile_definitions(bench_sim PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+
+add_executable(bench_scene bench_scene.c)
+target_link_libraries(bench_scene PRIVATE wham)
+target_compile_definitions(bench_scene PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_executable(bench_statics bench_statics.c)
+target_link_libraries(bench_statics PRIVATE wham)
+add_executable(bench_logger bench_logger.c)
+target_link_libraries(bench_logger PRIVATE wham_node)
+target_compile_definitions(bench_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>")
+add_dependencies(bench_logger wham-logger)

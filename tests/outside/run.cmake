@@ -1,0 +1,50 @@
+# Install the build tree into a private prefix, then build and run the
+# outside program against it twice: through find_package(wham) and through
+# pkg-config. -DBUILD_DIR, -DSRC_DIR, -DSCENE, -DWORK, -DSANITIZE (a
+# sanitized libwham needs a sanitized program).
+set(_san "")
+if(SANITIZE)
+  set(_san -fsanitize=address,undefined)
+endif()
+file(REMOVE_RECURSE ${WORK})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/prefix
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(rc)
+  message(FATAL_ERROR "cmake --install failed: ${rc}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC_DIR} -B ${WORK}/cm -DCMAKE_PREFIX_PATH=${WORK}/prefix
+                        "-DCMAKE_C_FLAGS=${_san}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "configuring against find_package(wham) failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK}/cm RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "building against find_package(wham) failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${WORK}/cm/outside ${SCENE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "outside (find_package) failed: ${rc}\n${out}\n${err}")
+endif()
+message(STATUS "find_package: ${out}")
+file(GLOB_RECURSE _pc ${WORK}/prefix/*/wham.pc)
+get_filename_component(_pcdir "${_pc}" DIRECTORY)
+set(ENV{PKG_CONFIG_PATH} "${_pcdir}")
+execute_process(COMMAND pkg-config --cflags --libs wham OUTPUT_VARIABLE flags RESULT_VARIABLE rc
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(rc)
+  message(FATAL_ERROR "pkg-config does not know wham")
+endif()
+separate_arguments(flags UNIX_COMMAND "${flags}")
+execute_process(COMMAND cc -std=c11 ${_san} ${SRC_DIR}/main.c -o ${WORK}/outside-pc ${flags}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "building with pkg-config failed:\n${err}")
+endif()
+string(REGEX MATCH "-L([^ ;]+)" _l "${flags}")
+set(ENV{LD_LIBRARY_PATH} "${CMAKE_MATCH_1}")
+execute_process(COMMAND ${WORK}/outside-pc ${SCENE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "outside (pkg-config) failed: ${rc}\n${out}\n${err}")
+endif()
+message(STATUS "pkg-config: ${out}")
