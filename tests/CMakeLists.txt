@@ -112,3 +112,27 @@ if(TARGET wham_lcmtypes_java)
            -DJAR=${CMAKE_BINARY_DIR}/lcmtypes/wham_types.jar "-DTYPES=${WHAM_LCM_TYPES}"
            -P ${PROJECT_SOURCE_DIR}/lcmtypes/check_jar.cmake)
 endif()
+# wham-sim: bad input exits 2 with one clear message, the shipped scenes run,
+# and a JSON sample carries the keys of its contract.
+add_test(NAME cli_sim_bad_scene
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_negative_mass.yaml
+                 -DEXPECT_LINE=15 "-DEXPECT_TEXT=object.mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_sim_missing_file
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml
+                 "-DEXPECT_TEXT=No such file" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+foreach(_case "mu=--mu -0.1" "torques=--torques 1,nan" "duration=--duration 0" "seed=--seed -3")
+  string(REGEX MATCH "^([a-z]+)=(.*)$" _m "${_case}")
+  add_test(NAME cli_sim_bad_${CMAKE_MATCH_1}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                   "-DARGS=${CMAKE_MATCH_2}" "-DEXPECT_TEXT=--${CMAKE_MATCH_1}" -DNO_NAME=ON
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+foreach(_s paper_hexagon regular_hexagon pentagon)
+  add_test(NAME cli_sim_${_s} COMMAND wham-sim ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --duration 0.5 --mu random)
+endforeach()
+add_test(NAME cli_sim_json_keys
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim>
+                 "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --duration 0.01 --sample 0.01"
+                 "-DKEYS=t;object;object.2;joints;joints.1;contacts.0.body;contacts.0.point;contacts.0.normal;contacts.0.p_n;contacts.0.mode"
+                 "-DEQUALS=contacts.0.body=palm;contacts.2.body=left;contacts.3.body=right;contacts.0.mode=rolling"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
