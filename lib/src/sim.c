@@ -65,6 +65,9 @@ wham_sim_options wham_sim_options_default(const wham_scene *scene) {
   o.vel_tol = 1e-6;
   o.impulse_tol = 1e-9;
   o.lcp = wham_lcp_options_default();
+  /* at most 4 * WHAM_MAX_CONTACTS + 4 rows: the dense back end, which
+   * allocates nothing once the workspace exists */
+  o.lcp.backend = WHAM_LCP_BACKEND_DENSE;
   return o;
 }
 

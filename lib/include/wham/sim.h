@@ -63,7 +63,8 @@ typedef struct wham_sim_options {
   bool saturate;              ///< clamp torques to the fingers' torque_limit; default true
   double vel_tol;             ///< contact mode tolerance on speeds [m/s]; default 1e-6
   double impulse_tol;         ///< contact mode tolerance on normal impulses [N s]; default 1e-9
-  wham_lcp_options lcp;       ///< solver settings; default wham_lcp_options_default()
+  wham_lcp_options lcp;       ///< solver settings; default wham_lcp_options_default() with the dense
+                              ///< back end (no allocation in a step)
 } wham_sim_options;
 
 /// The defaults documented on each field, taken from scene where they say so.
