@@ -8,7 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wham/alloc.h"
 #include "wham/contact.h"
+#include "wham/dynamics.h"
 #include "wham/scene.h"
 #include "wham/sim.h"
 #include "wham-sim/simtool.h"
@@ -336,6 +338,49 @@ START_TEST(shipped_scenes_stay_apart) {
 }
 END_TEST
 
+/* Steps allocate nothing through the wham allocator, and a failed
+ * allocation at creation is reported, not crashed on. */
+static long n_allocs = 0;
+static long fail_after = -1;
+static void *count_malloc(size_t n) {
+  if (fail_after >= 0 && n_allocs >= fail_after) return NULL;
+  n_allocs++;
+  return malloc(n);
+}
+static void *count_calloc(size_t c, size_t n) {
+  if (fail_after >= 0 && n_allocs >= fail_after) return NULL;
+  n_allocs++;
+  return calloc(c, n);
+}
+static void *count_realloc(void *p, size_t n) {
+  n_allocs++;
+  return realloc(p, n);
+}
+
+START_TEST(steps_do_not_allocate) {
+  wham_scene s = load(WHAM_SCENES "/paper_hexagon.yaml");
+  wham_allocator a = {count_malloc, count_calloc, count_realloc, free};
+  wham_set_allocator(&a);
+  n_allocs = 0;
+  fail_after = 0;
+  wham_status st = WHAM_OK;
+  ck_assert_ptr_null(wham_sim_create(&s, NULL, &st));
+  ck_assert_int_eq(st, WHAM_ERR_NO_MEMORY);
+  ck_assert_ptr_null(wham_dyn_workspace_create());
+  fail_after = -1;
+  wham_sim *sim = wham_sim_create(&s, NULL, &st);
+  ck_assert_ptr_nonnull(sim);
+  double th[2] = {s.finger[0].angle, s.finger[1].angle}, tau[2];
+  wham_scene_gravity_torques(&s, th, tau);
+  tau[0] -= 0.5;
+  long before = n_allocs;
+  for (int i = 0; i < 1000; i++) ck_assert_int_eq(wham_sim_step(sim, tau), WHAM_OK);
+  ck_assert_int_eq(n_allocs, before);
+  wham_sim_destroy(sim);
+  wham_set_allocator(NULL);
+}
+END_TEST
+
 /* Same scene, torques and seed: bit-identical state after 10,000 steps. */
 static uint64_t run_hash(const wham_scene *s, uint64_t seed, int steps) {
   wham_sim_options o = wham_sim_options_default(s);
@@ -544,6 +589,7 @@ int main(void) {
   tcase_add_test(tc, energy_does_not_grow);
   tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, determinism);
+  tcase_add_test(tc, steps_do_not_allocate);
   tcase_add_test(tc, shipped_scenes_stay_apart);
   tcase_add_test(tc, random_mu_per_contact);
   tcase_add_test(tc, bad_input_keeps_state);

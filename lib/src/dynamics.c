@@ -21,6 +21,8 @@
  * lives in the workspace, so a step allocates nothing. */
 #include "wham/dynamics.h"
 
+#include "wham/alloc.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,11 +80,11 @@ wham_dyn_options wham_dyn_options_default(void) {
 }
 
 wham_dyn_workspace *wham_dyn_workspace_create(void) {
-  wham_dyn_workspace *ws = calloc(1, sizeof *ws);
+  wham_dyn_workspace *ws = wham_calloc(1, sizeof *ws);
   if (!ws) return NULL;
   ws->lcp = wham_lcp_workspace_create(NF_MAX + NC_MAX);
   if (!ws->lcp) {
-    free(ws);
+    wham_free(ws);
     return NULL;
   }
   return ws;
@@ -91,7 +93,7 @@ wham_dyn_workspace *wham_dyn_workspace_create(void) {
 void wham_dyn_workspace_destroy(wham_dyn_workspace *ws) {
   if (!ws) return;
   wham_lcp_workspace_destroy(ws->lcp);
-  free(ws);
+  wham_free(ws);
 }
 
 static bool finite_all(const double *v, int n) {

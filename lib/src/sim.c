@@ -18,6 +18,8 @@
  * penetrating). */
 #include "wham/sim.h"
 
+#include "wham/alloc.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -125,14 +127,14 @@ wham_sim *wham_sim_create(const wham_scene *scene, const wham_sim_options *opt, 
       *status = WHAM_ERR_INVALID_ARG;
       return NULL;
     }
-  wham_sim *s = calloc(1, sizeof *s);
+  wham_sim *s = wham_calloc(1, sizeof *s);
   if (!s) {
     *status = WHAM_ERR_NO_MEMORY;
     return NULL;
   }
   s->lcp = wham_lcp_workspace_create(NMAX);
   if (!s->lcp) {
-    free(s);
+    wham_free(s);
     *status = WHAM_ERR_NO_MEMORY;
     return NULL;
   }
@@ -155,7 +157,7 @@ wham_sim *wham_sim_create(const wham_scene *scene, const wham_sim_options *opt, 
 void wham_sim_destroy(wham_sim *sim) {
   if (!sim) return;
   wham_lcp_workspace_destroy(sim->lcp);
-  free(sim);
+  wham_free(sim);
 }
 
 wham_sim_state wham_sim_get_state(const wham_sim *sim) {
