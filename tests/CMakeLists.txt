@@ -17,6 +17,7 @@ endfunction()
 
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
+wham_add_suite(draw test_draw.c LIBS wham_draw)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -14,3 +14,11 @@ target_include_directories(wham_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(wham_cli PUBLIC wham)
 
 wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_cli)
+
+# The pictures of a run (scene, subgoals, network, torque, angle, motion),
+# drawn with cairo from plain structs; wham-replay calls it.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot.c
+            replay/draw_network.c)
+target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)

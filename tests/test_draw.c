@@ -1,0 +1,690 @@
+/* Pictures of a run (tools/replay/draw.h): every picture is written, read
+ * back with cairo, has the expected size and is not blank; bodies land
+ * where the world-to-image transform says; empty runs give "no data"
+ * pictures; bad arguments and unwritable paths give clear statuses.
+ *
+ * The run drawn here is synthetic: the shipped paper scene, configurations
+ * interpolated between its initial and goal poses (contacts found by the
+ * contact module), smooth made-up trajectories and a small made-up network.
+ * It only has to exercise the drawing, not to be physically consistent. */
+#include <cairo.h>
+#include <check.h>
+#include <dirent.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "draw.h"
+#include "wham/contact.h"
+#include "wham/scene.h"
+
+/* ---- a temporary directory per test ---- */
+
+static char tmpdir[256];
+
+static void make_tmpdir(void) {
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/wham_draw_XXXXXX");
+  ck_assert_ptr_nonnull(mkdtemp(tmpdir));
+}
+
+/* Remove dir and the files in it (two levels: the pictures and frames/),
+ * unless WHAM_TEST_KEEP is set (to look at the pictures). */
+static void remove_tree(const char *dir, int levels) {
+  DIR *d = opendir(dir);
+  if (!d) return;
+  struct dirent *e;
+  char p[1024];
+  while ((e = readdir(d))) {
+    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+    snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+    struct stat sb;
+    if (stat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+      if (levels > 0) remove_tree(p, levels - 1);
+    } else {
+      unlink(p);
+    }
+  }
+  closedir(d);
+  rmdir(dir);
+}
+
+static void drop_tmpdir(void) {
+  if (getenv("WHAM_TEST_KEEP"))
+    fprintf(stderr, "pictures kept in %s\n", tmpdir);
+  else
+    remove_tree(tmpdir, 1);
+}
+
+static const char *in_tmp(const char *name) {
+  static char p[512];
+  snprintf(p, sizeof p, "%s/%s", tmpdir, name);
+  return p;
+}
+
+/* ---- reading pictures back ---- */
+
+typedef struct png_stats {
+  int width, height;
+  double non_background; /* fraction of pixels that are not white */
+  int colours;           /* distinct colours (up to 4096 counted) */
+} png_stats;
+
+static uint32_t pixel_at(cairo_surface_t *s, int x, int y) {
+  const unsigned char *data = cairo_image_surface_get_data(s);
+  int stride = cairo_image_surface_get_stride(s);
+  return ((const uint32_t *)(data + (size_t)y * stride))[x] & 0xFFFFFFu;
+}
+
+/* Load a PNG, check it is one, and compute its statistics. */
+static cairo_surface_t *load_png(const char *path, png_stats *st) {
+  cairo_surface_t *s = cairo_image_surface_create_from_png(path);
+  ck_assert_msg(cairo_surface_status(s) == CAIRO_STATUS_SUCCESS, "%s: %s", path,
+                cairo_status_to_string(cairo_surface_status(s)));
+  cairo_surface_flush(s);
+  st->width = cairo_image_surface_get_width(s);
+  st->height = cairo_image_surface_get_height(s);
+  static uint32_t seen[8192];
+  static bool used[8192];
+  memset(used, 0, sizeof used);
+  long nonbg = 0;
+  st->colours = 0;
+  for (int y = 0; y < st->height; y++)
+    for (int x = 0; x < st->width; x++) {
+      uint32_t c = pixel_at(s, x, y);
+      if (c != 0xFFFFFFu) nonbg++;
+      if (st->colours >= 4096) continue;
+      uint32_t h = (c * 2654435761u) >> 19; /* 13 bits */
+      while (used[h] && seen[h] != c) h = (h + 1) & 8191u;
+      if (!used[h]) {
+        used[h] = true;
+        seen[h] = c;
+        st->colours++;
+      }
+    }
+  st->non_background = (double)nonbg / ((double)st->width * st->height);
+  return s;
+}
+
+/* Pixels within tol (per channel, 0..1) of colour c. */
+static long count_near(cairo_surface_t *s, wham_draw_rgb c, double tol) {
+  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  long n = 0;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      uint32_t p = pixel_at(s, x, y);
+      double r = ((p >> 16) & 255) / 255.0, g = ((p >> 8) & 255) / 255.0, b = (p & 255) / 255.0;
+      if (fabs(r - c.r) <= tol && fabs(g - c.g) <= tol && fabs(b - c.b) <= tol) n++;
+    }
+  return n;
+}
+
+/* The colour at a world point seen through a view. */
+static bool colour_at_is(cairo_surface_t *s, wham_draw_view v, wham_vec2 p, wham_draw_rgb c) {
+  /* the transform, written out here on its own: u = u0 + k x, v = v0 - k y */
+  int x = (int)floor(v.u0 + v.scale * p.x), y = (int)floor(v.v0 - v.scale * p.y);
+  int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  if (x < 0 || y < 0 || x >= w || y >= h) return false;
+  uint32_t q = pixel_at(s, x, y);
+  double r = ((q >> 16) & 255) / 255.0, g = ((q >> 8) & 255) / 255.0, b = (q & 255) / 255.0;
+  return fabs(r - c.r) < 0.02 && fabs(g - c.g) < 0.02 && fabs(b - c.b) < 0.02;
+}
+
+static void check_png(const char *path, int w, int h, double min_fraction, int min_colours) {
+  png_stats st;
+  cairo_surface_t *s = load_png(path, &st);
+  ck_assert_int_eq(st.width, w);
+  ck_assert_int_eq(st.height, h);
+  ck_assert_msg(st.non_background >= min_fraction, "%s: only %.4f of the pixels drawn", path,
+                st.non_background);
+  ck_assert_msg(st.colours >= min_colours, "%s: only %d colours", path, st.colours);
+  cairo_surface_destroy(s);
+}
+
+static char *read_text(const char *path, long *len) {
+  FILE *f = fopen(path, "rb");
+  ck_assert_ptr_nonnull(f);
+  fseek(f, 0, SEEK_END);
+  *len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc((size_t)*len + 1);
+  ck_assert_ptr_nonnull(buf);
+  ck_assert_int_eq((long)fread(buf, 1, (size_t)*len, f), *len);
+  buf[*len] = 0;
+  fclose(f);
+  return buf;
+}
+
+static int count_substr(const char *s, const char *needle) {
+  int n = 0;
+  for (const char *p = strstr(s, needle); p; p = strstr(p + 1, needle)) n++;
+  return n;
+}
+
+/* ---- a synthetic run on the paper scene ---- */
+
+#define N_NODES 14
+#define N_SAMPLES 251
+#define N_STATES 2501
+#define T_END 2.5
+
+static wham_scene scene;
+static wham_draw_subgoal nodes[N_NODES];
+static wham_draw_sample samples[N_SAMPLES];
+static wham_draw_state states[N_STATES];
+static wham_draw_contact state_contacts[N_STATES][4];
+
+/* A smooth step from 0 to 1 on [0, 1] (fifth order). */
+static double smooth(double s) {
+  if (s <= 0) return 0;
+  if (s >= 1) return 1;
+  return s * s * s * (10 - 15 * s + 6 * s * s);
+}
+
+/* The configuration a fraction s of the way from the initial to the goal pose. */
+static wham_config between(double s) {
+  wham_config q = wham_scene_initial_config(&scene);
+  double e = smooth(s);
+  q.x += e * (scene.goal.pose.x - q.x);
+  q.y += e * (scene.goal.pose.y - q.y);
+  q.phi += e * (scene.goal.pose.phi - q.phi);
+  q.theta[WHAM_LEFT] += e * (1.6 - q.theta[WHAM_LEFT]);
+  q.theta[WHAM_RIGHT] += e * (1.9 - q.theta[WHAM_RIGHT]);
+  return q;
+}
+
+static int mode_at(double t) {
+  if (t < 0.51) return WHAM_DRAW_QUASI_STATIC;
+  if (t < 0.92) return WHAM_DRAW_DYNAMIC;
+  if (t < 1.05) return WHAM_DRAW_QUASI_STATIC;
+  if (t < 1.17) return WHAM_DRAW_DYNAMIC;
+  if (t < 1.46) return WHAM_DRAW_QUASI_STATIC;
+  return WHAM_DRAW_CAGING;
+}
+
+static void contacts_of(const wham_config *q, wham_draw_contact *out, int max, int *n) {
+  wham_contact_options o = wham_contact_options_default();
+  o.margin = 0.004;
+  wham_contact c[WHAM_MAX_CONTACTS];
+  int k = 0;
+  wham_status st = wham_contacts_find(&scene, q, &o, c, WHAM_MAX_CONTACTS, &k);
+  ck_assert(st == WHAM_OK || st == WHAM_ERR_LIMIT);
+  *n = k < max ? k : max;
+  for (int i = 0; i < *n; i++) {
+    out[i].point = c[i].point;
+    out[i].normal = c[i].normal;
+    out[i].body = c[i].body;
+  }
+}
+
+static wham_draw_run make_run(void) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/paper_hexagon.yaml", WHAM_SCENES);
+  wham_error err;
+  ck_assert_int_eq(wham_scene_load(path, &scene, &err), WHAM_OK);
+
+  /* a network: ids, parents (by id), the path 0-2-5-8-11-13, written out
+   * of order on purpose */
+  static const int id[N_NODES] = {5, 0, 13, 2, 1, 3, 4, 6, 7, 8, 9, 10, 11, 12};
+  static const int parent[N_NODES] = {2, -1, 11, 0, 0, 1, 1, 2, 5, 5, 6, 8, 8, 11};
+  static const int depth_on_path[14] = {2, 0, 5, 1, -1, -1, -1, -1, -1, 3, -1, -1, 4, -1};
+  for (int i = 0; i < N_NODES; i++) {
+    wham_draw_subgoal *g = &nodes[i];
+    memset(g, 0, sizeof *g);
+    g->id = id[i];
+    g->parent = parent[i];
+    g->kind = id[i] % 2 ? 'Y' : 'X';
+    g->edge = id[i] >= 11 ? WHAM_DRAW_EDGE_CAGING : WHAM_DRAW_EDGE_QUASI_STATIC;
+    g->on_path = depth_on_path[i] >= 0;
+    double s = g->on_path ? depth_on_path[i] / 5.0 : 0.5;
+    g->q = between(s);
+    contacts_of(&g->q, g->contacts, WHAM_DRAW_MAX_CONTACTS, &g->n_contacts);
+    g->velocity_finger = WHAM_RIGHT;
+    g->direction = id[i] % 3 ? -1 : 1;
+  }
+  for (int i = 0; i < N_SAMPLES; i++) {
+    wham_draw_sample *x = &samples[i];
+    double t = T_END * i / (N_SAMPLES - 1);
+    x->t = t;
+    x->mode = mode_at(t);
+    x->theta_v = scene.finger[WHAM_LEFT].angle + (1.6 - scene.finger[WHAM_LEFT].angle) * smooth(t / T_END);
+    double lo = 0.8 + 0.9 * sin(2.0 * t), hi = 3.2 + 1.5 * sin(1.3 * t + 0.4);
+    x->t_mu_max[0] = lo - 0.6;
+    x->t_mu_max[1] = hi + 1.8 > 7.0 ? 7.0 : hi + 1.8;
+    x->t_mu_min[0] = lo;
+    x->t_mu_min[1] = hi;
+    if (x->mode == WHAM_DRAW_DYNAMIC) x->t_mu_min[0] = x->t_mu_min[1] = NAN;
+    double a = fmax(x->t_mu_min[0], x->t_mu_max[0]), b = fmin(x->t_mu_min[1], x->t_mu_max[1]);
+    x->t_both[0] = a <= b ? a : NAN; /* fmax/fmin pass NaN through as the other value */
+    x->t_both[1] = a <= b ? b : NAN;
+    if (isnan(x->t_mu_min[0])) x->t_both[0] = x->t_both[1] = NAN;
+    x->tau_t = x->mode == WHAM_DRAW_CAGING ? 0.5 : x->mode == WHAM_DRAW_DYNAMIC ? 3.5 : lo + 2.0;
+  }
+  for (int i = 0; i < N_STATES; i++) {
+    double t = T_END * i / (N_STATES - 1);
+    states[i].t = t;
+    states[i].q = between(t / T_END);
+    states[i].q.theta[WHAM_LEFT] += 0.03 * sin(8.0 * t);
+    contacts_of(&states[i].q, state_contacts[i], 4, &states[i].n_contacts);
+    states[i].contacts = state_contacts[i];
+  }
+  wham_draw_run run = wham_draw_run_empty();
+  run.scene = &scene;
+  run.subgoals = nodes;
+  run.n_subgoals = N_NODES;
+  run.samples = samples;
+  run.n_samples = N_SAMPLES;
+  run.states = states;
+  run.n_states = N_STATES;
+  run.velocity_finger = WHAM_LEFT;
+  run.tau_limit = 7.0;
+  return run;
+}
+
+/* ---- the transform ---- */
+
+START_TEST(view_fits_the_box) {
+  /* a wide box into a tall rectangle and a tall box into a wide one */
+  const double boxes[2][4] = {{-0.2, -0.03, 0.25, 0.15}, {1.0, 2.0, 1.1, 2.6}};
+  const double rects[2][4] = {{10, 20, 300, 500}, {0, 50, 1200, 300}};
+  for (int b = 0; b < 2; b++)
+    for (int r = 0; r < 2; r++) {
+      const double *B = boxes[b], *Rc = rects[r], m = 0.05;
+      wham_draw_view v = wham_draw_view_fit(B[0], B[1], B[2], B[3], Rc[0], Rc[1], Rc[2], Rc[3], m);
+      double ext = fmax(B[2] - B[0], B[3] - B[1]), pad = m * ext;
+      /* the grown box fits, and touches the rectangle on one axis */
+      double sx = Rc[2] / (B[2] - B[0] + 2 * pad), sy = Rc[3] / (B[3] - B[1] + 2 * pad);
+      ck_assert_double_eq_tol(v.scale, fmin(sx, sy), 1e-9 * fmin(sx, sy));
+      wham_vec2 lo = wham_draw_view_apply(v, wham_v2(B[0] - pad, B[1] - pad));
+      wham_vec2 hi = wham_draw_view_apply(v, wham_v2(B[2] + pad, B[3] + pad));
+      ck_assert(lo.x >= Rc[0] - 1e-9 && hi.x <= Rc[0] + Rc[2] + 1e-9);
+      ck_assert(hi.y >= Rc[1] - 1e-9 && lo.y <= Rc[1] + Rc[3] + 1e-9);
+      /* y up: the top of the box is higher in the image (smaller row) */
+      ck_assert(hi.y < lo.y);
+      /* centred */
+      wham_vec2 c = wham_draw_view_apply(v, wham_v2(0.5 * (B[0] + B[2]), 0.5 * (B[1] + B[3])));
+      ck_assert_double_eq_tol(c.x, Rc[0] + 0.5 * Rc[2], 1e-9);
+      ck_assert_double_eq_tol(c.y, Rc[1] + 0.5 * Rc[3], 1e-9);
+    }
+  /* degenerate and non-finite boxes still give a usable view */
+  wham_draw_view d = wham_draw_view_fit(0.3, 0.3, 0.3, 0.3, 0, 0, 100, 100, 0.0);
+  ck_assert_double_eq_tol(d.scale, 1000.0, 1e-9);
+  wham_draw_view e = wham_draw_view_fit(NAN, 0, 1, INFINITY, 0, 0, 100, 100, 0.1);
+  ck_assert(isfinite(e.scale) && e.scale > 0 && isfinite(e.u0) && isfinite(e.v0));
+}
+END_TEST
+
+START_TEST(palette_one_colour_per_mode) {
+  for (int a = 0; a < WHAM_DRAW_N_MODES; a++) {
+    ck_assert_str_ne(wham_draw_mode_name(a), "unknown");
+    for (int b = a + 1; b < WHAM_DRAW_N_MODES; b++) {
+      wham_draw_rgb x = wham_draw_mode_color(a), y = wham_draw_mode_color(b);
+      ck_assert(fabs(x.r - y.r) + fabs(x.g - y.g) + fabs(x.b - y.b) > 0.3);
+    }
+  }
+  ck_assert_str_eq(wham_draw_mode_name(7), "unknown");
+}
+END_TEST
+
+/* ---- each picture ---- */
+
+START_TEST(scene_png_puts_bodies_where_the_view_says) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_scene(&run, &opt, in_tmp("scene.png")), WHAM_OK);
+  int W, H;
+  wham_draw_scene_size(&opt, &W, &H);
+  ck_assert_int_eq(W, 1200);
+  ck_assert_int_eq(H, 600);
+  check_png(in_tmp("scene.png"), W, H, 0.05, 8);
+  wham_draw_view v[2];
+  ck_assert_int_eq(wham_draw_scene_views(&run, &opt, v), WHAM_OK);
+  png_stats st;
+  cairo_surface_t *s = load_png(in_tmp("scene.png"), &st);
+  wham_config q[2];
+  bool has_goal = false;
+  ck_assert_int_eq(wham_draw_scene_configs(&run, q, &has_goal), WHAM_OK);
+  ck_assert(has_goal); /* from the last subgoal on the path */
+  for (int i = 0; i < 2; i++) {
+    /* a point inside the object, off its centroid mark, at each configuration */
+    wham_vec2 in = wham_v2(q[i].x + 0.015 * cos(q[i].phi), q[i].y + 0.015 * sin(q[i].phi));
+    ck_assert_msg(colour_at_is(s, v[i], in, wham_draw_body_rgb(WHAM_DRAW_COLOR_OBJECT)), "object, panel %d", i);
+    /* the middle of the palm */
+    ck_assert(colour_at_is(s, v[i], wham_v2(0.0, -0.015), wham_draw_body_rgb(WHAM_DRAW_COLOR_PALM)));
+    /* the middle of each 0.15 m link: joint + 0.075 (cos theta, sin theta) */
+    for (int f = 0; f < 2; f++) {
+      wham_vec2 j = scene.finger[f].joint;
+      wham_vec2 mid = wham_v2(j.x + 0.075 * cos(q[i].theta[f]), j.y + 0.075 * sin(q[i].theta[f]));
+      ck_assert_msg(colour_at_is(s, v[i], mid, wham_draw_body_rgb(WHAM_DRAW_COLOR_LINK)), "link %d panel %d", f, i);
+    }
+  }
+  /* the left panel lies in the left half, the right one in the right half */
+  ck_assert(wham_draw_view_apply(v[0], wham_v2(0, 0)).x < W / 2.0);
+  ck_assert(wham_draw_view_apply(v[1], wham_v2(0, 0)).x > W / 2.0);
+  cairo_surface_destroy(s);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(path_order_follows_depth) {
+  wham_draw_run run = make_run();
+  int order[N_NODES];
+  int n = wham_draw_path_order(&run, order, N_NODES);
+  ck_assert_int_eq(n, 6);
+  static const int want_ids[6] = {0, 2, 5, 8, 11, 13};
+  for (int k = 0; k < n; k++) ck_assert_int_eq(run.subgoals[order[k]].id, want_ids[k]);
+}
+END_TEST
+
+START_TEST(subgoals_png) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  opt.columns = 4;
+  ck_assert_int_eq(wham_draw_subgoals(&run, &opt, in_tmp("subgoals.png")), WHAM_OK);
+  int W, H;
+  wham_draw_subgoals_size(&run, &opt, &W, &H);
+  ck_assert_int_eq(W, 4 * opt.panel); /* 6 panels in rows of 4 */
+  ck_assert(H > 2 * opt.panel && H < 3 * opt.panel);
+  check_png(in_tmp("subgoals.png"), W, H, 0.05, 8);
+  /* contacts and their normals are drawn: the normals' red is there */
+  png_stats st;
+  cairo_surface_t *s = load_png(in_tmp("subgoals.png"), &st);
+  wham_draw_rgb red = {0.80, 0.08, 0.10};
+  ck_assert_int_gt(count_near(s, red, 0.05), 50);
+  /* every one of the six panels has something in it, the two empty cells
+   * of the last row do not */
+  int P = opt.panel, top = H - 40 - 2 * P;
+  for (int k = 0; k < 8; k++) {
+    int x0 = (k % 4) * P, y0 = top + (k / 4) * P;
+    long drawn = 0;
+    for (int y = y0 + P / 4; y < y0 + 3 * P / 4; y++)
+      for (int x = x0 + P / 4; x < x0 + 3 * P / 4; x++) drawn += pixel_at(s, x, y) != 0xFFFFFFu;
+    if (k < 6)
+      ck_assert_msg(drawn > P * P / 40, "panel %d nearly empty", k + 1);
+    else
+      ck_assert_int_eq(drawn, 0);
+  }
+  cairo_surface_destroy(s);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(network_svg) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.svg")), WHAM_OK);
+  long len;
+  char *svg = read_text(in_tmp("network.svg"), &len);
+  ck_assert(strncmp(svg, "<?xml", 5) == 0);
+  ck_assert_ptr_nonnull(strstr(svg, "<svg"));
+  ck_assert_ptr_nonnull(strstr(svg, "</svg>"));
+  /* 13 edges and 14 nodes at least (text adds glyph paths on top) */
+  ck_assert_int_ge(count_substr(svg, "<path"), 27);
+  free(svg);
+  /* an empty network is a valid SVG that says so */
+  wham_draw_run empty = wham_draw_run_empty();
+  ck_assert_int_eq(wham_draw_network(&empty, &opt, in_tmp("empty.svg")), WHAM_OK);
+  char *e = read_text(in_tmp("empty.svg"), &len);
+  ck_assert(strncmp(e, "<?xml", 5) == 0 && strstr(e, "<svg"));
+  free(e);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(network_survives_broken_parents) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  /* a cycle 0 -> 2 -> 5 -> 0 and a parent that does not exist */
+  wham_draw_subgoal g[N_NODES];
+  memcpy(g, nodes, sizeof g);
+  for (int i = 0; i < N_NODES; i++) {
+    if (g[i].id == 0) g[i].parent = 5;
+    if (g[i].id == 4) g[i].parent = 99;
+  }
+  run.subgoals = g;
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.svg")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_subgoals(&run, &opt, in_tmp("subgoals.png")), WHAM_OK);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(torque_png) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.png")), WHAM_OK);
+  check_png(in_tmp("torque.png"), opt.width, opt.height, 0.05, 12);
+  png_stats st;
+  cairo_surface_t *s = load_png(in_tmp("torque.png"), &st);
+  /* the thick red torque line and each mode's band are there */
+  wham_draw_rgb red = {0.86, 0.08, 0.10};
+  ck_assert_int_gt(count_near(s, red, 0.04), 2000);
+  for (int m = 0; m < WHAM_DRAW_N_MODES; m++)
+    ck_assert_msg(count_near(s, wham_draw_mode_color(m), 0.02) > 500, "mode %d band", m);
+  cairo_surface_destroy(s);
+  /* without a run limit the torque finger's limit from the scene is used */
+  run.tau_limit = NAN;
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque2.png")), WHAM_OK);
+  check_png(in_tmp("torque2.png"), opt.width, opt.height, 0.05, 12);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(angle_png) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  opt.width = 900;
+  opt.height = 500;
+  ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("angle.png")), WHAM_OK);
+  check_png(in_tmp("angle.png"), 900, 500, 0.05, 12);
+  png_stats st;
+  cairo_surface_t *s = load_png(in_tmp("angle.png"), &st);
+  wham_draw_rgb planned = {0.10, 0.18, 0.42}, executed = {0.86, 0.08, 0.10};
+  ck_assert_int_gt(count_near(s, planned, 0.04), 1000);
+  ck_assert_int_gt(count_near(s, executed, 0.04), 300);
+  cairo_surface_destroy(s);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(frames_and_motion_sheet) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  opt.frame_width = 320;
+  opt.frame_height = 240;
+  double t[64];
+  int n = wham_draw_frame_times(&run, &opt, t, 64);
+  ck_assert_int_eq(n, 26); /* 0.0, 0.1, ..., 2.5 s */
+  for (int k = 0; k < n; k++) ck_assert_double_eq_tol(t[k], 0.1 * k, 1e-12);
+  char dir[300];
+  snprintf(dir, sizeof dir, "%s/frames", tmpdir);
+  ck_assert_int_eq(mkdir(dir, 0777), 0);
+  int count = -1;
+  ck_assert_int_eq(wham_draw_frames(&run, &opt, dir, &count), WHAM_OK);
+  ck_assert_int_eq(count, 26);
+  for (int k = 0; k < count; k += 5) {
+    char name[64];
+    snprintf(name, sizeof name, "frames/frame_%03d.png", k);
+    check_png(in_tmp(name), 320, 240, 0.05, 6);
+  }
+  ck_assert_int_eq(access(in_tmp("frames/frame_025.png"), R_OK), 0);
+  ck_assert_int_ne(access(in_tmp("frames/frame_026.png"), F_OK), 0);
+  /* the object moves: the first and last frames differ */
+  png_stats a, b;
+  cairo_surface_t *sa = load_png(in_tmp("frames/frame_000.png"), &a);
+  cairo_surface_t *sb = load_png(in_tmp("frames/frame_025.png"), &b);
+  long differ = 0;
+  for (int y = 0; y < 240; y++)
+    for (int x = 0; x < 320; x++) differ += pixel_at(sa, x, y) != pixel_at(sb, x, y);
+  ck_assert_int_gt(differ, 320 * 240 / 50);
+  cairo_surface_destroy(sa);
+  cairo_surface_destroy(sb);
+  /* a capped frame count */
+  opt.max_frames = 7;
+  ck_assert_int_eq(wham_draw_frame_times(&run, &opt, NULL, 0), 7);
+  opt.max_frames = 1000;
+  /* the contact sheet: 26 thumbnails in rows of 6 */
+  ck_assert_int_eq(wham_draw_motion(&run, &opt, in_tmp("motion.png")), WHAM_OK);
+  int W, H;
+  wham_draw_motion_size(&run, &opt, &W, &H);
+  ck_assert_int_eq(W, 6 * opt.sheet_cell);
+  ck_assert_int_eq(H, 52 + 5 * (opt.sheet_cell * 240 / 320) + 8);
+  check_png(in_tmp("motion.png"), W, H, 0.05, 8);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(everything_into_a_directory) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  opt.frame_width = 240;
+  opt.frame_height = 180;
+  char dir[300];
+  snprintf(dir, sizeof dir, "%s/out", tmpdir);
+  wham_draw_report rep;
+  ck_assert_int_eq(wham_draw_all(&run, &opt, dir, &rep), WHAM_OK);
+  ck_assert_int_eq(rep.first_error, WHAM_OK);
+  ck_assert_str_eq(rep.failed, "");
+  ck_assert_int_eq(rep.frames, 26);
+  static const char *const files[] = {"out/scene.png", "out/subgoals.png", "out/network.svg",
+                                      "out/torque.png", "out/angle.png", "out/motion.png",
+                                      "out/frames/frame_000.png", "out/frames/frame_025.png"};
+  for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
+    ck_assert_msg(access(in_tmp(files[i]), R_OK) == 0, "%s missing", files[i]);
+  if (getenv("WHAM_TEST_KEEP")) {
+    fprintf(stderr, "pictures kept in %s/out\n", tmpdir);
+  } else {
+    remove_tree(dir, 1);
+    drop_tmpdir();
+  }
+}
+END_TEST
+
+/* ---- empty and bad input ---- */
+
+START_TEST(empty_run_says_no_data) {
+  make_tmpdir();
+  wham_draw_options opt = wham_draw_options_default();
+  wham_draw_run empty = wham_draw_run_empty();
+  /* no scene at all, then a scene and nothing else */
+  for (int with_scene = 0; with_scene < 2; with_scene++) {
+    wham_draw_run run = empty;
+    if (with_scene) {
+      make_run();
+      run.scene = &scene;
+    }
+    ck_assert_int_eq(wham_draw_scene(&run, &opt, in_tmp("scene.png")), WHAM_OK);
+    int W, H;
+    wham_draw_scene_size(&opt, &W, &H);
+    check_png(in_tmp("scene.png"), W, H, with_scene ? 0.02 : 0.005, 3);
+    ck_assert_int_eq(wham_draw_subgoals(&run, &opt, in_tmp("subgoals.png")), WHAM_OK);
+    wham_draw_subgoals_size(&run, &opt, &W, &H);
+    check_png(in_tmp("subgoals.png"), W, H, 0.005, 3);
+    ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.png")), WHAM_OK);
+    check_png(in_tmp("torque.png"), opt.width, opt.height, 0.005, 3);
+    ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("angle.png")), WHAM_OK);
+    check_png(in_tmp("angle.png"), opt.width, opt.height, 0.005, 3);
+    ck_assert_int_eq(wham_draw_motion(&run, &opt, in_tmp("motion.png")), WHAM_OK);
+    wham_draw_motion_size(&run, &opt, &W, &H);
+    check_png(in_tmp("motion.png"), W, H, 0.005, 3);
+    int count = -1;
+    ck_assert_int_eq(wham_draw_frames(&run, &opt, tmpdir, &count), WHAM_OK);
+    ck_assert_int_eq(count, 0);
+    ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.svg")), WHAM_OK);
+    wham_config q[2];
+    ck_assert_int_eq(wham_draw_scene_configs(&run, q, NULL), with_scene ? WHAM_OK : WHAM_ERR_INVALID_ARG);
+  }
+  /* a scene alone: the goal is the scene's object pose */
+  wham_draw_run run = empty;
+  run.scene = &scene;
+  wham_config q[2];
+  bool has_goal = true;
+  ck_assert_int_eq(wham_draw_scene_configs(&run, q, &has_goal), WHAM_OK);
+  ck_assert(!has_goal);
+  ck_assert_double_eq(q[1].phi, scene.goal.pose.phi);
+  /* a single state: one frame */
+  wham_draw_state one = {0.7, wham_scene_initial_config(&scene), 0, NULL};
+  run.states = &one;
+  run.n_states = 1;
+  int count = 0;
+  ck_assert_int_eq(wham_draw_frames(&run, &opt, tmpdir, &count), WHAM_OK);
+  ck_assert_int_eq(count, 1);
+  check_png(in_tmp("frame_000.png"), opt.frame_width, opt.frame_height, 0.05, 5);
+  /* non-finite samples and states are skipped, not drawn or crashed on */
+  wham_draw_sample bad[3];
+  for (int i = 0; i < 3; i++) {
+    bad[i].t = i == 1 ? NAN : 0.1 * i;
+    bad[i].theta_v = bad[i].tau_t = i == 2 ? INFINITY : 0.3;
+    bad[i].mode = i - 5;
+    for (int k = 0; k < 2; k++) bad[i].t_mu_min[k] = bad[i].t_mu_max[k] = bad[i].t_both[k] = NAN;
+  }
+  run.samples = bad;
+  run.n_samples = 3;
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.png")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("angle.png")), WHAM_OK);
+  drop_tmpdir();
+}
+END_TEST
+
+START_TEST(bad_arguments) {
+  make_tmpdir();
+  wham_draw_run run = wham_draw_run_empty();
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_scene(NULL, &opt, in_tmp("a.png")), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_draw_torque(&run, NULL, in_tmp("a.png")), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_draw_angle(&run, &opt, NULL), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_draw_network(&run, &opt, ""), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_draw_frames(&run, &opt, NULL, NULL), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_draw_all(&run, &opt, NULL, NULL), WHAM_ERR_INVALID_ARG);
+  /* a directory that does not exist cannot take a file */
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("no/such/dir/t.png")), WHAM_ERR_IO);
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("no/such/dir/n.svg")), WHAM_ERR_IO);
+  /* a file where the output directory should be */
+  FILE *f = fopen(in_tmp("file"), "w");
+  ck_assert_ptr_nonnull(f);
+  fclose(f);
+  wham_draw_report rep;
+  ck_assert_int_eq(wham_draw_all(&run, &opt, in_tmp("file"), &rep), WHAM_ERR_IO);
+  ck_assert_int_eq(rep.first_error, WHAM_ERR_IO);
+  /* sizes cairo cannot make */
+  opt.width = 0;
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("a.png")), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_ne(access(in_tmp("a.png"), F_OK), 0);
+  drop_tmpdir();
+}
+END_TEST
+
+int main(void) {
+  Suite *s = suite_create("draw");
+  TCase *tc = tcase_create("draw");
+  tcase_set_timeout(tc, 120);
+  tcase_add_test(tc, view_fits_the_box);
+  tcase_add_test(tc, palette_one_colour_per_mode);
+  tcase_add_test(tc, scene_png_puts_bodies_where_the_view_says);
+  tcase_add_test(tc, path_order_follows_depth);
+  tcase_add_test(tc, subgoals_png);
+  tcase_add_test(tc, network_svg);
+  tcase_add_test(tc, network_survives_broken_parents);
+  tcase_add_test(tc, torque_png);
+  tcase_add_test(tc, angle_png);
+  tcase_add_test(tc, frames_and_motion_sheet);
+  tcase_add_test(tc, everything_into_a_directory);
+  tcase_add_test(tc, empty_run_says_no_data);
+  tcase_add_test(tc, bad_arguments);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
