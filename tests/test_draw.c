@@ -22,6 +22,12 @@
 #include "wham/contact.h"
 #include "wham/scene.h"
 
+/* Fontconfig (under cairo's "sans" text) keeps allocations of its own
+ * configuration that LeakSanitizer reports as lost at exit; they are not
+ * ours. Only a leak build reads this. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+
 /* ---- a temporary directory per test ---- */
 
 static char tmpdir[256];
@@ -389,7 +395,10 @@ START_TEST(subgoals_png) {
   int W, H;
   wham_draw_subgoals_size(&run, &opt, &W, &H);
   ck_assert_int_eq(W, 4 * opt.panel); /* 6 panels in rows of 4 */
-  ck_assert(H > 2 * opt.panel && H < 3 * opt.panel);
+  /* two rows of panels no taller than wide, no flatter than 0.4 */
+  int P = opt.panel, PH = (H - 52 - 40) / 2;
+  ck_assert_int_eq(H, 52 + 2 * PH + 40);
+  ck_assert(PH >= 0.4 * P && PH <= P);
   check_png(in_tmp("subgoals.png"), W, H, 0.05, 8);
   /* contacts and their normals are drawn: the normals' red is there */
   png_stats st;
@@ -398,14 +407,13 @@ START_TEST(subgoals_png) {
   ck_assert_int_gt(count_near(s, red, 0.05), 50);
   /* every one of the six panels has something in it, the two empty cells
    * of the last row do not */
-  int P = opt.panel, top = H - 40 - 2 * P;
   for (int k = 0; k < 8; k++) {
-    int x0 = (k % 4) * P, y0 = top + (k / 4) * P;
+    int x0 = (k % 4) * P, y0 = 52 + (k / 4) * PH;
     long drawn = 0;
-    for (int y = y0 + P / 4; y < y0 + 3 * P / 4; y++)
+    for (int y = y0 + PH / 4; y < y0 + 3 * PH / 4; y++)
       for (int x = x0 + P / 4; x < x0 + 3 * P / 4; x++) drawn += pixel_at(s, x, y) != 0xFFFFFFu;
     if (k < 6)
-      ck_assert_msg(drawn > P * P / 40, "panel %d nearly empty", k + 1);
+      ck_assert_msg(drawn > P * PH / 40, "panel %d nearly empty", k + 1);
     else
       ck_assert_int_eq(drawn, 0);
   }
@@ -543,6 +551,34 @@ START_TEST(frames_and_motion_sheet) {
 }
 END_TEST
 
+START_TEST(vector_formats_by_extension) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_format_of("a/b.PDF", WHAM_DRAW_PNG), WHAM_DRAW_PDF);
+  ck_assert_int_eq(wham_draw_format_of("x.svg", WHAM_DRAW_PNG), WHAM_DRAW_SVG);
+  ck_assert_int_eq(wham_draw_format_of("x.png", WHAM_DRAW_SVG), WHAM_DRAW_PNG);
+  ck_assert_int_eq(wham_draw_format_of("png", WHAM_DRAW_SVG), WHAM_DRAW_SVG);
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.pdf")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_scene(&run, &opt, in_tmp("scene.svg")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.png")), WHAM_OK);
+  long len;
+  char *pdf = read_text(in_tmp("torque.pdf"), &len);
+  ck_assert(len > 1000 && strncmp(pdf, "%PDF-", 5) == 0);
+  /* the trailer: binary streams come before it, so look at the tail only */
+  ck_assert_ptr_nonnull(strstr(pdf + len - 16, "%%EOF"));
+  free(pdf);
+  char *svg = read_text(in_tmp("scene.svg"), &len);
+  ck_assert(strncmp(svg, "<?xml", 5) == 0 && strstr(svg, "<svg") && strstr(svg, "</svg>"));
+  free(svg);
+  int W, H;
+  wham_draw_network_size(&run, &W, &H);
+  check_png(in_tmp("network.png"), W, H, 0.02, 8);
+  ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("no/dir/angle.pdf")), WHAM_ERR_IO);
+  drop_tmpdir();
+}
+END_TEST
+
 START_TEST(everything_into_a_directory) {
   make_tmpdir();
   wham_draw_run run = make_run();
@@ -556,7 +592,7 @@ START_TEST(everything_into_a_directory) {
   ck_assert_int_eq(rep.first_error, WHAM_OK);
   ck_assert_str_eq(rep.failed, "");
   ck_assert_int_eq(rep.frames, 26);
-  static const char *const files[] = {"out/scene.png", "out/subgoals.png", "out/network.svg",
+  static const char *const files[] = {"out/scene.png", "out/subgoals.png", "out/network.svg", "out/network.png",
                                       "out/torque.png", "out/angle.png", "out/motion.png",
                                       "out/frames/frame_000.png", "out/frames/frame_025.png"};
   for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
@@ -678,6 +714,7 @@ int main(void) {
   tcase_add_test(tc, torque_png);
   tcase_add_test(tc, angle_png);
   tcase_add_test(tc, frames_and_motion_sheet);
+  tcase_add_test(tc, vector_formats_by_extension);
   tcase_add_test(tc, everything_into_a_directory);
   tcase_add_test(tc, empty_run_says_no_data);
   tcase_add_test(tc, bad_arguments);

@@ -6,6 +6,9 @@
  * fontconfig but no display. */
 #include "draw_internal.h"
 
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -153,11 +156,37 @@ wham_status wd_status_from_cairo(cairo_status_t st) {
   }
 }
 
-wham_status wd_page_png(wd_page *p, int width, int height) {
+static bool ends_with(const char *s, const char *suffix) {
+  size_t n = strlen(s), m = strlen(suffix);
+  if (n < m) return false;
+  for (size_t i = 0; i < m; i++)
+    if (tolower((unsigned char)s[n - m + i]) != suffix[i]) return false;
+  return true;
+}
+
+wham_draw_format wham_draw_format_of(const char *path, wham_draw_format fallback) {
+  if (!path) return fallback;
+  if (ends_with(path, ".png")) return WHAM_DRAW_PNG;
+  if (ends_with(path, ".pdf")) return WHAM_DRAW_PDF;
+  if (ends_with(path, ".svg")) return WHAM_DRAW_SVG;
+  return fallback;
+}
+
+wham_status wd_page_open_as(wd_page *p, const char *path, wham_draw_format f, double width,
+                            double height) {
   p->surface = NULL;
   p->cr = NULL;
-  if (width <= 0 || height <= 0 || width > 32767 || height > 32767) return WHAM_ERR_INVALID_ARG;
-  p->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+  p->format = f;
+  p->path = path;
+  if (!(width >= 1.0) || !(height >= 1.0) || width > 32767 || height > 32767)
+    return WHAM_ERR_INVALID_ARG;
+  switch (f) {
+    case WHAM_DRAW_PDF: p->surface = cairo_pdf_surface_create(path, width, height); break;
+    case WHAM_DRAW_SVG: p->surface = cairo_svg_surface_create(path, width, height); break;
+    default:
+      p->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)width, (int)height);
+      break;
+  }
   wham_status st = wd_status_from_cairo(cairo_surface_status(p->surface));
   if (st != WHAM_OK) {
     wd_page_free(p);
@@ -174,6 +203,10 @@ wham_status wd_page_png(wd_page *p, int width, int height) {
   return WHAM_OK;
 }
 
+wham_status wd_page_open(wd_page *p, const char *path, int width, int height) {
+  return wd_page_open_as(p, path, wham_draw_format_of(path, WHAM_DRAW_PNG), width, height);
+}
+
 void wd_page_free(wd_page *p) {
   if (p->cr) cairo_destroy(p->cr);
   if (p->surface) cairo_surface_destroy(p->surface);
@@ -181,11 +214,19 @@ void wd_page_free(wd_page *p) {
   p->surface = NULL;
 }
 
-wham_status wd_page_write_png(wd_page *p, const char *path) {
+wham_status wd_page_close(wd_page *p) {
   wham_status st = wd_status_from_cairo(cairo_status(p->cr));
-  if (st == WHAM_OK) {
-    cairo_surface_flush(p->surface);
-    st = wd_status_from_cairo(cairo_surface_write_to_png(p->surface, path));
+  if (p->format == WHAM_DRAW_PNG) {
+    if (st == WHAM_OK) {
+      cairo_surface_flush(p->surface);
+      st = wd_status_from_cairo(cairo_surface_write_to_png(p->surface, p->path));
+    }
+  } else {
+    cairo_destroy(p->cr);
+    p->cr = NULL;
+    cairo_surface_finish(p->surface);
+    wham_status st2 = wd_status_from_cairo(cairo_surface_status(p->surface));
+    if (st == WHAM_OK) st = st2;
   }
   wd_page_free(p);
   return st;
@@ -496,7 +537,7 @@ wham_status wham_draw_all(const wham_draw_run *run, const wham_draw_options *opt
     wham_status (*fn)(const wham_draw_run *, const wham_draw_options *, const char *);
   } pics[] = {
       {"scene.png", wham_draw_scene},   {"subgoals.png", wham_draw_subgoals},
-      {"network.svg", wham_draw_network}, {"network.png", wham_draw_network_png},
+      {"network.svg", wham_draw_network}, {"network.png", wham_draw_network},
       {"torque.png", wham_draw_torque},
       {"angle.png", wham_draw_angle},   {"motion.png", wham_draw_motion},
   };

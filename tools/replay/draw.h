@@ -4,8 +4,9 @@
 ///
 /// The caller fills a wham_draw_run with what it knows (the scene, the
 /// subgoal network, the trajectory samples, the executed states); every
-/// pointer may be NULL with its count 0. Each function writes one file and
-/// returns a wham_status: WHAM_ERR_INVALID_ARG for a NULL run, options or
+/// pointer may be NULL with its count 0. Each function writes one file (PNG,
+/// or PDF / SVG when the path ends so: wham_draw_format_of) and returns a
+/// wham_status: WHAM_ERR_INVALID_ARG for a NULL run, options or
 /// path, WHAM_ERR_IO when the file cannot be written, WHAM_ERR_NO_MEMORY
 /// when cairo cannot make a surface. Missing data is not an error: the
 /// picture then says "no data" where the data would be.
@@ -130,6 +131,18 @@ typedef struct wham_draw_run {
                                      ///< torque-controlled finger, none drawn when unknown
 } wham_draw_run;
 
+/// File formats. Every picture function writes the format its path's
+/// extension names (".png", ".pdf", ".svg", case-insensitive); another
+/// extension gets the picture's usual one (PNG; SVG for the network).
+typedef enum wham_draw_format {
+  WHAM_DRAW_PNG = 0, ///< raster image, sizes in px
+  WHAM_DRAW_PDF = 1, ///< vector, sizes in pt
+  WHAM_DRAW_SVG = 2  ///< vector, sizes in pt
+} wham_draw_format;
+
+/// The format a path's extension names, or `fallback`.
+wham_draw_format wham_draw_format_of(const char *path, wham_draw_format fallback);
+
 /// A run with nothing in it (every pointer NULL, velocity_finger -1).
 wham_draw_run wham_draw_run_empty(void);
 
@@ -206,13 +219,10 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
 
 /// network.svg: the whole subgoal network as a tree by depth; X nodes round,
 /// Y nodes square, the path in bold, quasi-static and caging edges in the
-/// modes' colours, caging dashed. Drawn with cairo's SVG surface.
+/// modes' colours, caging dashed. Drawn with cairo's SVG surface (a ".png"
+/// or ".pdf" path gets that format instead).
 wham_status wham_draw_network(const wham_draw_run *run, const wham_draw_options *opt,
                               const char *path);
-
-/// The same network as a PNG image (network.png), for pages that show no SVG.
-wham_status wham_draw_network_png(const wham_draw_run *run, const wham_draw_options *opt,
-                                  const char *path);
 
 /// Size of the network picture [px for PNG, pt for SVG].
 void wham_draw_network_size(const wham_draw_run *run, int *width, int *height);

@@ -106,7 +106,7 @@ wham_status wham_draw_scene(const wham_draw_run *run, const wham_draw_options *o
   int W, H;
   wham_draw_scene_size(opt, &W, &H);
   wd_page page;
-  wham_status st = wd_page_png(&page, W, H);
+  wham_status st = wd_page_open(&page, path, W, H);
   if (st != WHAM_OK) return st;
   cairo_t *cr = page.cr;
   char title[160];
@@ -114,7 +114,7 @@ wham_status wham_draw_scene(const wham_draw_run *run, const wham_draw_options *o
   draw_title(cr, W, title);
   if (!run->scene) {
     wd_no_data(cr, 16, TITLE_H, W - 32, H - TITLE_H - 16, "no data: no scene");
-    return wd_page_write_png(&page, path);
+    return wd_page_close(&page);
   }
   const wham_scene *s = run->scene;
   wham_config q[2];
@@ -156,7 +156,7 @@ wham_status wham_draw_scene(const wham_draw_run *run, const wham_draw_options *o
   cairo_move_to(cr, 0.5 * W + 0.5, TITLE_H);
   cairo_line_to(cr, 0.5 * W + 0.5, H - 8);
   cairo_stroke(cr);
-  return wd_page_write_png(&page, path);
+  return wd_page_close(&page);
 }
 
 /* ---- subgoals.png ---- */
@@ -214,18 +214,59 @@ static int grid_columns(const wham_draw_options *opt, int n) {
 
 static const double LEGEND_H = 40.0;
 
+/* The box of every subgoal on the path (the one view of all panels). */
+static wd_box path_box(const wham_draw_run *run, const int *order, int n) {
+  wd_box box;
+  wd_box_init(&box);
+  for (int k = 0; run->scene && k < n; k++) wd_box_add_config(&box, run->scene, &run->subgoals[order[k]].q);
+  return box;
+}
+
+static int panel_width(const wham_draw_options *opt) { return opt->panel > 40 ? opt->panel : 40; }
+static double panel_font(int P) { return P * 0.065 > 11.0 ? P * 0.065 : 11.0; }
+
+/* Panels are as tall as the bodies need at the panel's width, within
+ * [0.4, 1] of it, so that a wide hand does not leave empty bands. */
+static int panel_height(const wham_draw_options *opt, const wd_box *b) {
+  int P = panel_width(opt);
+  if (!b->any) return P;
+  double dx = b->xmax - b->xmin, dy = b->ymax - b->ymin, ext = dx > dy ? dx : dy;
+  double m = opt->margin >= 0.0 && isfinite(opt->margin) ? opt->margin : 0.0;
+  if (!(ext > 0.0)) return P;
+  dx += 2.0 * m * ext;
+  dy += 2.0 * m * ext;
+  double h = panel_font(P) + 20.0 + (P - 8.0) * dy / dx;
+  if (h < 0.4 * P) h = 0.4 * P;
+  if (h > P) h = P;
+  return (int)ceil(h);
+}
+
+/* Path order (malloc'd, NULL when empty or out of memory), its box and the panel height. */
+static int *path_layout(const wham_draw_run *run, const wham_draw_options *opt, int *n,
+                        wd_box *box, int *ph) {
+  *n = run ? wham_draw_path_order(run, NULL, 0) : 0;
+  int *order = *n > 0 ? malloc(sizeof(int) * (size_t)*n) : NULL;
+  if (!order) *n = 0;
+  if (order) wham_draw_path_order(run, order, *n);
+  *box = path_box(run, order, *n);
+  *ph = panel_height(opt, box);
+  return order;
+}
+
 void wham_draw_subgoals_size(const wham_draw_run *run, const wham_draw_options *opt, int *width,
                              int *height) {
-  int n = run ? wham_draw_path_order(run, NULL, 0) : 0;
-  int P = opt->panel > 40 ? opt->panel : 40;
-  if (n <= 0) {
+  int n, ph, P = panel_width(opt);
+  wd_box box;
+  int *order = path_layout(run, opt, &n, &box, &ph);
+  free(order);
+  if (n <= 0 || !run->scene) {
     *width = 3 * P > 600 ? 3 * P : 600;
     *height = (int)(TITLE_H + P + LEGEND_H);
     return;
   }
   int c = grid_columns(opt, n), rows = (n + c - 1) / c;
   *width = c * P > 600 ? c * P : 600;
-  *height = (int)(TITLE_H + rows * P + LEGEND_H);
+  *height = (int)(TITLE_H + rows * ph + LEGEND_H);
 }
 
 static void legend_contacts(cairo_t *cr, double x, double y) {
@@ -242,7 +283,7 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
   int W, H;
   wham_draw_subgoals_size(run, opt, &W, &H);
   wd_page page;
-  wham_status st = wd_page_png(&page, W, H);
+  wham_status st = wd_page_open(&page, path, W, H);
   if (st != WHAM_OK) return st;
   cairo_t *cr = page.cr;
   int n = wham_draw_path_order(run, NULL, 0);
@@ -251,29 +292,28 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
            run->subgoals ? run->n_subgoals : 0);
   wd_title(run, opt, what, title, sizeof title);
   draw_title(cr, W, title);
-  int P = opt->panel > 40 ? opt->panel : 40;
-  if (n <= 0 || !run->scene) {
-    wd_no_data(cr, 10, TITLE_H, W - 20, P, run->scene ? "no data: no subgoals" : "no data: no scene");
-    return wd_page_write_png(&page, path);
-  }
-  int *order = malloc(sizeof(int) * (size_t)n);
-  if (!order) {
+  int P = panel_width(opt), PH, m;
+  wd_box box;
+  int *order = path_layout(run, opt, &m, &box, &PH);
+  if (m != n) { /* out of memory */
+    free(order);
     wd_page_free(&page);
     return WHAM_ERR_NO_MEMORY;
   }
-  wham_draw_path_order(run, order, n);
+  if (n <= 0 || !run->scene) {
+    free(order);
+    wd_no_data(cr, 10, TITLE_H, W - 20, P, run->scene ? "no data: no subgoals" : "no data: no scene");
+    return wd_page_close(&page);
+  }
   const wham_scene *s = run->scene;
-  wd_box box;
-  wd_box_init(&box);
-  for (int k = 0; k < n; k++) wd_box_add_config(&box, s, &run->subgoals[order[k]].q);
   int c = grid_columns(opt, n);
-  double fs = P * 0.065 > 11.0 ? P * 0.065 : 11.0;
+  double fs = panel_font(P);
   for (int k = 0; k < n; k++) {
     const wham_draw_subgoal *g = &run->subgoals[order[k]];
-    double l = (k % c) * P, t = TITLE_H + (k / c) * P;
-    wham_draw_view v = wd_fit(&box, l + 4, t + fs + 8, P - 8, P - fs - 12, opt->margin);
+    double l = (k % c) * P, t = TITLE_H + (k / c) * PH;
+    wham_draw_view v = wd_fit(&box, l + 4, t + fs + 8, P - 8, PH - fs - 12, opt->margin);
     cairo_save(cr);
-    cairo_rectangle(cr, l + 2, t + 2, P - 4, P - 4);
+    cairo_rectangle(cr, l + 2, t + 2, P - 4, PH - 4);
     cairo_clip(cr);
     wd_draw_palm(cr, v, s);
     wd_draw_links(cr, v, s, &g->q, WD_SOLID);
@@ -288,7 +328,7 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
     /* panel frame and labels */
     cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
     cairo_set_line_width(cr, 1.0);
-    cairo_rectangle(cr, l + 2.5, t + 2.5, P - 5, P - 5);
+    cairo_rectangle(cr, l + 2.5, t + 2.5, P - 5, PH - 5);
     cairo_stroke(cr);
     char lab[48];
     snprintf(lab, sizeof lab, "#%d", k + 1);
@@ -307,7 +347,7 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   wd_text(cr, W - 16, y, 14, false, 1.0, 0.5,
           "arrow: rotation of the velocity-controlled finger; label: kind, id, finger, direction");
-  return wd_page_write_png(&page, path);
+  return wd_page_close(&page);
 }
 
 /* ---- motion frames ---- */
@@ -414,12 +454,12 @@ wham_status wham_draw_frames(const wham_draw_run *run, const wham_draw_options *
   char path[4100];
   for (int k = 0; k < n; k++) {
     double t = run->states[0].t + k * dt;
+    snprintf(path, sizeof path, "%s/frame_%03d.png", dir, k);
     wd_page page;
-    wham_status st = wd_page_png(&page, opt->frame_width, opt->frame_height);
+    wham_status st = wd_page_open(&page, path, opt->frame_width, opt->frame_height);
     if (st != WHAM_OK) return st;
     draw_frame(page.cr, run, &box, t, 0, 0, opt->frame_width, opt->frame_height, opt);
-    snprintf(path, sizeof path, "%s/frame_%03d.png", dir, k);
-    st = wd_page_write_png(&page, path);
+    st = wd_page_close(&page);
     if (st != WHAM_OK) return st;
     if (count) *count = k + 1;
   }
@@ -457,7 +497,7 @@ wham_status wham_draw_motion(const wham_draw_run *run, const wham_draw_options *
   int W, H;
   wham_draw_motion_size(run, opt, &W, &H);
   wd_page page;
-  wham_status st = wd_page_png(&page, W, H);
+  wham_status st = wd_page_open(&page, path, W, H);
   if (st != WHAM_OK) return st;
   cairo_t *cr = page.cr;
   int n = run->scene ? wham_draw_frame_times(run, opt, NULL, 0) : 0;
@@ -474,7 +514,7 @@ wham_status wham_draw_motion(const wham_draw_run *run, const wham_draw_options *
   if (m <= 0) {
     wd_no_data(cr, 10, TITLE_H, W - 20, H - TITLE_H - 10,
                run->scene ? "no data: no executed states" : "no data: no scene");
-    return wd_page_write_png(&page, path);
+    return wd_page_close(&page);
   }
   wd_box box = motion_box(run);
   double cw, ch;
@@ -491,5 +531,5 @@ wham_status wham_draw_motion(const wham_draw_run *run, const wham_draw_options *
     cairo_rectangle(cr, l + 2.5, top + 2.5, cw - 5, ch - 5);
     cairo_stroke(cr);
   }
-  return wd_page_write_png(&page, path);
+  return wd_page_close(&page);
 }

@@ -19,16 +19,22 @@ double wd_text_width(cairo_t *cr, double size, bool bold, const char *text);
 void wd_set_rgb(cairo_t *cr, wham_draw_rgb c);
 void wd_set_rgba(cairo_t *cr, wham_draw_rgb c, double alpha);
 
-/* An image page with a white background; NULL surface status on failure
- * is reported by wd_page_status. */
+/* A page with a white background, of the format path's extension names
+ * (wd_format_of); width and height in px (PNG) or pt (PDF, SVG). */
 typedef struct wd_page {
   cairo_surface_t *surface;
   cairo_t *cr;
+  wham_draw_format format;
+  const char *path;
 } wd_page;
-wham_status wd_page_png(wd_page *p, int width, int height);
-/* Write the page to path as PNG and free it (always frees). */
-wham_status wd_page_write_png(wd_page *p, const char *path);
+wham_status wd_page_open(wd_page *p, const char *path, int width, int height);
+/* Finish the page: write the PNG or complete the vector file; always frees. */
+wham_status wd_page_close(wd_page *p);
+/* Free without writing (a vector file may be left incomplete). */
 void wd_page_free(wd_page *p);
+/* Start an SVG page instead of the path's own format (network.svg). */
+wham_status wd_page_open_as(wd_page *p, const char *path, wham_draw_format f, double width,
+                            double height);
 wham_status wd_status_from_cairo(cairo_status_t st);
 
 /* A large grey "no data" (or another message) in the rectangle. */

@@ -7,7 +7,6 @@
  * SVG surface, so the picture is vector and its text searchable. */
 #include "draw_internal.h"
 
-#include <cairo-svg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -202,15 +201,6 @@ static void legend(cairo_t *cr, double x, double y) {
   wd_text(cr, x + 40, y, fs, false, 0, 0.5, "caging");
 }
 
-static wham_status finish_svg(cairo_surface_t *sf, cairo_t *cr) {
-  wham_status st = wd_status_from_cairo(cairo_status(cr));
-  cairo_destroy(cr);
-  cairo_surface_finish(sf);
-  wham_status st2 = wd_status_from_cairo(cairo_surface_status(sf));
-  cairo_surface_destroy(sf);
-  return st != WHAM_OK ? st : st2;
-}
-
 /* The network's page size [px or pt]; builds the layout when n > 0. */
 static bool network_layout(const wham_draw_run *run, net *g, double *W, double *H) {
   int n = run->subgoals ? run->n_subgoals : 0;
@@ -303,17 +293,16 @@ wham_status wham_draw_network(const wham_draw_run *run, const wham_draw_options 
   net g;
   double W, H;
   if (!network_layout(run, &g, &W, &H)) return WHAM_ERR_NO_MEMORY;
-  cairo_surface_t *sf = cairo_svg_surface_create(path, W, H);
-  wham_status st = wd_status_from_cairo(cairo_surface_status(sf));
+  wd_page page;
+  wham_status st = wd_page_open_as(&page, path, wham_draw_format_of(path, WHAM_DRAW_SVG),
+                                   ceil(W), ceil(H));
   if (st != WHAM_OK) {
-    cairo_surface_destroy(sf);
     net_free(&g);
     return st;
   }
-  cairo_t *cr = cairo_create(sf);
-  network_paint(cr, run, opt, &g, W, H);
+  network_paint(page.cr, run, opt, &g, W, H);
   net_free(&g);
-  return finish_svg(sf, cr);
+  return wd_page_close(&page);
 }
 
 void wham_draw_network_size(const wham_draw_run *run, int *width, int *height) {
@@ -322,21 +311,4 @@ void wham_draw_network_size(const wham_draw_run *run, int *width, int *height) {
   if (run && network_layout(run, &g, &W, &H)) net_free(&g);
   *width = (int)ceil(W);
   *height = (int)ceil(H);
-}
-
-wham_status wham_draw_network_png(const wham_draw_run *run, const wham_draw_options *opt,
-                                  const char *path) {
-  if (!run || !opt || !path || !*path) return WHAM_ERR_INVALID_ARG;
-  net g;
-  double W, H;
-  if (!network_layout(run, &g, &W, &H)) return WHAM_ERR_NO_MEMORY;
-  wd_page page;
-  wham_status st = wd_page_png(&page, (int)ceil(W), (int)ceil(H));
-  if (st != WHAM_OK) {
-    net_free(&g);
-    return st;
-  }
-  network_paint(page.cr, run, opt, &g, W, H);
-  net_free(&g);
-  return wd_page_write_png(&page, path);
 }

@@ -331,7 +331,7 @@ wham_status wham_draw_torque(const wham_draw_run *run, const wham_draw_options *
   if (!run || !opt || !path || !*path) return WHAM_ERR_INVALID_ARG;
   int W = opt->width, H = opt->height;
   wd_page page;
-  wham_status st = wd_page_png(&page, W, H);
+  wham_status st = wd_page_open(&page, path, W, H);
   if (st != WHAM_OK) return st;
   cairo_t *cr = page.cr;
   int vf = run->velocity_finger;
@@ -368,7 +368,7 @@ wham_status wham_draw_torque(const wham_draw_run *run, const wham_draw_options *
   draw_axes(cr, &p, "t [s]", TAU "_T [N m]");
   if (n <= 0) {
     wd_no_data(cr, p.l + 1, p.t + 1, p.w - 2, p.h - 2, "no data: no trajectory samples");
-    return wd_page_write_png(&page, path);
+    return wd_page_close(&page);
   }
   cairo_save(cr);
   cairo_rectangle(cr, p.l, p.t, p.w, p.h);
@@ -419,7 +419,7 @@ wham_status wham_draw_torque(const wham_draw_run *run, const wham_draw_options *
   legend_item(&lg, LG_HATCH, RANGE_RGB, 0, 0, "intersection");
   if (isfinite(lim)) legend_item(&lg, LG_LINE, LIMIT_RGB, 2.0, 12, c);
   legend_modes(&lg);
-  return wd_page_write_png(&page, path);
+  return wd_page_close(&page);
 }
 
 wham_status wham_draw_angle(const wham_draw_run *run, const wham_draw_options *opt,
@@ -427,7 +427,7 @@ wham_status wham_draw_angle(const wham_draw_run *run, const wham_draw_options *o
   if (!run || !opt || !path || !*path) return WHAM_ERR_INVALID_ARG;
   int W = opt->width, H = opt->height;
   wd_page page;
-  wham_status st = wd_page_png(&page, W, H);
+  wham_status st = wd_page_open(&page, path, W, H);
   if (st != WHAM_OK) return st;
   cairo_t *cr = page.cr;
   int vf = run->velocity_finger;
@@ -456,7 +456,7 @@ wham_status wham_draw_angle(const wham_draw_run *run, const wham_draw_options *o
   draw_axes(cr, &p, "t [s]", THETA "_V [rad]");
   if (n <= 0 && m <= 0) {
     wd_no_data(cr, p.l + 1, p.t + 1, p.w - 2, p.h - 2, "no data: no samples, no states");
-    return wd_page_write_png(&page, path);
+    return wd_page_close(&page);
   }
   cairo_save(cr);
   cairo_rectangle(cr, p.l, p.t, p.w, p.h);
@@ -480,5 +480,5 @@ wham_status wham_draw_angle(const wham_draw_run *run, const wham_draw_options *o
   legend_item(&lg, LG_LINE, EXECUTED_RGB, 1.8, 8,
               m > 0 ? THETA "_V executed" : THETA "_V executed (no states)");
   legend_modes(&lg);
-  return wd_page_write_png(&page, path);
+  return wd_page_close(&page);
 }
