@@ -263,6 +263,7 @@ static wham_draw_run make_run(void) {
     x->t_mu_min[0] = lo;
     x->t_mu_min[1] = hi;
     if (x->mode == WHAM_DRAW_DYNAMIC) x->t_mu_min[0] = x->t_mu_min[1] = NAN;
+    if (t > 2.2) x->t_mu_min[1] = x->t_mu_max[1] = INFINITY; /* unbounded above */
     double a = fmax(x->t_mu_min[0], x->t_mu_max[0]), b = fmin(x->t_mu_min[1], x->t_mu_max[1]);
     x->t_both[0] = a <= b ? a : NAN; /* fmax/fmin pass NaN through as the other value */
     x->t_both[1] = a <= b ? b : NAN;
@@ -445,6 +446,47 @@ START_TEST(network_svg) {
 }
 END_TEST
 
+/* A network of the paper's size: 60 subgoals, 11 on the path. */
+START_TEST(paper_sized_network) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  static wham_draw_subgoal big[60];
+  uint32_t lcg = 12345u;
+  for (int i = 0; i < 60; i++) {
+    wham_draw_subgoal *g = &big[i];
+    memset(g, 0, sizeof *g);
+    g->id = 100 + i;
+    lcg = lcg * 1664525u + 1013904223u;
+    g->parent = i == 0 ? -1 : i <= 10 ? 100 + i - 1 : 100 + (int)((lcg >> 8) % (uint32_t)i);
+    g->on_path = i <= 10;
+    g->kind = i % 2 ? 'Y' : 'X';
+    g->edge = i >= 8 && i <= 10 ? WHAM_DRAW_EDGE_CAGING : WHAM_DRAW_EDGE_QUASI_STATIC;
+    g->q = between(i <= 10 ? i / 10.0 : (lcg >> 16) / 65536.0);
+    contacts_of(&g->q, g->contacts, WHAM_DRAW_MAX_CONTACTS, &g->n_contacts);
+    g->velocity_finger = WHAM_RIGHT;
+    g->direction = (lcg >> 4) & 1 ? 1 : -1;
+  }
+  run.subgoals = big;
+  run.n_subgoals = 60;
+  int order[60];
+  ck_assert_int_eq(wham_draw_path_order(&run, order, 60), 11);
+  for (int k = 0; k < 11; k++) ck_assert_int_eq(order[k], k);
+  wham_draw_options opt = wham_draw_options_default();
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.png")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp("network.svg")), WHAM_OK);
+  int W, H;
+  wham_draw_network_size(&run, &W, &H);
+  ck_assert(W >= 760 && W <= 60 * 40 + 80);
+  ck_assert(H > 10 * 60 && H < 60 * 70 + 200); /* at least the path's 11 rows */
+  check_png(in_tmp("network.png"), W, H, 0.01, 8);
+  ck_assert_int_eq(wham_draw_subgoals(&run, &opt, in_tmp("subgoals.png")), WHAM_OK);
+  wham_draw_subgoals_size(&run, &opt, &W, &H);
+  ck_assert_int_eq(W, 6 * opt.panel);
+  check_png(in_tmp("subgoals.png"), W, H, 0.05, 8);
+  drop_tmpdir();
+}
+END_TEST
+
 START_TEST(network_survives_broken_parents) {
   make_tmpdir();
   wham_draw_run run = make_run();
@@ -476,6 +518,27 @@ START_TEST(torque_png) {
   ck_assert_int_gt(count_near(s, red, 0.04), 2000);
   for (int m = 0; m < WHAM_DRAW_N_MODES; m++)
     ck_assert_msg(count_near(s, wham_draw_mode_color(m), 0.02) > 500, "mode %d band", m);
+  /* the hatch: without any intersection the picture changes by many pixels,
+   * also where the intersection is unbounded above (t > 2.2 s) */
+  static wham_draw_sample none[N_SAMPLES];
+  memcpy(none, samples, sizeof none);
+  for (int i = 0; i < N_SAMPLES; i++) none[i].t_both[0] = none[i].t_both[1] = NAN;
+  run.samples = none;
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque_none.png")), WHAM_OK);
+  run.samples = samples;
+  png_stats st2;
+  cairo_surface_t *s2 = load_png(in_tmp("torque_none.png"), &st2);
+  long differ = 0, differ_unbounded = 0;
+  int x22 = 100 + (int)((opt.width - 130) * 2.25 / T_END); /* the plot spans t = 0..2.5 s */
+  for (int y = 0; y < st.height; y++)
+    for (int x = 0; x < st.width; x++)
+      if (pixel_at(s, x, y) != pixel_at(s2, x, y)) {
+        differ++;
+        differ_unbounded += x >= x22 - 5 && x <= x22 + 5;
+      }
+  ck_assert_int_gt(differ, 20000);
+  ck_assert_int_gt(differ_unbounded, 500);
+  cairo_surface_destroy(s2);
   cairo_surface_destroy(s);
   /* without a run limit the torque finger's limit from the scene is used */
   run.tau_limit = NAN;
@@ -710,6 +773,7 @@ int main(void) {
   tcase_add_test(tc, path_order_follows_depth);
   tcase_add_test(tc, subgoals_png);
   tcase_add_test(tc, network_svg);
+  tcase_add_test(tc, paper_sized_network);
   tcase_add_test(tc, network_survives_broken_parents);
   tcase_add_test(tc, torque_png);
   tcase_add_test(tc, angle_png);

@@ -93,7 +93,8 @@ typedef struct wham_draw_subgoal {
 } wham_draw_subgoal;
 
 /// One sample of the Phase 2 trajectory. Ranges are [lo, hi] in N m, NaN
-/// (both ends) where the range is empty.
+/// (both ends) where the range is empty; an unbounded end is -INFINITY or
+/// +INFINITY (its curve is then not drawn, the hatch runs to the plot's edge).
 typedef struct wham_draw_sample {
   double t;             ///< time [s]
   double theta_v;       ///< planned angle of the velocity-controlled finger [rad]

@@ -199,29 +199,40 @@ static cairo_pattern_t *hatch_pattern(void) {
   return pat;
 }
 
+/* Whether sample k has a non-empty intersection (an unbounded end is an
+ * infinity, an empty range NaN). */
+static bool has_both(const wham_draw_sample *s, int k) {
+  return isfinite(s[k].t) && !isnan(s[k].t_both[0]) && !isnan(s[k].t_both[1]) &&
+         s[k].t_both[0] <= s[k].t_both[1] && s[k].t_both[0] < INFINITY && s[k].t_both[1] > -INFINITY;
+}
+
+/* A value clamped into the plot's range (infinities to its edges). */
+static double clamp_y(const plot *p, double y) {
+  double lo = p->y0 - 0.05 * (p->y1 - p->y0), hi = p->y1 + 0.05 * (p->y1 - p->y0);
+  return y < lo ? lo : y > hi ? hi : y;
+}
+
 /* The intersection T(mu~) hatched over each run of samples where it is not empty. */
 static void hatch_intersection(cairo_t *cr, const wham_draw_run *run, const plot *p) {
   const wham_draw_sample *s = run->samples;
   int n = run->n_samples;
   cairo_pattern_t *pat = hatch_pattern();
   for (int i = 0; i < n;) {
-    while (i < n && !(isfinite(s[i].t) && isfinite(s[i].t_both[0]) && isfinite(s[i].t_both[1]) &&
-                      s[i].t_both[1] >= s[i].t_both[0]))
-      i++;
+    while (i < n && !has_both(s, i)) i++;
     if (i >= n) break;
     int j = i;
-    while (j + 1 < n && isfinite(s[j + 1].t) && isfinite(s[j + 1].t_both[0]) &&
-           isfinite(s[j + 1].t_both[1]) && s[j + 1].t_both[1] >= s[j + 1].t_both[0])
-      j++;
-    cairo_new_path(cr);
+    while (j + 1 < n && has_both(s, j + 1)) j++;
+    /* a lone sample gets half a sample interval on each side */
     double half = 0.0;
     if (i == j) half = 0.5 * (j + 1 < n ? s[j + 1].t - s[j].t : i > 0 ? s[i].t - s[i - 1].t : 0.0);
-    cairo_move_to(cr, px(p, s[i].t - half), py(p, s[i].t_both[0]));
-    for (int k = i; k <= j; k++) cairo_line_to(cr, px(p, s[k].t), py(p, s[k].t_both[0]));
-    cairo_line_to(cr, px(p, s[j].t + half), py(p, s[j].t_both[0]));
-    cairo_line_to(cr, px(p, s[j].t + half), py(p, s[j].t_both[1]));
-    for (int k = j; k >= i; k--) cairo_line_to(cr, px(p, s[k].t), py(p, s[k].t_both[1]));
-    cairo_line_to(cr, px(p, s[i].t - half), py(p, s[i].t_both[1]));
+    if (!isfinite(half)) half = 0.0;
+    cairo_new_path(cr);
+    cairo_move_to(cr, px(p, s[i].t - half), py(p, clamp_y(p, s[i].t_both[0])));
+    for (int k = i; k <= j; k++) cairo_line_to(cr, px(p, s[k].t), py(p, clamp_y(p, s[k].t_both[0])));
+    cairo_line_to(cr, px(p, s[j].t + half), py(p, clamp_y(p, s[j].t_both[0])));
+    cairo_line_to(cr, px(p, s[j].t + half), py(p, clamp_y(p, s[j].t_both[1])));
+    for (int k = j; k >= i; k--) cairo_line_to(cr, px(p, s[k].t), py(p, clamp_y(p, s[k].t_both[1])));
+    cairo_line_to(cr, px(p, s[i].t - half), py(p, clamp_y(p, s[i].t_both[1])));
     cairo_close_path(cr);
     cairo_set_source_rgba(cr, 0.55, 0.55, 0.58, 0.18);
     cairo_fill_preserve(cr);
@@ -400,8 +411,12 @@ wham_status wham_draw_torque(const wham_draw_run *run, const wham_draw_options *
   if (isfinite(lim)) {
     char buf[64];
     snprintf(buf, sizeof buf, TAU "_limit = %g N m", lim);
+    double tw = wd_text_width(cr, 14, false, buf), ty = py(&p, lim) + 4;
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, p.l + p.w - 10 - tw, ty - 1, tw + 8, 17);
+    cairo_fill(cr);
     wd_set_rgb(cr, LIMIT_RGB);
-    wd_text(cr, p.l + p.w - 6, py(&p, lim) + 4, 14, false, 1.0, 0.0, buf);
+    wd_text(cr, p.l + p.w - 6, ty, 14, false, 1.0, 0.0, buf);
   }
   legend lg = {cr, p.l, p.l, H - LEGEND_ROWS_H + 4, p.w};
   char a[80], b[80], c[80];
