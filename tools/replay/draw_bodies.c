@@ -405,7 +405,9 @@ static void draw_frame(cairo_t *cr, const wham_draw_run *run, const wd_box *box,
                        double top, double w, double h, const wham_draw_options *opt) {
   const wham_scene *s = run->scene;
   const wham_draw_state *x = &run->states[state_at(run, t)];
-  double fs = h * 0.055 > 10.0 ? h * 0.055 : 10.0;
+  double fs = h * 0.045;
+  if (fs < 10.0) fs = 10.0;
+  if (fs > 18.0) fs = 18.0;
   wham_draw_view v = wd_fit(box, l + 4, top + fs * 1.6, w - 8, h - fs * 1.6 - 4, opt->margin);
   cairo_save(cr);
   cairo_rectangle(cr, l, top, w, h);
@@ -424,6 +426,7 @@ static void draw_frame(cairo_t *cr, const wham_draw_run *run, const wd_box *box,
     wd_draw_contacts(cr, v, x->contacts, x->n_contacts, len);
   }
   cairo_restore(cr);
+  if (h >= 300) wd_draw_scale_bar(cr, v, l + 12, top + h - 10, 0.25 * w);
   char buf[64];
   snprintf(buf, sizeof buf, "t = %.2f s", t);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
