@@ -621,6 +621,16 @@ START_TEST(empty_run_says_no_data) {
   run.n_samples = 3;
   ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.png")), WHAM_OK);
   ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("angle.png")), WHAM_OK);
+  /* values so large that a tick step vanishes against them, and so far
+   * apart that their span overflows */
+  bad[0].tau_t = 1e21;
+  bad[1].tau_t = 1e21 + 5e4;
+  bad[2].tau_t = 1e21 + 1e5;
+  bad[0].theta_v = -1.7e308;
+  bad[2].theta_v = 1.7e308;
+  ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp("torque.png")), WHAM_OK);
+  ck_assert_int_eq(wham_draw_angle(&run, &opt, in_tmp("angle.png")), WHAM_OK);
+  check_png(in_tmp("angle.png"), opt.width, opt.height, 0.005, 3);
   drop_tmpdir();
 }
 END_TEST

@@ -78,7 +78,12 @@ static void draw_axes(cairo_t *cr, const plot *p, const char *xlabel, const char
   double xs = nice_step(p->x1 - p->x0, 10), ys = nice_step(p->y1 - p->y0, 8);
   char buf[32];
   cairo_set_line_width(cr, 1.0);
-  for (double x = ceil(p->x0 / xs - 1e-9) * xs; x <= p->x1 + 1e-9 * xs; x += xs) {
+  double kx0 = ceil(p->x0 / xs - 1e-9), kx1 = floor(p->x1 / xs + 1e-9);
+  /* ticks by integer count: a step that vanishes against huge values (or a
+   * NaN step) draws no ticks instead of looping */
+  int nx = kx1 - kx0 >= 0.0 && kx1 - kx0 <= 1000.0 ? (int)(kx1 - kx0) + 1 : 0;
+  for (int i = 0; i < nx; i++) {
+    double x = (kx0 + i) * xs;
     double u = floor(px(p, x)) + 0.5;
     cairo_set_source_rgb(cr, 0.90, 0.90, 0.90);
     cairo_move_to(cr, u, p->t);
@@ -91,7 +96,10 @@ static void draw_axes(cairo_t *cr, const plot *p, const char *xlabel, const char
     format_tick(buf, sizeof buf, x, xs);
     wd_text(cr, u, p->t + p->h + 10, 15, false, 0.5, 0.0, buf);
   }
-  for (double y = ceil(p->y0 / ys - 1e-9) * ys; y <= p->y1 + 1e-9 * ys; y += ys) {
+  double ky0 = ceil(p->y0 / ys - 1e-9), ky1 = floor(p->y1 / ys + 1e-9);
+  int ny = ky1 - ky0 >= 0.0 && ky1 - ky0 <= 1000.0 ? (int)(ky1 - ky0) + 1 : 0;
+  for (int i = 0; i < ny; i++) {
+    double y = (ky0 + i) * ys;
     double v = floor(py(p, y)) + 0.5;
     cairo_set_source_rgb(cr, 0.90, 0.90, 0.90);
     cairo_move_to(cr, p->l, v);
