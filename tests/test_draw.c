@@ -593,6 +593,23 @@ START_TEST(empty_run_says_no_data) {
     wham_config q[2];
     ck_assert_int_eq(wham_draw_scene_configs(&run, q, NULL), with_scene ? WHAM_OK : WHAM_ERR_INVALID_ARG);
   }
+  /* counts that disagree with their pointers: NULL with a count, negative counts */
+  for (int sign = -1; sign <= 1; sign += 2) {
+    wham_draw_run odd = empty;
+    odd.scene = &scene;
+    odd.n_subgoals = odd.n_samples = odd.n_states = 5 * sign;
+    if (sign < 0) {
+      odd.subgoals = nodes;
+      odd.samples = samples;
+      odd.states = states;
+    }
+    wham_draw_report rep;
+    char out[300];
+    snprintf(out, sizeof out, "%s/odd%d", tmpdir, sign + 1);
+    ck_assert_int_eq(wham_draw_all(&odd, &opt, out, &rep), WHAM_OK);
+    ck_assert_int_eq(rep.frames, 0);
+    remove_tree(out, 1);
+  }
   /* a scene alone: the goal is the scene's object pose */
   wham_draw_run run = empty;
   run.scene = &scene;

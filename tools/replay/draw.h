@@ -147,11 +147,11 @@ wham_draw_format wham_draw_format_of(const char *path, wham_draw_format fallback
 /// A run with nothing in it (every pointer NULL, velocity_finger -1).
 wham_draw_run wham_draw_run_empty(void);
 
-/// Sizes of the pictures. Pixel sizes are of PNG images; network.svg is
-/// sized from the network.
+/// Sizes of the pictures, in px for PNG (in pt for a PDF or SVG path); the
+/// network picture is sized from the network (wham_draw_network_size).
 typedef struct wham_draw_options {
   int width;            ///< scene.png, torque.png, angle.png width [px]; default 1200
-  int height;           ///< their height [px]; default 800 (scene.png: 600)
+  int height;           ///< torque.png, angle.png height [px]; default 800 (scene.png: 3/4 of it)
   int panel;            ///< side of one subgoal panel in subgoals.png [px]; default 280
   int columns;          ///< panels per row in subgoals.png and motion.png; default 6
   int frame_width;      ///< one motion frame [px]; default 640
@@ -190,8 +190,8 @@ wham_vec2 wham_draw_view_apply(wham_draw_view v, wham_vec2 p);
 /// the initial joint angles). WHAM_ERR_INVALID_ARG without a scene.
 wham_status wham_draw_scene_configs(const wham_draw_run *run, wham_config q[2], bool *has_goal);
 
-/// The views of the two panels of scene.png (initial left, goal right) for
-/// an image of opt->width x opt->height (scene.png height: opt->height * 3/4).
+/// The views of the two panels of scene.png (initial left, goal right), in
+/// the image of wham_draw_scene_size. WHAM_ERR_INVALID_ARG without a scene.
 wham_status wham_draw_scene_views(const wham_draw_run *run, const wham_draw_options *opt,
                                   wham_draw_view views[2]);
 
