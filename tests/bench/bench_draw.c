@@ -60,7 +60,8 @@ int main(int argc, char **argv) {
     picture_fn fn;
   } pics[] = {
       {"scene.png", wham_draw_scene},     {"subgoals.png", wham_draw_subgoals},
-      {"network.svg", wham_draw_network}, {"torque.png", wham_draw_torque},
+      {"network.svg", wham_draw_network}, {"network.png", wham_draw_network},
+      {"torque.png", wham_draw_torque},
       {"torque.pdf", wham_draw_torque},   {"angle.png", wham_draw_angle},
       {"motion.png", wham_draw_motion},
   };

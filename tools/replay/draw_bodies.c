@@ -406,7 +406,7 @@ static void draw_frame(cairo_t *cr, const wham_draw_run *run, const wd_box *box,
   const wham_scene *s = run->scene;
   const wham_draw_state *x = &run->states[state_at(run, t)];
   double fs = h * 0.045;
-  if (fs < 10.0) fs = 10.0;
+  if (fs < 12.0) fs = 12.0;
   if (fs > 18.0) fs = 18.0;
   wham_draw_view v = wd_fit(box, l + 4, top + fs * 1.6, w - 8, h - fs * 1.6 - 4, opt->margin);
   cairo_save(cr);
