@@ -11,6 +11,7 @@
 #define MU "\xce\xbc"
 #define THETA "\xce\xb8"
 #define PLUSMINUS "\xc2\xb1"
+#define CAP "\xe2\x88\xa9"
 
 static const double TITLE_H = 52.0;
 static const wham_draw_rgb TAU_RGB = {0.86, 0.08, 0.10};
@@ -439,7 +440,7 @@ wham_status wham_draw_torque(const wham_draw_run *run, const wham_draw_options *
   legend_item(&lg, LG_LINE, TAU_RGB, 3.5, 0, TAU "_T planned");
   legend_item(&lg, LG_LINE, RANGE_RGB, 1.6, 7, a);
   legend_item(&lg, LG_LINE, RANGE_RGB, 1.6, 0, b);
-  legend_item(&lg, LG_HATCH, RANGE_RGB, 0, 0, "intersection");
+  legend_item(&lg, LG_HATCH, RANGE_RGB, 0, 0, "T(" MU "_min) " CAP " T(" MU "_max)");
   if (isfinite(lim)) legend_item(&lg, LG_LINE, LIMIT_RGB, 2.0, 12, c);
   legend_modes(&lg);
   return wd_page_close(&page);
@@ -500,8 +501,10 @@ wham_status wham_draw_angle(const wham_draw_run *run, const wham_draw_options *o
   cairo_restore(cr);
   legend lg = {cr, p.l, p.l, H - LEGEND_ROWS_H + 4, p.w};
   legend_item(&lg, LG_LINE, PLANNED_RGB, 4.0, 0, THETA "_V planned");
-  legend_item(&lg, LG_LINE, EXECUTED_RGB, 1.8, 8,
-              m > 0 ? THETA "_V executed" : THETA "_V executed (no states)");
+  const char *exec = m > 0                            ? THETA "_V executed"
+                     : run->states && run->n_states > 0 ? THETA "_V executed (finger not known)"
+                                                        : THETA "_V executed (no states)";
+  legend_item(&lg, LG_LINE, EXECUTED_RGB, 1.8, 8, exec);
   legend_modes(&lg);
   return wd_page_close(&page);
 }
