@@ -532,6 +532,52 @@ START_TEST(vector_formats_by_extension) {
 }
 END_TEST
 
+/* Cairo numbers the surfaces of an SVG ("surface203") from a process-wide
+ * counter; drop the numbers so that two drawings compare. */
+static long strip_surface_ids(char *t, long len) {
+  long w = 0;
+  for (long r = 0; r < len;) {
+    if (len - r >= 7 && memcmp(t + r, "surface", 7) == 0) {
+      memmove(t + w, t + r, 7);
+      w += 7;
+      r += 7;
+      while (r < len && t[r] >= '0' && t[r] <= '9') r++;
+    } else {
+      t[w++] = t[r++];
+    }
+  }
+  return w;
+}
+
+/* The same run gives the same bytes (PNG; SVG but for cairo's surface
+ * numbers): pictures of a log read from a file and of the same log heard
+ * live can be compared with cmp. */
+START_TEST(pictures_are_deterministic) {
+  make_tmpdir();
+  wham_draw_run run = make_run();
+  wham_draw_options opt = wham_draw_options_default();
+  static const char *const names[2][3] = {{"t1.png", "s1.png", "n1.svg"}, {"t2.png", "s2.png", "n2.svg"}};
+  for (int k = 0; k < 2; k++) {
+    ck_assert_int_eq(wham_draw_torque(&run, &opt, in_tmp(names[k][0])), WHAM_OK);
+    ck_assert_int_eq(wham_draw_subgoals(&run, &opt, in_tmp(names[k][1])), WHAM_OK);
+    ck_assert_int_eq(wham_draw_network(&run, &opt, in_tmp(names[k][2])), WHAM_OK);
+  }
+  for (int i = 0; i < 3; i++) {
+    long la, lb;
+    char *a = read_text(in_tmp(names[0][i]), &la), *b = read_text(in_tmp(names[1][i]), &lb);
+    if (i == 2) {
+      la = strip_surface_ids(a, la);
+      lb = strip_surface_ids(b, lb);
+    }
+    ck_assert_int_eq(la, lb);
+    ck_assert_msg(memcmp(a, b, (size_t)la) == 0, "%s and %s differ", names[0][i], names[1][i]);
+    free(a);
+    free(b);
+  }
+  drop_tmpdir();
+}
+END_TEST
+
 START_TEST(everything_into_a_directory) {
   make_tmpdir();
   wham_draw_run run = make_run();
@@ -696,6 +742,7 @@ int main(void) {
   tcase_add_test(tc, angle_png);
   tcase_add_test(tc, frames_and_motion_sheet);
   tcase_add_test(tc, vector_formats_by_extension);
+  tcase_add_test(tc, pictures_are_deterministic);
   tcase_add_test(tc, everything_into_a_directory);
   tcase_add_test(tc, empty_run_says_no_data);
   tcase_add_test(tc, bad_arguments);

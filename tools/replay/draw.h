@@ -221,7 +221,9 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
 /// network.svg: the whole subgoal network as a tree by depth; X nodes round,
 /// Y nodes square, the path in bold, quasi-static and caging edges in the
 /// modes' colours, caging dashed. Drawn with cairo's SVG surface (a ".png"
-/// or ".pdf" path gets that format instead).
+/// or ".pdf" path gets that format instead). PNG output is byte-identical
+/// for the same run; SVG output too, except for the "surfaceN" ids that
+/// cairo numbers from a process-wide counter.
 wham_status wham_draw_network(const wham_draw_run *run, const wham_draw_options *opt,
                               const char *path);
 
