@@ -18,3 +18,10 @@ wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_
 add_subdirectory(node)
 wham_add_tool(wham-logger wham-logger/main.c LIBS wham_node)
 install(TARGETS wham-inspect wham-logger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The pictures of a run (scene, subgoals, network, torque, angle, motion),
+# drawn with cairo from plain structs; wham-replay calls it.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot.c
+            replay/draw_network.c)
+target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
