@@ -26,6 +26,7 @@ wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)
 
 add_subdirectory(fuzz)
+wham_add_suite(draw test_draw.c LIBS wham_draw)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -13,3 +13,8 @@ add_executable(bench_logger bench_logger.c)
 target_link_libraries(bench_logger PRIVATE wham_node)
 target_compile_definitions(bench_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>")
 add_dependencies(bench_logger wham-logger)
+# The pictures of a run: how long wham-run's last step takes.
+add_executable(bench_draw bench_draw.c)
+target_link_libraries(bench_draw PRIVATE wham_draw)
+target_include_directories(bench_draw PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
