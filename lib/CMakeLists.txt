@@ -4,6 +4,9 @@ add_library(wham
   src/geom.c
   src/scene.c
   src/contact.c
+  src/rng.c
+  src/plan.c
+  src/plan_motion.c
   src/linalg.cpp
 )
 add_library(wham::wham ALIAS wham)

@@ -14,3 +14,4 @@ target_include_directories(wham_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(wham_cli PUBLIC wham)
 
 wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_cli)
+wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)

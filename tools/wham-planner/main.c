@@ -1,0 +1,64 @@
+/* wham-planner: Phase 1, the subgoal network from a scene file. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "planner_tool.h"
+
+static void usage(FILE *f) {
+  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--once] [--json]\n"
+        "  Builds the subgoal network of Phase 1 for SCENE (YAML) at the nominal friction\n"
+        "  mu* and prints the path from the initial configuration to the goal.\n"
+        "  --seed N            random seed (default: the scene's planner.seed)\n"
+        "  --max-iterations N  MAIN_RANDOM_SEARCH iterations (default: planner.max_iterations)\n"
+        "  --once              plan once and exit (the only mode until LCM publishing lands)\n"
+        "  --json              one JSON object: found, iterations, subgoals, path_length, path, ms\n"
+        "  Exit 0 a path was found, 1 none within the limit, 2 bad input.\n", f);
+}
+
+int main(int argc, char **argv) {
+  planner_args a;
+  memset(&a, 0, sizeof a);
+  a.progress = true;
+  for (int i = 1; i < argc; i++) {
+    const char *arg = argv[i];
+    long long v = 0;
+    if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
+      usage(stdout);
+      return WHAM_EXIT_OK;
+    } else if (!strcmp(arg, "--json")) {
+      a.json = true;
+    } else if (!strcmp(arg, "--once")) {
+      a.once = true;
+    } else if (!strcmp(arg, "--seed") && i + 1 < argc) {
+      if (!wham_cli_parse_int(argv[++i], 0, 9223372036854775807LL, &v)) {
+        fprintf(stderr, "wham-planner: --seed wants a non-negative integer, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_seed = true;
+      a.seed = (unsigned long long)v;
+    } else if (!strcmp(arg, "--max-iterations") && i + 1 < argc) {
+      if (!wham_cli_parse_int(argv[++i], 0, 100000000, &v)) {
+        fprintf(stderr, "wham-planner: --max-iterations wants an integer in [0, 1e8], got '%s'\n",
+                argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_max_iterations = true;
+      a.max_iterations = (int)v;
+    } else if (arg[0] == '-' && arg[1]) {
+      fprintf(stderr, "wham-planner: unknown or incomplete option '%s'\n", arg);
+      usage(stderr);
+      return WHAM_EXIT_BAD_INPUT;
+    } else if (!a.scene_path) {
+      a.scene_path = arg;
+    } else {
+      fprintf(stderr, "wham-planner: more than one scene given ('%s')\n", arg);
+      return WHAM_EXIT_BAD_INPUT;
+    }
+  }
+  if (!a.scene_path) {
+    usage(stderr);
+    return WHAM_EXIT_BAD_INPUT;
+  }
+  return planner_tool_run(&a, stdout, stderr);
+}

@@ -1,0 +1,24 @@
+/* planner_tool.h: what wham-planner does, callable from tests. */
+#ifndef WHAM_TOOLS_PLANNER_TOOL_H
+#define WHAM_TOOLS_PLANNER_TOOL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+typedef struct planner_args {
+  const char *scene_path;
+  bool have_seed;
+  uint64_t seed;          /* --seed, else the scene's planner.seed */
+  bool have_max_iterations;
+  int max_iterations;     /* --max-iterations, else the scene's planner.max_iterations */
+  bool once;              /* plan once and exit (the only mode until LCM publishing lands) */
+  bool json;              /* one JSON summary object on out */
+  bool progress;          /* a progress line on err after the first second */
+} planner_args;
+
+/* Load, plan, print. Returns a tool exit code: 0 a path was found, 1 none
+ * within the limit (with the reason on err), 2 bad input. */
+int planner_tool_run(const planner_args *a, FILE *out, FILE *err);
+
+#endif
