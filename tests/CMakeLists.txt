@@ -17,6 +17,7 @@ endfunction()
 
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
+wham_add_suite(plan test_plan.c)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

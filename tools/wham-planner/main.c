@@ -6,12 +6,13 @@
 #include "planner_tool.h"
 
 static void usage(FILE *f) {
-  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--once] [--json]\n"
+  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--once] [--network] [--json]\n"
         "  Builds the subgoal network of Phase 1 for SCENE (YAML) at the nominal friction\n"
         "  mu* and prints the path from the initial configuration to the goal.\n"
         "  --seed N            random seed (default: the scene's planner.seed)\n"
         "  --max-iterations N  MAIN_RANDOM_SEARCH iterations (default: planner.max_iterations)\n"
         "  --once              plan once and exit (the only mode until LCM publishing lands)\n"
+"  --network           list every subgoal of the network, not only the path\n"
         "  --json              one JSON object: found, iterations, subgoals, path_length, path, ms\n"
         "  Exit 0 a path was found, 1 none within the limit, 2 bad input.\n", f);
 }
@@ -28,6 +29,8 @@ int main(int argc, char **argv) {
       return WHAM_EXIT_OK;
     } else if (!strcmp(arg, "--json")) {
       a.json = true;
+    } else if (!strcmp(arg, "--network")) {
+      a.network = true;
     } else if (!strcmp(arg, "--once")) {
       a.once = true;
     } else if (!strcmp(arg, "--seed") && i + 1 < argc) {

@@ -37,19 +37,30 @@ static const char *mode_name(wham_edge_mode m) {
 }
 
 static void print_text(FILE *out, const wham_planner *p, const wham_plan_report *r, double ms,
-                       const char *name, uint64_t seed) {
+                       const char *name, uint64_t seed, bool network) {
   fprintf(out, "scene %s, seed %llu: %s after %d iterations, %d subgoals (%d X, %d Y), %.3f ms\n",
           name, (unsigned long long)seed, wham_plan_outcome_name(r->outcome), r->iterations,
           r->subgoals, r->x_subgoals, r->y_subgoals, ms);
+  fprintf(out, "%d motions, %lld steps; stretches ended by:", r->motions, r->steps);
+  for (int e = 0; e <= WHAM_EVENT_NO_SUCCESSOR; e++)
+    if (r->events[e]) fprintf(out, " %s %d", wham_motion_event_name((wham_motion_event)e), r->events[e]);
+  fputc('\n', out);
   int n = 0;
   const int *path = wham_planner_path(p, &n);
-  if (!path) return;
-  fprintf(out, "path of %d subgoals:\n", n);
+  if (network) {
+    n = wham_planner_subgoal_count(p);
+    path = NULL;
+    fprintf(out, "network of %d subgoals:\n", n);
+  } else {
+    if (!path) return;
+    fprintf(out, "path of %d subgoals:\n", n);
+  }
+
   fprintf(out, "  %-4s %-4s %-2s %-11s %-9s %-5s %-3s %-12s %10s %10s %10s %10s %10s\n", "id",
           "from", "k", "event", "finger", "dir", "n", "mode", "x [m]", "y [m]", "phi [rad]",
           "th_l [rad]", "th_r [rad]");
   for (int i = 0; i < n; i++) {
-    const wham_subgoal *g = wham_planner_subgoal(p, path[i]);
+    const wham_subgoal *g = wham_planner_subgoal(p, path ? path[i] : i);
     fprintf(out, "  %-4d %-4d %-2s %-11s %-9s %-5s %-3d %-12s %10.6f %10.6f %10.6f %10.6f %10.6f\n",
             g->id, g->parent, g->kind == WHAM_SUBGOAL_Y ? "Y" : "X",
             g->parent < 0 ? "initial" : wham_motion_event_name(g->event),
@@ -120,7 +131,7 @@ int planner_tool_run(const planner_args *a, FILE *out, FILE *err) {
   if (a->json)
     print_json(out, p, &r, ms);
   else
-    print_text(out, p, &r, ms, s.name, opt.seed);
+    print_text(out, p, &r, ms, s.name, opt.seed, a->network);
   int code = WHAM_EXIT_OK;
   if (r.outcome != WHAM_PLAN_FOUND) {
     const char *why = r.outcome == WHAM_PLAN_EXHAUSTED

@@ -13,6 +13,7 @@ typedef struct planner_args {
   bool have_max_iterations;
   int max_iterations;     /* --max-iterations, else the scene's planner.max_iterations */
   bool once;              /* plan once and exit (the only mode until LCM publishing lands) */
+  bool network;           /* text output lists the whole network, not only the path */
   bool json;              /* one JSON summary object on out */
   bool progress;          /* a progress line on err after the first second */
 } planner_args;

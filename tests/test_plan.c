@@ -1,0 +1,598 @@
+/* Planner: the generator, a crafted motion whose contact change happens at
+ * a closed-form angle, the projection residuals, the network on the shipped
+ * scenes re-checked by helpers of this file (their own transforms, gaps,
+ * point-in-polygon test and equilibrium by a different method), determinism,
+ * and a goal that cannot be reached. */
+#include <check.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wham/plan.h"
+#include "wham/rng.h"
+#include "wham/scene.h"
+
+/* ---- independent geometry ------------------------------------------------ */
+
+typedef struct pt { double x, y; } pt;
+
+static pt xform(double px, double py, double phi, double x, double y) {
+  pt r = {px + cos(phi) * x - sin(phi) * y, py + sin(phi) * x + cos(phi) * y};
+  return r;
+}
+
+/* World vertices of a body: 0 palm polygon i, 1 left link, 2 right link, 3 object. */
+static int world_poly(const wham_scene *s, const wham_config *q, int body, int index, pt *v) {
+  const wham_polygon *p;
+  double px = 0, py = 0, phi = 0;
+  if (body == 0) {
+    p = &s->palm[index];
+  } else if (body == 3) {
+    p = &s->object.polygon;
+    px = q->x; py = q->y; phi = q->phi;
+  } else {
+    int f = body - 1;
+    p = &s->finger[f].link;
+    px = s->finger[f].joint.x; py = s->finger[f].joint.y; phi = q->theta[f];
+  }
+  for (int i = 0; i < p->n; i++) v[i] = xform(px, py, phi, p->v[i].x, p->v[i].y);
+  return p->n;
+}
+
+/* Signed distance of point a from the line of edge e (outward positive). */
+static double edge_dist(const pt *v, int n, int e, pt a) {
+  pt p0 = v[e], p1 = v[(e + 1) % n];
+  double ex = p1.x - p0.x, ey = p1.y - p0.y, len = sqrt(ex * ex + ey * ey);
+  return ((a.x - p0.x) * ey - (a.y - p0.y) * ex) / len;
+}
+
+/* Gap of a contact recomputed from scratch. */
+static double contact_gap(const wham_scene *s, const wham_config *q, const wham_contact *c) {
+  pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
+  int nO = world_poly(s, q, 3, 0, O);
+  int nB = world_poly(s, q, (int)c->body, c->body_index, B);
+  if (c->kind == WHAM_CONTACT_OBJECT_VERTEX) return edge_dist(B, nB, c->body_feature, O[c->object_feature]);
+  return edge_dist(O, nO, c->object_feature, B[c->body_feature]);
+}
+
+/* How deep the deepest vertex of one body lies inside the other, over all
+ * pairs (object against palm polygons and links); <= 0 when none is inside. */
+static double deepest_vertex(const wham_scene *s, const wham_config *q) {
+  pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
+  int nO = world_poly(s, q, 3, 0, O);
+  double worst = -1.0;
+  for (int b = 0; b < 3; b++) {
+    int count = b == 0 ? s->n_palm : (s->finger[b - 1].present ? 1 : 0);
+    for (int i = 0; i < count; i++) {
+      int nB = world_poly(s, q, b, i, B);
+      for (int k = 0; k < nO; k++) {
+        double d = -1e9;
+        for (int e = 0; e < nB; e++) d = fmax(d, edge_dist(B, nB, e, O[k]));
+        worst = fmax(worst, -d);
+      }
+      for (int k = 0; k < nB; k++) {
+        double d = -1e9;
+        for (int e = 0; e < nO; e++) d = fmax(d, edge_dist(O, nO, e, B[k]));
+        worst = fmax(worst, -d);
+      }
+    }
+  }
+  return worst;
+}
+
+/* Contact normal (into the object) and point, from scratch. */
+static void contact_frame(const wham_scene *s, const wham_config *q, const wham_contact *c, pt *r, pt *n) {
+  pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
+  int nO = world_poly(s, q, 3, 0, O);
+  int nB = world_poly(s, q, (int)c->body, c->body_index, B);
+  const pt *E = c->kind == WHAM_CONTACT_OBJECT_VERTEX ? B : O;
+  int nE = c->kind == WHAM_CONTACT_OBJECT_VERTEX ? nB : nO;
+  int e = c->kind == WHAM_CONTACT_OBJECT_VERTEX ? c->body_feature : c->object_feature;
+  *r = c->kind == WHAM_CONTACT_OBJECT_VERTEX ? O[c->object_feature] : B[c->body_feature];
+  pt p0 = E[e], p1 = E[(e + 1) % nE];
+  double ex = p1.x - p0.x, ey = p1.y - p0.y, len = sqrt(ex * ex + ey * ey);
+  pt out = {ey / len, -ex / len}; /* outward normal of a CCW polygon's edge */
+  if (c->kind == WHAM_CONTACT_OBJECT_VERTEX) *n = out;
+  else { n->x = -out.x; n->y = -out.y; }
+}
+
+static double det3(double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+  return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+}
+
+/* Frictionless equilibrium with four contacts, by a method of its own: the
+ * compressive forces with G f = -g_O form a segment whose ends have one
+ * force at f_min; try each such end (Cramer's rule for the other three).
+ * Returns whether a compressive solution exists whose torque-finger torque
+ * is within its limit. */
+static bool equilibrium_exists(const wham_scene *s, const wham_config *q, const wham_contact c[4], int fV) {
+  double G[3][4], w[4];
+  int fT = 1 - fV;
+  pt jT = {s->finger[fT].joint.x, s->finger[fT].joint.y};
+  wham_body bT = fT == WHAM_LEFT ? WHAM_BODY_LEFT : WHAM_BODY_RIGHT;
+  for (int i = 0; i < 4; i++) {
+    pt r, n;
+    contact_frame(s, q, &c[i], &r, &n);
+    G[0][i] = n.x;
+    G[1][i] = n.y;
+    G[2][i] = (r.x - q->x) * n.y - (r.y - q->y) * n.x;
+    w[i] = c[i].body == bT ? (r.x - jT.x) * n.y - (r.y - jT.y) * n.x : 0.0;
+  }
+  double m = s->object.mass, g = s->g_eff;
+  double b[3] = {0.0, m * g, 0.0};
+  /* holding torque of the torque finger: m g (com - joint).x, com rotated */
+  const wham_finger *F = &s->finger[fT];
+  double gT = F->mass * g * (cos(q->theta[fT]) * F->com.x - sin(q->theta[fT]) * F->com.y);
+  double fmn = s->statics.f_min, tmin = INFINITY, tmax = -INFINITY;
+  for (int k = 0; k < 4; k++) {
+    int o[3], t = 0;
+    for (int i = 0; i < 4; i++)
+      if (i != k) o[t++] = i;
+    double rhs[3];
+    for (int r = 0; r < 3; r++) rhs[r] = b[r] - G[r][k] * fmn;
+    double D = det3(G[0][o[0]], G[0][o[1]], G[0][o[2]], G[1][o[0]], G[1][o[1]], G[1][o[2]],
+                    G[2][o[0]], G[2][o[1]], G[2][o[2]]);
+    if (fabs(D) < 1e-12) continue;
+    double f[4];
+    f[k] = fmn;
+    f[o[0]] = det3(rhs[0], G[0][o[1]], G[0][o[2]], rhs[1], G[1][o[1]], G[1][o[2]], rhs[2], G[2][o[1]], G[2][o[2]]) / D;
+    f[o[1]] = det3(G[0][o[0]], rhs[0], G[0][o[2]], G[1][o[0]], rhs[1], G[1][o[2]], G[2][o[0]], rhs[2], G[2][o[2]]) / D;
+    f[o[2]] = det3(G[0][o[0]], G[0][o[1]], rhs[0], G[1][o[0]], G[1][o[1]], rhs[1], G[2][o[0]], G[2][o[1]], rhs[2]) / D;
+    bool ok = true;
+    for (int i = 0; i < 4; i++) ok = ok && f[i] >= fmn - 1e-7;
+    if (!ok) continue;
+    double tau = gT;
+    for (int i = 0; i < 4; i++) tau += w[i] * f[i];
+    tmin = fmin(tmin, tau);
+    tmax = fmax(tmax, tau);
+  }
+  return tmin <= tmax && tmin <= F->torque_limit + 1e-9 && tmax >= -F->torque_limit - 1e-9;
+}
+
+/* Gravity turns the object about its single palm vertex contact the way the
+ * edge turned it (the caging test, from scratch). */
+static bool caging_from_scratch(const wham_scene *s, const wham_config *qa, const wham_config *qb,
+                                const wham_contact c[4]) {
+  int palm = -1, np = 0;
+  for (int i = 0; i < 4; i++)
+    if (c[i].body == WHAM_BODY_PALM) { palm = i; np++; }
+  if (np != 1 || c[palm].kind != WHAM_CONTACT_OBJECT_VERTEX) return false;
+  pt O[WHAM_MAX_VERTS];
+  world_poly(s, qb, 3, 0, O);
+  double moment = -(qb->x - O[c[palm].object_feature].x);
+  return moment * (qb->phi - qa->phi) > 0.0;
+}
+
+static bool at_goal(const wham_scene *s, const wham_config *q) {
+  double dphi = remainder(q->phi - s->goal.pose.phi, 2.0 * WHAM_PI);
+  return fabs(q->x - s->goal.pose.x) <= s->goal.tolerance[0] + 1e-12 &&
+         fabs(q->y - s->goal.pose.y) <= s->goal.tolerance[1] + 1e-12 &&
+         fabs(dphi) <= s->goal.tolerance[2] + 1e-12;
+}
+
+/* ---- the generator ---------------------------------------------------------- */
+
+START_TEST(rng_splitmix_seeding) {
+  /* splitmix64 from state 0: its first outputs are published with the
+   * algorithm (0xe220a8397b1dcdaf, 0x6e789e6aa1b965f4, ...) */
+  wham_rng r = wham_rng_make(0);
+  ck_assert_uint_eq(r.s[0], 0xe220a8397b1dcdafULL);
+  ck_assert_uint_eq(r.s[1], 0x6e789e6aa1b965f4ULL);
+  ck_assert_uint_eq(r.s[2], 0x06c45d188009454fULL);
+  ck_assert_uint_eq(r.s[3], 0xf88bb8a8724c81ecULL);
+  /* xoshiro256**: the first output is rotl(s1 * 5, 7) * 9 of the state */
+  uint64_t x = r.s[1] * 5;
+  uint64_t expect = ((x << 7) | (x >> 57)) * 9;
+  ck_assert_uint_eq(wham_rng_next(&r), expect);
+}
+END_TEST
+
+START_TEST(rng_uniform_and_below) {
+  wham_rng a = wham_rng_make(42), b = wham_rng_make(42), c = wham_rng_make(43);
+  int same = 0, counts[7] = {0};
+  for (int i = 0; i < 70000; i++) {
+    double u = wham_rng_uniform(&a);
+    ck_assert(u >= 0.0 && u < 1.0);
+    ck_assert(u == wham_rng_uniform(&b));
+    if (wham_rng_next(&c) == 0) same++;
+    uint32_t k = wham_rng_below(&a, 7);
+    ck_assert_uint_lt(k, 7);
+    (void)wham_rng_below(&b, 7);
+    counts[k]++;
+  }
+  ck_assert_int_eq(same, 0);
+  /* chi-square with 6 degrees of freedom: 22.46 is its 0.999 quantile */
+  double chi = 0.0;
+  for (int k = 0; k < 7; k++) chi += (counts[k] - 10000.0) * (counts[k] - 10000.0) / 10000.0;
+  ck_assert_double_lt(chi, 22.46);
+  ck_assert_uint_eq(wham_rng_below(&a, 0), 0);
+  ck_assert_uint_eq(wham_rng_below(&a, 1), 0);
+}
+END_TEST
+
+/* ---- a crafted motion --------------------------------------------------- */
+
+static const wham_polygon LINK = {4, {{0.0, -0.006}, {0.15, -0.006}, {0.15, 0.006}, {0.0, 0.006}}};
+#define BOX_W 0.06
+#define BOX_H 0.04
+#define LINK_T 0.006
+#define LINK_L 0.15
+#define RIGHT_JX 0.1
+#define LEFT_JX (-0.15)
+
+/* A 6 x 4 cm box flat on a wide palm, its top-left vertex 3 on the lower
+ * face of the left link and its top-right vertex 2 on the upper face of the
+ * right link. Turning the right finger counter-clockwise pushes the box to
+ * the left; vertex 2 slides towards the link's tip and leaves it when its
+ * distance from the joint along the face reaches the link's length L, that
+ * is when the joint-to-vertex offset (-d, h) has d = sqrt(L^2 + t^2 - h^2). */
+static wham_scene box_scene(void) {
+  wham_scene s = wham_scene_default();
+  snprintf(s.name, sizeof s.name, "crafted-box-push");
+  s.gravity = 9.81;
+  s.g_eff = 9.81;
+  s.n_palm = 1;
+  s.palm[0] = (wham_polygon){4, {{-0.14, -0.03}, {0.09, -0.03}, {0.09, 0.0}, {-0.14, 0.0}}};
+  s.object.polygon = (wham_polygon){4, {{-BOX_W / 2, -BOX_H / 2}, {BOX_W / 2, -BOX_H / 2}, {BOX_W / 2, BOX_H / 2}, {-BOX_W / 2, BOX_H / 2}}};
+  s.object.mass = 0.2;
+  s.object.inertia = wham_polygon_inertia(&s.object.polygon, 0.2);
+  s.object.pose = (wham_pose){0.0, BOX_H / 2, 0.0};
+  double jx[2] = {LEFT_JX, RIGHT_JX};
+  for (int f = 0; f < 2; f++) {
+    s.finger[f].present = true;
+    s.finger[f].joint = wham_v2(jx[f], 0.0);
+    s.finger[f].link = LINK;
+    s.finger[f].mass = 0.12;
+    s.finger[f].inertia = 0.0009;
+    s.finger[f].com = wham_v2(0.075, 0.0);
+    s.finger[f].limits[0] = -0.2;
+    s.finger[f].limits[1] = 3.3;
+    s.finger[f].torque_limit = 7.0;
+  }
+  /* left: vertex 3 at (d, h) from the joint on the face y = -t: theta = atan2(h, d) + atan2(t, s) */
+  double dl = -BOX_W / 2 - LEFT_JX, sl = sqrt(dl * dl + BOX_H * BOX_H - LINK_T * LINK_T);
+  s.finger[WHAM_LEFT].angle = atan2(BOX_H, dl) + atan2(LINK_T, sl);
+  /* right: vertex 2 at (-d, h) on the face y = +t: theta = atan2(h, -d) - atan2(t, s) */
+  double dr = RIGHT_JX - BOX_W / 2, sr = sqrt(dr * dr + BOX_H * BOX_H - LINK_T * LINK_T);
+  s.finger[WHAM_RIGHT].angle = atan2(BOX_H, -dr) - atan2(LINK_T, sr);
+  s.goal.pose = (wham_pose){1.0, 1.0, 3.0};
+  s.friction.mu_min = s.friction.mu_max = s.friction.nominal = 0.0;
+  return s;
+}
+
+static int initial_contacts(const wham_scene *s, wham_contact *c) {
+  wham_config q = wham_scene_initial_config(s);
+  int n = 0;
+  ck_assert_int_eq(wham_contacts_find(s, &q, NULL, c, WHAM_MAX_CONTACTS, &n), WHAM_OK);
+  return n;
+}
+
+START_TEST(crafted_x_through_at_known_angle) {
+  wham_scene s = box_scene();
+  wham_error err;
+  ck_assert_int_eq(wham_scene_validate(&s, &err), WHAM_OK);
+  wham_contact c[WHAM_MAX_CONTACTS];
+  ck_assert_int_eq(initial_contacts(&s, c), 4);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, WHAM_RIGHT, +1, 2.0, false, &m), WHAM_OK);
+  ck_assert_str_eq(wham_motion_event_name(m.event), "x_through");
+  double d = sqrt(LINK_L * LINK_L + LINK_T * LINK_T - BOX_H * BOX_H);
+  double theta_star = atan2(BOX_H, -d) - atan2(LINK_T, LINK_L);
+  ck_assert_double_eq_tol(m.q.theta[WHAM_RIGHT], theta_star, 1e-6);
+  ck_assert_double_eq_tol(m.travel, theta_star - s.finger[WHAM_RIGHT].angle, 1e-6);
+  /* the box only slid: its vertex 2 is at x = joint - d */
+  ck_assert_double_eq_tol(m.q.x + BOX_W / 2, RIGHT_JX - d, 1e-7);
+  ck_assert_double_eq_tol(m.q.y, BOX_H / 2, 1e-10);
+  ck_assert_double_eq_tol(m.q.phi, 0.0, 1e-10);
+  /* the right link's tip now slides down the box's right edge (edge 1) */
+  ck_assert_int_eq(m.changed, 3);
+  const wham_contact *nc = &m.contacts[m.changed];
+  ck_assert_int_eq(nc->body, WHAM_BODY_RIGHT);
+  ck_assert_int_eq(nc->kind, WHAM_CONTACT_BODY_VERTEX);
+  ck_assert_int_eq(nc->body_feature, 2);
+  ck_assert_int_eq(nc->object_feature, 1);
+  for (int i = 0; i < 4; i++) ck_assert_double_lt(fabs(contact_gap(&s, &m.q, &m.contacts[i])), 1e-12);
+  ck_assert_double_lt(deepest_vertex(&s, &m.q), 1e-9);
+}
+END_TEST
+
+START_TEST(crafted_motion_stays_on_constraints) {
+  /* stop part way (travel limit): no event, every gap at the stop below
+   * 1e-12 m, and the box has slid by the amount the closed form gives */
+  wham_scene s = box_scene();
+  wham_contact c[WHAM_MAX_CONTACTS];
+  ck_assert_int_eq(initial_contacts(&s, c), 4);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, WHAM_RIGHT, +1, 0.2, false, &m), WHAM_OK);
+  ck_assert_int_eq(m.event, WHAM_EVENT_NONE);
+  ck_assert_double_eq_tol(m.travel, 0.2, 1e-12);
+  double th = s.finger[WHAM_RIGHT].angle + 0.2;
+  /* vertex 2 at (-d, h) from the joint on the face y = t: h = s sin(th) + t cos(th), d = -(s cos(th) - t sin(th)) */
+  double sf = (BOX_H - LINK_T * cos(th)) / sin(th);
+  double d = -(sf * cos(th) - LINK_T * sin(th));
+  ck_assert_double_eq_tol(m.q.x, RIGHT_JX - d - BOX_W / 2, 1e-10);
+  for (int i = 0; i < 4; i++) ck_assert_double_lt(fabs(contact_gap(&s, &m.q, &m.contacts[i])), 1e-12);
+  /* the equilibrium of this push holds; so does the test's own check */
+  ck_assert(equilibrium_exists(&s, &m.q, m.contacts, WHAM_RIGHT));
+  bool feas = false;
+  double range[2];
+  ck_assert_int_eq(wham_plan_quasi_static(&s, &m.q, m.contacts, WHAM_RIGHT, +1, 0.0, 0.001, 1e-7,
+                                          NULL, NULL, range, &feas), WHAM_OK);
+  ck_assert(feas);
+  ck_assert_double_le(range[0], range[1]);
+}
+END_TEST
+
+START_TEST(crafted_x_through_other_side) {
+  /* turning the right finger clockwise lets the box follow it to the right,
+   * pushed by the torque-controlled left finger (frictionless quasi-statics
+   * does not care which finger leads): now vertex 3 leaves the tip of the
+   * left link, when its offset (d, h) from the left joint has
+   * d = sqrt(L^2 + t^2 - h^2), and the right finger's angle there follows */
+  wham_scene s = box_scene();
+  wham_contact c[WHAM_MAX_CONTACTS];
+  ck_assert_int_eq(initial_contacts(&s, c), 4);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, WHAM_RIGHT, -1, 2.0, false, &m), WHAM_OK);
+  ck_assert_int_eq(m.event, WHAM_EVENT_X_THROUGH);
+  double dl = sqrt(LINK_L * LINK_L + LINK_T * LINK_T - BOX_H * BOX_H);
+  double x3 = LEFT_JX + dl;                        /* vertex 3 at the event */
+  double dr = RIGHT_JX - (x3 + BOX_W);             /* right joint to vertex 2 */
+  double sr = sqrt(dr * dr + BOX_H * BOX_H - LINK_T * LINK_T);
+  double theta_star = atan2(BOX_H, -dr) - atan2(LINK_T, sr);
+  ck_assert_double_eq_tol(m.q.theta[WHAM_RIGHT], theta_star, 1e-6);
+  ck_assert_double_eq_tol(m.q.x, x3 + BOX_W / 2, 1e-7);
+  double theta_left = atan2(BOX_H, dl) + atan2(LINK_T, LINK_L);
+  ck_assert_double_eq_tol(m.q.theta[WHAM_LEFT], theta_left, 1e-6);
+  /* the left link's tip (its vertex 1) slides down the box's left edge (edge 3) */
+  ck_assert_int_eq(m.changed, 2);
+  const wham_contact *nc = &m.contacts[2];
+  ck_assert_int_eq(nc->body, WHAM_BODY_LEFT);
+  ck_assert_int_eq(nc->kind, WHAM_CONTACT_BODY_VERTEX);
+  ck_assert_int_eq(nc->body_feature, 1);
+  ck_assert_int_eq(nc->object_feature, 3);
+  for (int i = 0; i < 4; i++) ck_assert_double_lt(fabs(contact_gap(&s, &m.q, &m.contacts[i])), 1e-12);
+}
+END_TEST
+
+START_TEST(bad_arguments) {
+  wham_scene s = box_scene();
+  wham_contact c[WHAM_MAX_CONTACTS];
+  initial_contacts(&s, c);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, 2, +1, 1.0, false, &m), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, 0, 0, 1.0, false, &m), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_plan_move(NULL, &opt, &q0, c, 0, 1, 1.0, false, &m), WHAM_ERR_INVALID_ARG);
+  wham_planner *p = (wham_planner *)&m;
+  ck_assert_int_eq(wham_planner_create(NULL, NULL, &p), WHAM_ERR_INVALID_ARG);
+  ck_assert_ptr_null(p);
+  opt.step = -1.0;
+  ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_ERR_INVALID_ARG);
+  ck_assert_ptr_null(p);
+  /* an initial configuration with three contacts is refused */
+  wham_scene t = s;
+  t.finger[WHAM_LEFT].angle += 0.1;
+  ck_assert_int_eq(wham_planner_create(&t, NULL, &p), WHAM_ERR_INVALID_SCENE);
+  ck_assert_ptr_null(p);
+  wham_planner_destroy(NULL);
+}
+END_TEST
+
+/* ---- the network on scenes ---------------------------------------------- */
+
+static wham_scene load(const char *name) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, name);
+  wham_scene s;
+  wham_error e;
+  if (wham_scene_load(path, &s, &e) != WHAM_OK) {
+    snprintf(path, sizeof path, "%s/plan/%s", WHAM_TEST_DATA, name);
+    ck_assert_int_eq(wham_scene_load(path, &s, &e), WHAM_OK);
+  }
+  return s;
+}
+
+/* Everything "What must hold" asks of one network, from scratch. */
+static void check_network(const wham_scene *s, const wham_planner *p) {
+  int n = wham_planner_subgoal_count(p);
+  ck_assert_int_ge(n, 1);
+  for (int i = 0; i < n; i++) {
+    const wham_subgoal *g = wham_planner_subgoal(p, i);
+    ck_assert_int_eq(g->id, i);
+    ck_assert(g->n_contacts == 4 || g->n_contacts == 5);
+    for (int k = 0; k < g->n_contacts; k++) ck_assert_double_lt(fabs(contact_gap(s, &g->q, &g->contacts[k])), 1e-9);
+    ck_assert_double_lt(deepest_vertex(s, &g->q), 1e-9);
+    if (i == 0) {
+      ck_assert_int_eq(g->parent, -1);
+      continue;
+    }
+    ck_assert_int_lt(g->parent, i);
+    ck_assert_int_ge(g->parent, 0);
+    ck_assert(g->event == WHAM_EVENT_X_THROUGH || g->event == WHAM_EVENT_Y_NEW || g->event == WHAM_EVENT_GOAL);
+    ck_assert_int_eq(g->kind == WHAM_SUBGOAL_Y, g->n_contacts == 5);
+    for (int f = 0; f < 2; f++) {
+      ck_assert_double_ge(g->q.theta[f], s->finger[f].limits[0]);
+      ck_assert_double_le(g->q.theta[f], s->finger[f].limits[1]);
+    }
+  }
+}
+
+/* Re-check the edges of the path: re-integrate each edge from its parent
+ * with the edge's four contacts, finger and direction to half and to all of
+ * its travel; the end must be the child, and at both points the test's own
+ * equilibrium (or, on a caging edge, its own caging test) must hold. */
+static void check_path(const wham_scene *s, const wham_planner *p) {
+  int n = 0;
+  const int *path = wham_planner_path(p, &n);
+  ck_assert_ptr_nonnull(path);
+  ck_assert_int_eq(path[0], 0);
+  const wham_subgoal *last = wham_planner_subgoal(p, path[n - 1]);
+  ck_assert(at_goal(s, &last->q));
+  ck_assert(last->at_goal);
+  wham_plan_options opt = wham_plan_options_from_scene(s);
+  for (int i = 1; i < n; i++) {
+    const wham_subgoal *g = wham_planner_subgoal(p, path[i]);
+    const wham_subgoal *par = wham_planner_subgoal(p, path[i - 1]);
+    ck_assert_int_eq(g->parent, par->id);
+    wham_contact c[4];
+    for (int k = 0; k < 4; k++) c[k] = par->contacts[g->edge_contacts[k]];
+    for (int half = 0; half < 2; half++) {
+      double travel = half ? g->travel : 0.5 * g->travel;
+      wham_motion m;
+      /* stop a hair short of the event that ended the edge */
+      double t = half ? fmax(0.0, travel - 1e-7) : travel;
+      ck_assert_int_eq(wham_plan_move(s, &opt, &par->q, c, g->finger, g->direction, t, false, &m), WHAM_OK);
+      ck_assert_int_eq(m.event, WHAM_EVENT_NONE);
+      for (int k = 0; k < 4; k++) ck_assert_double_lt(fabs(contact_gap(s, &m.q, &m.contacts[k])), 1e-9);
+      ck_assert_double_lt(deepest_vertex(s, &m.q), 1e-9);
+      bool qs = equilibrium_exists(s, &m.q, m.contacts, g->finger);
+      if (g->mode == WHAM_EDGE_QUASI_STATIC)
+        ck_assert_msg(qs, "edge %d -> %d: no equilibrium at %.0f%%", par->id, g->id, half ? 100.0 : 50.0);
+      else
+        ck_assert_msg(qs || caging_from_scratch(s, &par->q, &m.q, m.contacts),
+                      "caging edge %d -> %d fails at %.0f%%", par->id, g->id, half ? 100.0 : 50.0);
+      if (half) {
+        ck_assert_double_lt(fabs(m.q.theta[g->finger] - g->q.theta[g->finger]), 1e-6);
+        ck_assert_double_lt(fabs(m.q.x - g->q.x), 1e-6);
+        ck_assert_double_lt(fabs(m.q.y - g->q.y), 1e-6);
+        ck_assert_double_lt(fabs(m.q.phi - g->q.phi), 1e-6);
+      }
+    }
+  }
+}
+
+START_TEST(paper_hexagon_seeds) {
+  wham_scene s = load("paper_hexagon.yaml");
+  int found = 0;
+  for (int seed = 1; seed <= 20; seed++) {
+    wham_plan_options opt = wham_plan_options_from_scene(&s);
+    opt.seed = (uint64_t)seed;
+    wham_planner *p = NULL;
+    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+    wham_plan_report r;
+    ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+    check_network(&s, p);
+    if (r.outcome == WHAM_PLAN_FOUND) {
+      found++;
+      check_path(&s, p);
+      ck_assert_int_ge(r.path_length, 2);
+      ck_assert_int_eq(r.subgoals, r.x_subgoals + r.y_subgoals);
+    }
+    wham_planner_destroy(p);
+  }
+  ck_assert_int_ge(found, 19);
+}
+END_TEST
+
+static uint64_t fnv(uint64_t h, const void *data, size_t n) {
+  const unsigned char *b = data;
+  for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
+  return h;
+}
+
+static uint64_t network_hash(const wham_planner *p) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (int i = 0; i < wham_planner_subgoal_count(p); i++) {
+    const wham_subgoal *g = wham_planner_subgoal(p, i);
+    double v[5] = {g->q.x, g->q.y, g->q.phi, g->q.theta[0], g->q.theta[1]};
+    h = fnv(h, v, sizeof v);
+    int meta[5] = {g->parent, g->finger, g->direction, g->n_contacts, (int)g->mode};
+    h = fnv(h, meta, sizeof meta);
+    for (int k = 0; k < g->n_contacts; k++) {
+      int f[4] = {(int)g->contacts[k].body, (int)g->contacts[k].kind, g->contacts[k].object_feature,
+                  g->contacts[k].body_feature};
+      h = fnv(h, f, sizeof f);
+    }
+  }
+  return h;
+}
+
+START_TEST(determinism) {
+  wham_scene s = load("paper_hexagon.yaml");
+  uint64_t h[3];
+  int counts[3];
+  for (int run = 0; run < 3; run++) {
+    wham_plan_options opt = wham_plan_options_from_scene(&s);
+    opt.seed = run < 2 ? 7 : 8;
+    wham_planner *p = NULL;
+    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+    wham_plan_report r;
+    ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+    if (run == 0) {
+      /* a second run on the same planner starts afresh */
+      wham_plan_report r2;
+      uint64_t first = network_hash(p);
+      ck_assert_int_eq(wham_planner_run(p, &r2), WHAM_OK);
+      ck_assert_uint_eq(network_hash(p), first);
+      ck_assert_int_eq(r2.iterations, r.iterations);
+    }
+    h[run] = network_hash(p);
+    counts[run] = wham_planner_subgoal_count(p);
+    wham_planner_destroy(p);
+  }
+  ck_assert_uint_eq(h[0], h[1]);
+  ck_assert_int_eq(counts[0], counts[1]);
+  ck_assert_uint_ne(h[0], h[2]);
+}
+END_TEST
+
+START_TEST(unreachable_goal_ends) {
+  /* the goal is a metre away: the run must end (exhausted or at the limit),
+   * not hang, and say so in its outcome */
+  wham_scene s = load("paper_hexagon.yaml");
+  s.goal.pose.x = 1.0;
+  wham_plan_options opt = wham_plan_options_from_scene(&s);
+  opt.max_iterations = 200;
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+  wham_plan_report r;
+  ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+  ck_assert(r.outcome == WHAM_PLAN_ITERATION_LIMIT || r.outcome == WHAM_PLAN_EXHAUSTED);
+  ck_assert_int_le(r.iterations, 200);
+  ck_assert_int_eq(r.path_length, 0);
+  int n = -1;
+  ck_assert_ptr_null(wham_planner_path(p, &n));
+  ck_assert_int_eq(n, 0);
+  check_network(&s, p);
+  wham_planner_destroy(p);
+}
+END_TEST
+
+static Suite *suite(void) {
+  Suite *s = suite_create("plan");
+  TCase *t = tcase_create("rng");
+  tcase_add_test(t, rng_splitmix_seeding);
+  tcase_add_test(t, rng_uniform_and_below);
+  suite_add_tcase(s, t);
+  t = tcase_create("motion");
+  tcase_add_test(t, crafted_x_through_at_known_angle);
+  tcase_add_test(t, crafted_motion_stays_on_constraints);
+  tcase_add_test(t, crafted_x_through_other_side);
+  tcase_add_test(t, bad_arguments);
+  suite_add_tcase(s, t);
+  t = tcase_create("network");
+  tcase_set_timeout(t, 120);
+  tcase_add_test(t, paper_hexagon_seeds);
+  tcase_add_test(t, determinism);
+  tcase_add_test(t, unreachable_goal_ends);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) {
+  SRunner *r = srunner_create(suite());
+  srunner_run_all(r, CK_NORMAL);
+  int failed = srunner_ntests_failed(r);
+  srunner_free(r);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
