@@ -60,3 +60,22 @@ add_test(NAME cli_inspect_bad_config
 foreach(_s paper_hexagon regular_hexagon pentagon)
   add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
 endforeach()
+# wham-planner: a path on the paper's scene (exit 0, the JSON keys of the
+# issue), an unreachable goal (exit 1 with the reason), bad input (exit 2).
+set(_pe ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
+add_test(NAME cli_planner_paper_json
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--seed 3 --json" -DEXPECT_RC=0
+                 "-DEXPECT_OUT_REGEX=^[{]\"found\":true,\"iterations\":[0-9]+,\"subgoals\":[0-9]+,\"path_length\":[0-9]+,\"path\":[[]0(,[0-9]+)+[]],\"ms\":[0-9.e+-]+[}]\n$"
+                 -P ${_pe})
+add_test(NAME cli_planner_unreachable
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/unreachable.yaml
+                 "-DARGS=--json" -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal"
+                 "-DEXPECT_OUT_REGEX=^[{]\"found\":false," -P ${_pe})
+add_test(NAME cli_planner_bad_seed
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--seed -3" -DEXPECT_RC=2 "-DEXPECT_ERR=--seed" -P ${_pe})
+add_test(NAME cli_planner_missing_scene
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner>
+                 -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml "-DEXPECT_TEXT=No such file"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)

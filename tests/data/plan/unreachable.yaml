@@ -1,0 +1,39 @@
+# The paper hexagon with a goal half a metre to the right, beyond the palm:
+# no sequence of contact changes reaches it, so wham-planner must end with
+# exit 1 and say why, not hang.
+name: unreachable-goal
+gravity: 9.81            # m/s^2
+tilt_deg: 15             # support plane tilted 15 deg from vertical: in-plane g = 9.81 cos 15
+palm:                    # fixed palm, CCW, narrower than the 0.20 m joint spacing
+  - [[-0.085, -0.03], [0.085, -0.03], [0.085, 0.0], [-0.085, 0.0]]
+fingers:
+  left:
+    joint: [-0.10, 0.0]
+    link: [[0.0, -0.006], [0.15, -0.006], [0.15, 0.006], [0.0, 0.006]]   # 0.15 m link
+    mass: 0.12
+    angle: 0.846044485190747   # lower face of the link on object vertex 4
+    limits: [0.45, 2.6]
+    torque_limit: 7.0
+  right:
+    joint: [0.10, 0.0]
+    link: [[0.0, -0.006], [0.15, -0.006], [0.15, 0.006], [0.0, 0.006]]
+    mass: 0.12
+    angle: 2.299595734280517   # upper face of the link on object vertex 3
+    limits: [0.541592653589793, 2.691592653589793]
+    torque_limit: 7.0
+object:
+  # written about its centroid (to 1e-6 m); edge 0 (vertex 0 to 1) rests on the palm
+  polygon: [[-0.039617, -0.034624], [0.035383, -0.034624], [0.055383, 0.000376], [0.025383, 0.040376], [-0.029617, 0.035376], [-0.054617, -0.004624]]
+  mass: 0.353
+  pose: [-0.000383, 0.034624, 0.0]
+goal:
+  # half a metre to the right of the palm's end: out of every finger's reach
+  pose: [0.5, 0.05, 0.0]
+  tolerance: [0.01, 0.01, 0.05]
+friction:
+  bounds: [0.0, 0.1]
+  nominal: 0.0
+statics: { f_min: 0.001 }
+planner: { seed: 1, max_iterations: 300, joint_speed: 0.5 }
+trajectory: { tau_margin: 2.0, tau_caging: 0.5, segment_time: 0.5, dt: 0.001 }
+plant: { dt: 0.001, kp: 60.0, kd: 1.5 }
