@@ -1,2 +1,5 @@
 # Benchmarks: built with WHAM_BUILD_BENCH, never run as timed tests. Each
 # prints its figures beside the anchors named in the issues.
+add_executable(bench_plan bench_plan.c)
+target_link_libraries(bench_plan PRIVATE wham)
+target_compile_definitions(bench_plan PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
