@@ -8,6 +8,8 @@ add_library(wham
   src/plan.c
   src/plan_motion.c
   src/linalg.cpp
+  src/nlopt_qp.c
+  src/statics.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

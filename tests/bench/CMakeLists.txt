@@ -1,5 +1,9 @@
 # Benchmarks: built with WHAM_BUILD_BENCH, never run as timed tests. Each
 # prints its figures beside the anchors named in the issues.
+
+add_executable(bench_statics bench_statics.c)
+target_link_libraries(bench_statics PRIVATE wham)
+
 add_executable(bench_plan bench_plan.c)
 target_link_libraries(bench_plan PRIVATE wham)
 target_compile_definitions(bench_plan PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
