@@ -195,7 +195,7 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
   *out = NULL;
   if (!s) return WHAM_ERR_INVALID_ARG;
   wham_plan_options o = opt ? *opt : wham_plan_options_from_scene(s);
-  if (o.max_iterations < 0 || o.max_subgoals < 1 || !(o.mu >= 0.0) || !(o.f_min >= 0.0) ||
+  if (o.max_iterations < 0 || o.max_subgoals < 1 || !(o.mu >= 0.0) || !(o.f_min > 0.0) ||
       !(o.step > 0.0) || !(o.angle_tol > 0.0) || !(o.gap_tol > 0.0) || !(o.rcond_min >= 0.0) ||
       !(o.max_travel > 0.0))
     return WHAM_ERR_INVALID_ARG;

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "linalg.h"
+#include "wham/statics.h"
 
 const char *wham_motion_event_name(wham_motion_event e) {
   switch (e) {
@@ -139,107 +140,48 @@ wham_status plan_fk(const wham_scene *s, const wham_config *q, const wham_contac
   return WHAM_OK;
 }
 
-static double det3(const double *a, int c0, int c1, int c2) {
-  /* a is 3 x 4 row-major; the minor of columns c0, c1, c2 */
-  return a[0 * 4 + c0] * (a[1 * 4 + c1] * a[2 * 4 + c2] - a[1 * 4 + c2] * a[2 * 4 + c1]) -
-         a[0 * 4 + c1] * (a[1 * 4 + c0] * a[2 * 4 + c2] - a[1 * 4 + c2] * a[2 * 4 + c0]) +
-         a[0 * 4 + c2] * (a[1 * 4 + c0] * a[2 * 4 + c1] - a[1 * 4 + c1] * a[2 * 4 + c0]);
-}
-
-/* The applicable torque range of eqs. (5)-(6) with four contacts. The three
- * object equations A f = -g_O leave a line of normal forces f0 + s*nv (nv
- * spans the null space of the 3 x 4 matrix A, from its cofactors); f >= f_min
- * cuts an interval of s, and tau_T is affine in s along it. This is the one
- * place where the planner decides quasi-static feasibility. */
+/* Quasi-static feasibility, the one place where the planner decides it,
+ * through the statics module: eq. (4) and the sliding directions of eq. (2)
+ * by wham_statics_fk, then the applicable torque range T(mu*) of eq. (7)
+ * by wham_statics_torque_range (closed form for four contacts, NLopt where
+ * the equilibrium matrix is singular). */
 wham_status wham_plan_quasi_static(const wham_scene *s, const wham_config *q,
                                    const wham_contact c[4], int f, int dir, double mu,
                                    double f_min, double rcond_min,
                                    double xdot[3], double thdot[2], double range[2],
                                    bool *feasible) {
   if (!s || !q || !c || !feasible || (f != WHAM_LEFT && f != WHAM_RIGHT) || (dir != 1 && dir != -1) ||
-      !(mu >= 0.0))
+      !(mu >= 0.0) || !(f_min > 0.0))
     return WHAM_ERR_INVALID_ARG;
   *feasible = false;
   wham_contact cc[4];
   memcpy(cc, c, sizeof cc);
   plan_update_contacts(s, q, cc, 4);
-  double dq[5];
-  wham_status st = plan_fk(s, q, cc, f, rcond_min, dq, NULL);
+  double Gn[12], Gt[12], Jn[8], Jt[8], gO[3], gh[2];
+  wham_status st = wham_contact_matrices(s, q, cc, 4, Gn, Gt, Jn, Jt);
   if (st != WHAM_OK) return st;
-  for (int k = 0; k < 5; k++) dq[k] *= dir;
-  if (xdot) memcpy(xdot, dq, 3 * sizeof *xdot);
-  if (thdot) { thdot[0] = dq[3]; thdot[1] = dq[4]; }
-
-  double Gn[12], Gt[12], Jn[8], Jt[8];
-  wham_contact_matrices(s, q, cc, 4, Gn, Gt, Jn, Jt);
-  int fT = 1 - f;
-  double xi[4];
-  for (int i = 0; i < 4; i++) {
-    double vt = Gt[0 * 4 + i] * dq[0] + Gt[1 * 4 + i] * dq[1] + Gt[2 * 4 + i] * dq[2] -
-                Jt[i * 2 + 0] * dq[3] - Jt[i * 2 + 1] * dq[4];
-    xi[i] = vt > 1e-12 ? 1.0 : (vt < -1e-12 ? -1.0 : 0.0);
-  }
-  double A[12], w[4], gO[3], gh[2];
-  for (int r = 0; r < 3; r++)
-    for (int i = 0; i < 4; i++) A[r * 4 + i] = Gn[r * 4 + i] - mu * xi[i] * Gt[r * 4 + i];
-  for (int i = 0; i < 4; i++) w[i] = Jn[i * 2 + fT] - mu * xi[i] * Jt[i * 2 + fT];
   wham_scene_gravity_wrench(s, gO);
   wham_scene_gravity_torques(s, q->theta, gh);
-  double b[3] = {-gO[0], -gO[1], -gO[2]};
-
-  double nv[4];
-  for (int j = 0; j < 4; j++) {
-    int cols[3], k = 0;
-    for (int t = 0; t < 4; t++)
-      if (t != j) cols[k++] = t;
-    nv[j] = ((j & 1) ? -1.0 : 1.0) * det3(A, cols[0], cols[1], cols[2]);
-  }
-  double nn = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2] + nv[3] * nv[3]);
-  double amax = 0.0;
-  for (int k = 0; k < 12; k++) amax = fmax(amax, fabs(A[k]));
-  if (!(nn > 1e-12 * amax * amax * amax)) return WHAM_OK; /* rank < 3: no unique line of forces */
-  for (int j = 0; j < 4; j++) nv[j] /= nn;
-  double f0[4];
-  st = wham_linalg_lstsq(3, 4, A, b, f0);
+  wham_statics_problem pr;
+  st = wham_statics_problem_init(&pr, 4, Gn, Gt, Jn, Jt, gO, gh, f, s->finger[1 - f].torque_limit, f_min);
   if (st != WHAM_OK) return st;
-  double res = 0.0, bn = fabs(b[0]) + fabs(b[1]) + fabs(b[2]);
-  for (int r = 0; r < 3; r++) {
-    double e = -b[r];
-    for (int i = 0; i < 4; i++) e += A[r * 4 + i] * f0[i];
-    res = fmax(res, fabs(e));
+  wham_statics_options so = wham_statics_options_default();
+  so.rcond_min = rcond_min;
+  wham_statics_fk_result fk;
+  st = wham_statics_fk(&pr, (double)dir, &so, &fk);
+  if (st != WHAM_OK) return st;
+  if (xdot) memcpy(xdot, fk.object_velocity, 3 * sizeof *xdot);
+  if (thdot) memcpy(thdot, fk.joint_velocity, 2 * sizeof *thdot);
+  for (int i = 0; i < 4; i++) pr.xi[i] = fk.xi[i];
+  double mus[4] = {mu, mu, mu, mu};
+  wham_statics_range_report rep;
+  st = wham_statics_torque_range(&pr, mus, WHAM_STATICS_AUTO, &so, &rep);
+  if (st != WHAM_OK) return st;
+  if (range) {
+    range[0] = rep.range.lo;
+    range[1] = rep.range.hi;
   }
-  if (res > 1e-9 * (bn + 1.0)) return WHAM_OK;
-
-  double lo = -INFINITY, hi = INFINITY;
-  for (int i = 0; i < 4; i++) {
-    if (fabs(nv[i]) < 1e-14) {
-      if (f0[i] < f_min) return WHAM_OK;
-    } else if (nv[i] > 0.0) {
-      lo = fmax(lo, (f_min - f0[i]) / nv[i]);
-    } else {
-      hi = fmin(hi, (f_min - f0[i]) / nv[i]);
-    }
-  }
-  if (lo > hi) return WHAM_OK;
-  double a0 = gh[fT], a1 = 0.0;
-  for (int i = 0; i < 4; i++) {
-    a0 += w[i] * f0[i];
-    a1 += w[i] * nv[i];
-  }
-  double tmin, tmax;
-  if (fabs(a1) < 1e-14) {
-    tmin = tmax = a0;
-  } else {
-    double t_lo = isfinite(lo) ? a0 + a1 * lo : (a1 > 0 ? -INFINITY : INFINITY);
-    double t_hi = isfinite(hi) ? a0 + a1 * hi : (a1 > 0 ? INFINITY : -INFINITY);
-    tmin = fmin(t_lo, t_hi);
-    tmax = fmax(t_lo, t_hi);
-  }
-  double L = s->finger[fT].torque_limit;
-  tmin = fmax(tmin, -L);
-  tmax = fmin(tmax, L);
-  if (range) { range[0] = tmin; range[1] = tmax; }
-  *feasible = tmin <= tmax;
+  *feasible = !rep.range.empty;
   return WHAM_OK;
 }
 

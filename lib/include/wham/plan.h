@@ -78,7 +78,7 @@ typedef struct wham_plan_options {
   int max_iterations;     ///< MAIN_RANDOM_SEARCH iterations; default 500
   int max_subgoals;       ///< network capacity; default 5000
   double mu;              ///< nominal friction mu* of Phase 1; default 0
-  double f_min;           ///< smallest compressive normal force [N]; default 0.001
+  double f_min;           ///< smallest compressive normal force [N], > 0; default 0.001
   double step;            ///< velocity-finger step [rad]; default 0.005
   double angle_tol;       ///< bisection tolerance on the velocity finger's angle [rad]; default 1e-10
   double gap_tol;         ///< Newton projection tolerance on every gap [m]; default 1e-12
@@ -187,12 +187,14 @@ wham_status wham_plan_move(const wham_scene *s, const wham_plan_options *opt,
                            wham_motion *out);
 
 /// Quasi-static feasibility at q with four contacts c and finger f velocity
-/// controlled turning in direction dir: eq. (4) solved for the object and
-/// torque-finger velocities (into xdot[3], thdot[2] when not NULL), the
-/// sliding directions from eq. (2), then the applicable torque range of
-/// eqs. (5)-(6) at friction mu (into range[2] when not NULL: tau_min, tau_max
-/// [N m], clipped to the torque limit). *feasible says whether it is nonempty.
-/// WHAM_ERR_SINGULAR when eq. (4) is singular (rcond below rcond_min).
+/// controlled turning in direction dir, through the statics module: eq. (4)
+/// solved for the object and joint velocities per unit joint speed (into
+/// xdot[3], thdot[2] when not NULL), the sliding directions from eq. (2),
+/// then the applicable torque range of eq. (7) at friction mu for every
+/// contact (into range[2] when not NULL: tau_min, tau_max [N m], within the
+/// torque limit; 0, 0 when empty). *feasible says whether it is nonempty.
+/// f_min > 0 [N]. WHAM_ERR_SINGULAR when eq. (4) is singular (rcond below
+/// rcond_min); other statics failures are passed on.
 wham_status wham_plan_quasi_static(const wham_scene *s, const wham_config *q,
                                    const wham_contact c[4], int f, int dir, double mu,
                                    double f_min, double rcond_min,
