@@ -474,7 +474,7 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
 START_TEST(paper_hexagon_seeds) {
   wham_scene s = load("paper_hexagon.yaml");
   int found = 0;
-  for (int seed = 1; seed <= 20; seed++) {
+  for (int seed = 1; seed <= 100; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -490,7 +490,7 @@ START_TEST(paper_hexagon_seeds) {
     }
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, 19);
+  ck_assert_int_ge(found, 95);
 }
 END_TEST
 
