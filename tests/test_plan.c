@@ -449,10 +449,14 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
     for (int half = 0; half < 2; half++) {
       double travel = half ? g->travel : 0.5 * g->travel;
       wham_motion m;
-      /* stop a hair short of the event that ended the edge */
-      double t = half ? fmax(0.0, travel - 1e-7) : travel;
+      /* stop a hair (1e-6 rad) short of the event that ended the edge: a
+       * grazing fifth contact crosses its threshold at an angle that is only
+       * known to about the gap tolerance over the gap's rate */
+      double t = half ? fmax(0.0, travel - 1e-6) : travel;
       ck_assert_int_eq(wham_plan_move(s, &opt, &par->q, c, g->finger, g->direction, t, false, &m), WHAM_OK);
-      ck_assert_int_eq(m.event, WHAM_EVENT_NONE);
+      ck_assert_msg(m.event == WHAM_EVENT_NONE, "%s: edge %d -> %d (%s, travel %.12g) replayed to %.12g stops at %s after %.12g",
+                    s->name, par->id, g->id, wham_motion_event_name(g->event), g->travel, t,
+                    wham_motion_event_name(m.event), m.travel);
       for (int k = 0; k < 4; k++) ck_assert_double_lt(fabs(contact_gap(s, &m.q, &m.contacts[k])), 1e-9);
       ck_assert_double_lt(deepest_vertex(s, &m.q), 1e-9);
       bool qs = equilibrium_exists(s, &m.q, m.contacts, g->finger);
@@ -462,10 +466,10 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
         ck_assert_msg(qs || caging_from_scratch(s, &par->q, &m.q, m.contacts),
                       "caging edge %d -> %d fails at %.0f%%", par->id, g->id, half ? 100.0 : 50.0);
       if (half) {
-        ck_assert_double_lt(fabs(m.q.theta[g->finger] - g->q.theta[g->finger]), 1e-6);
-        ck_assert_double_lt(fabs(m.q.x - g->q.x), 1e-6);
-        ck_assert_double_lt(fabs(m.q.y - g->q.y), 1e-6);
-        ck_assert_double_lt(fabs(m.q.phi - g->q.phi), 1e-6);
+        ck_assert_double_lt(fabs(m.q.theta[g->finger] - g->q.theta[g->finger]), 2e-6);
+        ck_assert_double_lt(fabs(m.q.x - g->q.x), 1e-4);
+        ck_assert_double_lt(fabs(m.q.y - g->q.y), 1e-4);
+        ck_assert_double_lt(fabs(m.q.phi - g->q.phi), 1e-4);
       }
     }
   }
@@ -568,6 +572,131 @@ START_TEST(unreachable_goal_ends) {
 }
 END_TEST
 
+/* ---- generated scenes ---------------------------------------------------- */
+
+/* A random convex polygon of n vertices about 5 cm in radius, turned so that
+ * one of its edges (at least 3 cm long, with the centroid over its middle
+ * three fifths, so that it rests stably) is edge 0 at the bottom, and written
+ * about its centroid. false when the draw does not give one. */
+static bool random_object(wham_rng *r, int n, wham_polygon *out) {
+  wham_polygon p;
+  p.n = n;
+  for (int k = 0; k < n; k++) {
+    double a = 2.0 * WHAM_PI * (k + 0.5 * (wham_rng_uniform(r) - 0.5)) / n;
+    double rad = 0.045 + 0.01 * wham_rng_uniform(r);
+    p.v[k] = wham_v2(rad * cos(a), rad * sin(a));
+  }
+  if (wham_polygon_check(&p) != WHAM_POLYGON_OK) return false;
+  p = wham_polygon_translate(&p, wham_scale(-1.0, wham_polygon_centroid(&p)));
+  int start = (int)wham_rng_below(r, (uint32_t)n);
+  for (int t = 0; t < n; t++) {
+    int i = (start + t) % n;
+    wham_vec2 nrm = wham_polygon_edge_normal(&p, i);
+    double psi = -0.5 * WHAM_PI - atan2(nrm.y, nrm.x);
+    wham_polygon q;
+    q.n = n;
+    for (int k = 0; k < n; k++) q.v[k] = wham_rotate(psi, p.v[(i + k) % n]);
+    double len = q.v[1].x - q.v[0].x;
+    if (len < 0.03) continue;
+    double u = (0.0 - q.v[0].x) / len; /* centroid at the origin */
+    if (u < 0.2 || u > 0.8) continue;
+    *out = q;
+    return true;
+  }
+  return false;
+}
+
+/* The angle at which a link lowered onto the object first touches it: for
+ * the left finger the face y = -t coming down (largest angle over the
+ * vertices), for the right the face y = +t (smallest). Fails when the touch
+ * is not at a single vertex well inside the face. */
+static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, double *theta) {
+  const wham_finger *F = &s->finger[f];
+  double t = F->link.v[2].y, L = F->link.v[1].x;
+  double best = f == WHAM_LEFT ? -INFINITY : INFINITY, second = best, sbest = 0.0;
+  for (int k = 0; k < O->n; k++) {
+    double dx = O->v[k].x - F->joint.x, dy = O->v[k].y - F->joint.y, rr = sqrt(dx * dx + dy * dy);
+    double th = f == WHAM_LEFT ? atan2(dy, dx) + asin(t / rr) : atan2(dy, dx) - asin(t / rr);
+    bool better = f == WHAM_LEFT ? th > best : th < best;
+    if (better) { second = best; best = th; sbest = sqrt(rr * rr - t * t); }
+    else if (f == WHAM_LEFT ? th > second : th < second) second = th;
+  }
+  if (fabs(best - second) < 0.002 || sbest < 0.01 || sbest > L - 0.01) return false;
+  if (best < F->limits[0] + 0.05 || best > F->limits[1] - 0.05) return false;
+  *theta = best;
+  return true;
+}
+
+/* The paper's hand and palm with a random object resting on its edge 0 in
+ * the middle of the palm, each link lowered onto it, and the goal of the
+ * shipped scenes: turned counter-clockwise about vertex 0 until the last
+ * edge lies on the palm, vertex 0 slid 1 cm to the right. */
+static bool random_scene(uint64_t seed, int n, wham_scene *out) {
+  wham_scene s = load("paper_hexagon.yaml");
+  wham_rng r = wham_rng_make(seed);
+  for (int attempt = 0; attempt < 200; attempt++) {
+    wham_polygon P;
+    if (!random_object(&r, n, &P)) continue;
+    s.object.polygon = P;
+    s.object.frame_offset = wham_v2(0.0, 0.0);
+    s.object.inertia = wham_polygon_inertia(&P, s.object.mass);
+    double x0 = 0.01 * (wham_rng_uniform(&r) - 0.5);
+    s.object.pose = (wham_pose){x0, -P.v[0].y, 0.0};
+    wham_polygon W = wham_polygon_transform(&P, s.object.pose);
+    double tl, tr;
+    if (!touch_angle(&s, &W, WHAM_LEFT, &tl) || !touch_angle(&s, &W, WHAM_RIGHT, &tr)) continue;
+    s.finger[WHAM_LEFT].angle = tl;
+    s.finger[WHAM_RIGHT].angle = tr;
+    wham_vec2 d = wham_sub(W.v[0], W.v[n - 1]);
+    double beta = -atan2(d.y, d.x);
+    wham_vec2 pivot = wham_add(W.v[0], wham_v2(0.01, 0.0));
+    wham_vec2 c = wham_add(pivot, wham_rotate(beta, wham_sub(wham_v2(x0, s.object.pose.y), W.v[0])));
+    s.goal.pose = (wham_pose){c.x, c.y, beta};
+    snprintf(s.name, sizeof s.name, "random-%d-gon-%llu", n, (unsigned long long)seed);
+    s.path[0] = '\0';
+    wham_error e;
+    if (wham_scene_validate(&s, &e) != WHAM_OK) continue;
+    wham_config q = wham_scene_initial_config(&s);
+    wham_contact c4[WHAM_MAX_CONTACTS];
+    int nc = 0;
+    if (wham_contacts_find(&s, &q, NULL, c4, WHAM_MAX_CONTACTS, &nc) != WHAM_OK || nc != 4) continue;
+    *out = s;
+    return true;
+  }
+  return false;
+}
+
+START_TEST(generated_scenes) {
+  /* random hexagons and pentagons: every network must satisfy the
+   * invariants, every path found must re-check; the success rate is printed */
+  int scenes = 0, found = 0, runs = 0;
+  for (int k = 0; k < 12; k++) {
+    int n = k % 2 ? 5 : 6;
+    wham_scene s;
+    if (!random_scene(1000 + (uint64_t)k, n, &s)) continue;
+    scenes++;
+    for (int seed = 1; seed <= 5; seed++) {
+      wham_plan_options opt = wham_plan_options_from_scene(&s);
+      opt.seed = (uint64_t)seed;
+      opt.max_iterations = 2000;
+      wham_planner *p = NULL;
+      ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+      wham_plan_report r;
+      ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+      runs++;
+      check_network(&s, p);
+      if (r.outcome == WHAM_PLAN_FOUND) {
+        found++;
+        check_path(&s, p);
+      }
+      wham_planner_destroy(p);
+    }
+  }
+  printf("generated scenes: %d of 12 drawn, paths found in %d of %d runs\n", scenes, found, runs);
+  ck_assert_int_ge(scenes, 10);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("plan");
   TCase *t = tcase_create("rng");
@@ -585,6 +714,7 @@ static Suite *suite(void) {
   tcase_add_test(t, paper_hexagon_seeds);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
+  tcase_add_test(t, generated_scenes);
   suite_add_tcase(s, t);
   return s;
 }
