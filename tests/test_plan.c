@@ -572,6 +572,50 @@ START_TEST(unreachable_goal_ends) {
 }
 END_TEST
 
+/* The proposed variants of the shipped regular hexagon and pentagon
+ * (tests/data/plan/make_variants.py) must be solved like the paper's scene;
+ * the shipped ones must at least give sound networks. */
+static const char *const VARIANTS[] = {"hexagon_wide.yaml", "pentagon_r050.yaml"};
+
+START_TEST(scene_variants) {
+  wham_scene s = load(VARIANTS[_i]);
+  int found = 0;
+  for (int seed = 1; seed <= 20; seed++) {
+    wham_plan_options opt = wham_plan_options_from_scene(&s);
+    opt.seed = (uint64_t)seed;
+    wham_planner *p = NULL;
+    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+    wham_plan_report r;
+    ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+    check_network(&s, p);
+    if (r.outcome == WHAM_PLAN_FOUND) {
+      found++;
+      check_path(&s, p);
+    }
+    wham_planner_destroy(p);
+  }
+  ck_assert_int_ge(found, 19);
+}
+END_TEST
+
+static const char *const SHIPPED[] = {"regular_hexagon.yaml", "pentagon.yaml"};
+
+START_TEST(shipped_scene_networks) {
+  wham_scene s = load(SHIPPED[_i]);
+  for (int seed = 1; seed <= 3; seed++) {
+    wham_plan_options opt = wham_plan_options_from_scene(&s);
+    opt.seed = (uint64_t)seed;
+    wham_planner *p = NULL;
+    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+    wham_plan_report r;
+    ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+    check_network(&s, p);
+    if (r.outcome == WHAM_PLAN_FOUND) check_path(&s, p);
+    wham_planner_destroy(p);
+  }
+}
+END_TEST
+
 /* ---- generated scenes ---------------------------------------------------- */
 
 /* A random convex polygon of n vertices about 5 cm in radius, turned so that
@@ -715,6 +759,8 @@ static Suite *suite(void) {
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
   tcase_add_test(t, generated_scenes);
+  tcase_add_loop_test(t, scene_variants, 0, 2);
+  tcase_add_loop_test(t, shipped_scene_networks, 0, 2);
   suite_add_tcase(s, t);
   return s;
 }

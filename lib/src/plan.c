@@ -174,6 +174,9 @@ static wham_status add_initial(wham_planner *p) {
   if (st == WHAM_ERR_LIMIT || n < 4 || n > 5) return WHAM_ERR_INVALID_SCENE;
   for (int i = 0; i < n; i++)
     if (c[i].vertex_vertex) return WHAM_ERR_INVALID_SCENE;
+  /* a scene file rounds its numbers: put the start exactly on its contacts
+   * (the left joint held for four contacts, everything free for five) */
+  if (!plan_project(&p->scene, &g.q, c, n, WHAM_LEFT, p->opt.gap_tol)) return WHAM_ERR_INVALID_SCENE;
   g.n_contacts = n;
   memcpy(g.contacts, c, (size_t)n * sizeof *c);
   g.parent = -1;
