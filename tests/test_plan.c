@@ -14,6 +14,22 @@
 #include "wham/rng.h"
 #include "wham/scene.h"
 
+/* The sanitizer build (Debug, instrumented) runs the same checks on fewer
+ * seeds and scenes, so that it ends in minutes. */
+#ifdef WHAM_TEST_SANITIZE
+#define PAPER_SEEDS 20
+#define PAPER_MIN_FOUND 19
+#define GENERATED_SCENES 4
+#define VARIANT_SEEDS 5
+#define VARIANT_MIN_FOUND 5
+#else
+#define PAPER_SEEDS 100
+#define PAPER_MIN_FOUND 95
+#define GENERATED_SCENES 12
+#define VARIANT_SEEDS 20
+#define VARIANT_MIN_FOUND 19
+#endif
+
 /* ---- independent geometry ------------------------------------------------ */
 
 typedef struct pt { double x, y; } pt;
@@ -478,7 +494,7 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
 START_TEST(paper_hexagon_seeds) {
   wham_scene s = load("paper_hexagon.yaml");
   int found = 0;
-  for (int seed = 1; seed <= 100; seed++) {
+  for (int seed = 1; seed <= PAPER_SEEDS; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -494,7 +510,7 @@ START_TEST(paper_hexagon_seeds) {
     }
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, 95);
+  ck_assert_int_ge(found, PAPER_MIN_FOUND);
 }
 END_TEST
 
@@ -580,7 +596,7 @@ static const char *const VARIANTS[] = {"hexagon_wide.yaml", "pentagon_r050.yaml"
 START_TEST(scene_variants) {
   wham_scene s = load(VARIANTS[_i]);
   int found = 0;
-  for (int seed = 1; seed <= 20; seed++) {
+  for (int seed = 1; seed <= VARIANT_SEEDS; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -594,7 +610,7 @@ START_TEST(scene_variants) {
     }
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, 19);
+  ck_assert_int_ge(found, VARIANT_MIN_FOUND);
 }
 END_TEST
 
@@ -714,7 +730,7 @@ START_TEST(generated_scenes) {
   /* random hexagons and pentagons: every network must satisfy the
    * invariants, every path found must re-check; the success rate is printed */
   int scenes = 0, found = 0, runs = 0;
-  for (int k = 0; k < 12; k++) {
+  for (int k = 0; k < GENERATED_SCENES; k++) {
     int n = k % 2 ? 5 : 6;
     wham_scene s;
     if (!random_scene(1000 + (uint64_t)k, n, &s)) continue;
@@ -736,8 +752,8 @@ START_TEST(generated_scenes) {
       wham_planner_destroy(p);
     }
   }
-  printf("generated scenes: %d of 12 drawn, paths found in %d of %d runs\n", scenes, found, runs);
-  ck_assert_int_ge(scenes, 10);
+  printf("generated scenes: %d of %d drawn, paths found in %d of %d runs\n", scenes, GENERATED_SCENES, found, runs);
+  ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
 }
 END_TEST
 
@@ -754,7 +770,7 @@ static Suite *suite(void) {
   tcase_add_test(t, bad_arguments);
   suite_add_tcase(s, t);
   t = tcase_create("network");
-  tcase_set_timeout(t, 120);
+  tcase_set_timeout(t, 1200);
   tcase_add_test(t, paper_hexagon_seeds);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
