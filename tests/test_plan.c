@@ -379,6 +379,41 @@ START_TEST(crafted_x_through_other_side) {
 }
 END_TEST
 
+START_TEST(crafted_y_new_at_known_angle) {
+  /* the same push towards a small fixed wedge whose tip, at x = -0.075 m,
+   * sits halfway up the box's left edge: the fifth contact (the wedge's tip
+   * on edge 3) appears when the box's left edge reaches the tip, at a right
+   * finger angle that follows from the box's position */
+  wham_scene s = box_scene();
+  s.n_palm = 2;
+  s.palm[1] = (wham_polygon){3, {{-0.085, 0.01}, {-0.075, 0.02}, {-0.085, 0.03}}};
+  wham_error err;
+  ck_assert_int_eq(wham_scene_validate(&s, &err), WHAM_OK);
+  wham_contact c[WHAM_MAX_CONTACTS];
+  ck_assert_int_eq(initial_contacts(&s, c), 4);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, WHAM_RIGHT, +1, 2.0, false, &m), WHAM_OK);
+  ck_assert_str_eq(wham_motion_event_name(m.event), "y_new");
+  ck_assert_int_eq(m.n_contacts, 5);
+  double xc = -0.075 + BOX_W / 2;
+  double dr = RIGHT_JX - (xc + BOX_W / 2);
+  double sr = sqrt(dr * dr + BOX_H * BOX_H - LINK_T * LINK_T);
+  double theta_star = atan2(BOX_H, -dr) - atan2(LINK_T, sr);
+  ck_assert_double_eq_tol(m.q.theta[WHAM_RIGHT], theta_star, 1e-6);
+  ck_assert_double_eq_tol(m.q.x, xc, 1e-9);
+  const wham_contact *nc = &m.contacts[4];
+  ck_assert_int_eq(nc->body, WHAM_BODY_PALM);
+  ck_assert_int_eq(nc->body_index, 1);
+  ck_assert_int_eq(nc->kind, WHAM_CONTACT_BODY_VERTEX);
+  ck_assert_int_eq(nc->body_feature, 1);
+  ck_assert_int_eq(nc->object_feature, 3);
+  for (int i = 0; i < 5; i++) ck_assert_double_lt(fabs(contact_gap(&s, &m.q, &m.contacts[i])), 1e-12);
+  ck_assert_double_lt(deepest_vertex(&s, &m.q), 1e-9);
+}
+END_TEST
+
 START_TEST(bad_arguments) {
   wham_scene s = box_scene();
   wham_contact c[WHAM_MAX_CONTACTS];
@@ -767,6 +802,7 @@ static Suite *suite(void) {
   tcase_add_test(t, crafted_x_through_at_known_angle);
   tcase_add_test(t, crafted_motion_stays_on_constraints);
   tcase_add_test(t, crafted_x_through_other_side);
+  tcase_add_test(t, crafted_y_new_at_known_angle);
   tcase_add_test(t, bad_arguments);
   suite_add_tcase(s, t);
   t = tcase_create("network");
