@@ -26,3 +26,4 @@ add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot
             replay/draw_network.c)
 target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
+wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)

@@ -18,3 +18,7 @@ add_executable(bench_draw bench_draw.c)
 target_link_libraries(bench_draw PRIVATE wham_draw)
 target_include_directories(bench_draw PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+
+add_executable(bench_plan bench_plan.c)
+target_link_libraries(bench_plan PRIVATE wham)
+target_compile_definitions(bench_plan PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
