@@ -7,3 +7,5 @@ function(wham_add_tool name)
   target_link_libraries(${name} PRIVATE wham ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 endfunction()
+
+wham_add_tool(wham-lcp wham-lcp/main.c common/json.c)
