@@ -6,6 +6,8 @@ add_library(wham
   src/lcp.c
   src/lcp_io.c
 )
+# the pivoting loops of the LCP solver gain from vectorization
+set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -51,6 +51,10 @@
 
 #define DENSE_CAP 1024
 
+/* max and min without libm's NaN rules, which keep them from inlining */
+static inline double dmax(double a, double b) { return a > b ? a : b; }
+static inline double dmin(double a, double b) { return a < b ? a : b; }
+
 /* The problem in the form the pivoting works on: dense column-major (Mc) or
  * compressed sparse columns, of size N = nf + n. */
 typedef struct prob {
@@ -269,7 +273,7 @@ static int dense_lu(wham_lcp_workspace *ws) {
   double amax = 0;
   for (int p = 0; p < N; p++) {
     var_column(ws, ws->head[p], A + (size_t)p * N);
-    for (int k = 0; k < N; k++) amax = fmax(amax, fabs(A[(size_t)p * N + k]));
+    for (int k = 0; k < N; k++) amax = dmax(amax, fabs(A[(size_t)p * N + k]));
   }
   double tiny = 1e-14 * (amax > 0 ? amax : 1.0);
   for (int k = 0; k < N; k++) {
@@ -566,7 +570,7 @@ static void basis_xb(wham_lcp_workspace *ws) {
 
 /* ---- Lemke --------------------------------------------------------------- */
 
-static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p] < ws->P->nf; }
+static inline int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->P->nf > 0 && ws->head[p] < ws->P->nf; }
 #define is_free_pos_ws is_free_pos
 
 /* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller.
@@ -574,7 +578,7 @@ static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p]
  * so that rounding noise in B^-1 does not decide. */
 static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
   double s = 0;
-  for (int k = 0; k < N; k++) s = fmax(s, fmax(fabs(a[k] / ca), fabs(b[k] / cb)));
+  for (int k = 0; k < N; k++) s = dmax(s, dmax(fabs(a[k] / ca), fabs(b[k] / cb)));
   double tol = 1e-11 * s;
   for (int k = 0; k < N; k++) {
     double x = a[k] / ca, y = b[k] / cb;
@@ -659,7 +663,7 @@ static void perturb(wham_lcp_workspace *ws, double scale) {
   for (int p = 0; p < N; p++) {
     if (is_free_pos_ws(ws, p)) continue;
     double d = 1e-9 * scale * (1.0 + (double)(var_key(p + 7 * ws->perturbed) % 1000u) / 1000.0);
-    ws->xB[p] = fmax(ws->xB[p], 0.0) + d;
+    ws->xB[p] = dmax(ws->xB[p], 0.0) + d;
   }
   ws->perturbed++;
   ws->ring_len = 0;
@@ -673,7 +677,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   int z0 = nf + 2 * n;
   double *xB = ws->xB, *col = ws->col;
   double qscale = 1.0;
-  for (int i = 0; i < N; i++) qscale = fmax(qscale, fabs(P->q[i]));
+  for (int i = 0; i < N; i++) qscale = dmax(qscale, fabs(P->q[i]));
   double feas = ws->zero_tol * qscale;
   ws->snap = SNAP_REL * qscale;
   for (int p = 0; p < N; p++)
@@ -719,11 +723,11 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     double cmax = 0, xmax = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p)) continue;
-      cmax = fmax(cmax, fabs(col[p]));
-      xmax = fmax(xmax, fabs(xB[p]));
+      cmax = dmax(cmax, fabs(col[p]));
+      xmax = dmax(xmax, fabs(xB[p]));
     }
     double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
-    ws->snap = SNAP_REL * fmax(qscale, xmax);
+    ws->snap = SNAP_REL * dmax(qscale, xmax);
     /* entries within rounding of zero are zeros, in the ratio test and in
      * the update alike */
     for (int p = 0; p < N; p++)
@@ -732,7 +736,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     double minr = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = fmax(xB[p], 0.0) / col[p];
+      double ratio = dmax(xB[p], 0.0) / col[p];
       if (r < 0 || ratio < minr) { minr = ratio; r = p; }
     }
     if (r < 0) {
@@ -756,7 +760,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     int z0tied = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = fmax(xB[p], 0.0) / col[p];
+      double ratio = dmax(xB[p], 0.0) / col[p];
       if (ratio <= minr + ttol) {
         ws->cand[nc++] = p;
         if (p == z0pos) z0tied = 1;
@@ -768,13 +772,13 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
       /* a tied row with a pivot far below the others' is likely a rounded
        * zero: leave it out before the lexicographic choice */
       double cbig = 0;
-      for (int t = 0; t < nc; t++) cbig = fmax(cbig, col[ws->cand[t]]);
+      for (int t = 0; t < nc; t++) cbig = dmax(cbig, col[ws->cand[t]]);
       int m = 0;
       for (int t = 0; t < nc; t++)
         if (col[ws->cand[t]] >= 1e-6 * cbig) ws->cand[m++] = ws->cand[t];
       r = m > 1 ? lex_pick(ws, ws->cand, m, col) : ws->cand[0];
     }
-    double step = fmax(xB[r], 0.0) / col[r];
+    double step = dmax(xB[r], 0.0) / col[r];
     st = do_pivot(ws, r, entering, col, &leaving);
     if (st) return st;
     (*pivots)++;
@@ -791,7 +795,9 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
 }
 
 /* z (N) from the basic solution; w = M z + q; the residual. */
-static double extract(wham_lcp_workspace *ws, double *scale_out) {
+/* Returns the residual; *rel_out receives the worst row residual relative
+ * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms. */
+static double extract(wham_lcp_workspace *ws, double *rel_out) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   double *z = ws->zf;
@@ -799,17 +805,18 @@ static double extract(wham_lcp_workspace *ws, double *scale_out) {
   for (int p = 0; p < N; p++) {
     int v = ws->head[p];
     if (v < nf) z[v] = ws->xB[p];
-    else if (v >= nf + n && v < nf + 2 * n) z[v - n] = fmax(ws->xB[p], 0.0);
+    else if (v >= nf + n && v < nf + 2 * n) z[v - n] = dmax(ws->xB[p], 0.0);
   }
   prob_matvec(P, z, ws->wf, ws->absrow);
-  double res = 0, scale = 1.0;
+  double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
     double w = ws->wf[i];
-    double r = i < nf ? fabs(w) : fabs(fmin(z[i], w));
+    double r = i < nf ? fabs(w) : fabs(dmin(z[i], w));
     if (!(r <= res)) res = r; /* NaN propagates */
-    scale = fmax(scale, ws->absrow[i]);
+    double ri = r / (1.0 + ws->absrow[i]);
+    if (!(ri <= rel)) rel = ri;
   }
-  if (scale_out) *scale_out = scale;
+  if (rel_out) *rel_out = rel;
   return res;
 }
 
@@ -872,17 +879,17 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
   *pivots += local;
   if (out < 0) return out;
   if (out != WHAM_LCP_SOLVED) return out;
-  double scale;
-  double res = extract(ws, &scale);
-  if (ws->perturbed || !(res <= tol * scale)) {
+  double rel;
+  double res = extract(ws, &rel);
+  if (ws->perturbed || !(rel <= tol)) {
     int f = refine(ws);
     if (f < 0) return f;
     *refined = 1;
     if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
-    res = extract(ws, &scale);
+    res = extract(ws, &rel);
   }
   *res_out = res;
-  return res <= tol * scale ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
+  return rel <= tol ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
 }
 
 static int all_finite(const double *x, size_t k) {
@@ -939,13 +946,13 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (f < 0) return (wham_status)f;
     if (f == 0) {
       double qs = 1.0;
-      for (int i = 0; i < N; i++) qs = fmax(qs, fabs(P->q[i]));
+      for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
       double xmin = 0;
-      for (int p = nf; p < N; p++) xmin = fmin(xmin, ws->xB[p]);
+      for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
       if (xmin >= -ws->zero_tol * qs) {
-        double scale;
-        res = extract(ws, &scale);
-        if (res <= tol * scale) out = WHAM_LCP_SOLVED;
+        double rel;
+        res = extract(ws, &rel);
+        if (rel <= tol) out = WHAM_LCP_SOLVED;
       }
       if (out != WHAM_LCP_SOLVED) {
         /* continue Lemke from this basis with d = B 1 on the complementarity rows */
@@ -1077,11 +1084,24 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   int N = p->n + p->nfree;
   if (N > ws->n_max) return WHAM_ERR_LIMIT;
   if (!all_finite(p->q, (size_t)N)) return WHAM_OK;
-  if (p->M && !all_finite(p->M, (size_t)N * (size_t)N)) return WHAM_OK;
   if (p->Mp && !csc_ok(N, p->Mp, p->Mi, p->Mx)) return WHAM_OK;
   long nnz = 0;
+  int transposed = 0;
   if (p->M) {
-    for (size_t k = 0; k < (size_t)N * (size_t)N; k++) nnz += p->M[k] != 0.0;
+    /* one pass: finiteness, nonzeros, and (when it fits) the column-major copy */
+    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE;
+    int finite = 1;
+    for (int i = 0; i < N; i++) {
+      const double *row = p->M + (size_t)i * N;
+      for (int j = 0; j < N; j++) {
+        double v = row[j];
+        finite &= isfinite(v) != 0;
+        nnz += v != 0.0;
+        if (fits) ws->Mc[(size_t)j * N + i] = v;
+      }
+    }
+    if (!finite) return WHAM_OK;
+    transposed = fits;
   } else {
     nnz = p->Mp[N];
   }
@@ -1091,8 +1111,9 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (!sparse) {
     double *Mc = ws->Mc;
     if (p->M) {
-      for (int i = 0; i < N; i++)
-        for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+      if (!transposed)
+        for (int i = 0; i < N; i++)
+          for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
     } else {
       memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
       for (int j = 0; j < N; j++)
@@ -1195,7 +1216,7 @@ double wham_lcp_residual(const wham_lcp *p, const double *z) {
   }
   double res = 0;
   for (int i = 0; i < N; i++) {
-    double r = i < p->nfree ? fabs(w[i]) : fabs(fmin(z[i], w[i]));
+    double r = i < p->nfree ? fabs(w[i]) : fabs(dmin(z[i], w[i]));
     if (!(r <= res)) res = r;
   }
   free(w);

@@ -68,7 +68,7 @@ typedef enum wham_lcp_backend {
 typedef struct wham_lcp_options {
   int max_pivots;           ///< pivot limit; 0 = automatic, max(5000, 50 N) (default 0)
   double zero_tol;          ///< relative pivot tolerance: entries below zero_tol * max|column| are zero (default 1e-11)
-  double residual_tol;      ///< accept when the natural-map residual <= residual_tol * (1 + |q|_inf) (default 1e-9)
+  double residual_tol;      ///< accept when each row's natural-map residual <= residual_tol * (1 + |q_i| + sum_j |M_ij z_j|) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)
   int refactor_every;       ///< refactor the basis after this many pivots (default 100)
   int dense_max;            ///< AUTO picks dense up to this N (default 200)

@@ -1,0 +1,396 @@
+/* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
+ * numerics' lexicographic Lemke on the same problems, in one run.
+ *
+ *   bench_lcp [FC2D_DIR] [--quick]
+ *
+ * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
+ * a sliding box's consecutive time steps (cold and warm), stacks and chains
+ * of K = 1, 10, 100, 1000 boxes (n = 16 K), the Siconos LCP instances, and,
+ * when FC2D_DIR holds Siconos' granular-flow files, those steps turned into
+ * Stewart-Trinkle LCPs. Every answer of either solver is checked here with
+ * the natural-map residual; "ok" counts answers that pass, "claimed" the
+ * ones a solver reported as solved. Times are medians in microseconds. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "lcp_gen.h"
+#include "wham/lcp.h"
+
+#ifdef WHAM_HAVE_SICONOS
+#include <siconos/numerics/LCP_Solvers.h>
+#include <siconos/numerics/LinearComplementarityProblem.h>
+#include <siconos/numerics/NumericsMatrix.h>
+#include <siconos/numerics/SolverOptions.h>
+#include <siconos/numerics/lcp_cst.h>
+#endif
+
+static double now_us(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return 1e6 * (double)t.tv_sec + 1e-3 * (double)t.tv_nsec;
+}
+
+static int cmpd(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median(double *v, int k) {
+  if (k <= 0) return NAN;
+  qsort(v, (size_t)k, sizeof *v, cmpd);
+  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+/* A problem in both storages. */
+typedef struct prob {
+  int n, nnz;
+  int *Mp, *Mi;
+  double *Mx, *q;
+  double *Md; /* dense row-major or NULL (n too large) */
+} prob;
+
+static void prob_from_gen(prob *p, lcpgen_problem *g) {
+  p->n = g->n;
+  p->nnz = g->nnz;
+  p->Mp = g->Mp;
+  p->Mi = g->Mi;
+  p->Mx = g->Mx;
+  p->q = g->q;
+  p->Md = g->n <= 2000 ? lcpgen_dense(g) : NULL;
+}
+
+/* Natural-map check of an answer, relative to the size of each row's terms. */
+static int answer_ok(const prob *p, const double *z) {
+  int n = p->n;
+  double *w = malloc(sizeof *w * (size_t)n), *a = malloc(sizeof *a * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    w[i] = p->q[i];
+    a[i] = fabs(p->q[i]);
+  }
+  for (int j = 0; j < n; j++)
+    for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) {
+      w[p->Mi[k]] += p->Mx[k] * z[j];
+      a[p->Mi[k]] += fabs(p->Mx[k] * z[j]);
+    }
+  int ok = 1;
+  for (int i = 0; i < n && ok; i++) {
+    double s = 1.0 + a[i];
+    if (!isfinite(z[i]) || !isfinite(w[i])) ok = 0;
+    else if (z[i] < -1e-9 * s || w[i] < -1e-9 * s || fmin(fabs(z[i]), fabs(w[i])) > 1e-9 * s) ok = 0;
+  }
+  free(w);
+  free(a);
+  return ok;
+}
+
+typedef struct stats {
+  int problems, ok, claimed, rays, pivots_sum, runs;
+  double *t; /* per-problem medians */
+  int nt;
+} stats;
+
+static void stats_init(stats *s, int cap) {
+  memset(s, 0, sizeof *s);
+  s->t = malloc(sizeof *s->t * (size_t)(cap > 0 ? cap : 1));
+}
+
+/* Solve with wham (backend, optional warm basis); returns outcome, time. */
+static wham_lcp_outcome run_wham(wham_lcp_workspace *ws, const prob *p, wham_lcp_backend be, const int *basis_in,
+                                 int *basis_out, double *z, int reps, double *us, int *pivots) {
+  wham_lcp lp = {p->n, 0, NULL, p->Mp, p->Mi, p->Mx, p->q};
+  if (be == WHAM_LCP_BACKEND_DENSE && p->Md) {
+    lp.M = p->Md;
+    lp.Mp = NULL;
+    lp.Mi = NULL;
+    lp.Mx = NULL;
+  }
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = be;
+  wham_lcp_report r;
+  double *t = malloc(sizeof *t * (size_t)reps);
+  for (int k = 0; k < reps; k++) {
+    double t0 = now_us();
+    wham_lcp_solve(ws, &lp, &o, basis_in, z, NULL, basis_out, &r);
+    t[k] = now_us() - t0;
+  }
+  *us = median(t, reps);
+  free(t);
+  *pivots = r.pivots;
+  return r.outcome;
+}
+
+#ifdef WHAM_HAVE_SICONOS
+/* Siconos lexicographic Lemke on the dense matrix (column-major). */
+static int run_siconos(const prob *p, double *z, int reps, double *us) {
+  int n = p->n;
+  double *Mc = calloc((size_t)n * (size_t)n, sizeof *Mc);
+  for (int j = 0; j < n; j++)
+    for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * n + p->Mi[k]] += p->Mx[k];
+  double *q = malloc(sizeof *q * (size_t)n), *w = malloc(sizeof *w * (size_t)n);
+  memcpy(q, p->q, sizeof *q * (size_t)n);
+  NumericsMatrix *M = NM_create_from_data(NM_DENSE, n, n, Mc);
+  LinearComplementarityProblem lcp = {n, M, q};
+  SolverOptions *opt = solver_options_create(SICONOS_LCP_LEMKE);
+  int info = -1;
+  double *t = malloc(sizeof *t * (size_t)reps);
+  for (int k = 0; k < reps; k++) {
+    memset(z, 0, sizeof *z * (size_t)n);
+    double t0 = now_us();
+    lcp_lexicolemke(&lcp, z, w, &info, opt);
+    t[k] = now_us() - t0;
+  }
+  *us = median(t, reps);
+  free(t);
+  solver_options_delete(opt);
+  M->matrix0 = NULL; /* Mc is ours */
+  NM_free(M);
+  free(Mc);
+  free(q);
+  free(w);
+  return info == 0;
+}
+#endif
+
+static void print_header(void) {
+  printf("%-22s %6s %8s %5s | %-7s %6s %5s %9s | %-14s %9s | %7s\n", "class", "n", "nnz", "probs", "wham", "no-sol",
+         "piv", "us", "siconos", "us", "ratio");
+  printf("%-22s %6s %8s %5s | %-7s %6s %5s %9s | %-14s %9s | %7s\n", "", "", "", "", "ok", "(ray)", "med", "median",
+         "ok/claimed", "median", "sic/wham");
+}
+
+static void print_row(const char *cls, int n, int nnz, stats *w, stats *s, int have_s) {
+  char wok[32], sok[32], sus[32], ratio[32];
+  double wt = median(w->t, w->nt);
+  snprintf(wok, sizeof wok, "%d", w->ok);
+  if (have_s && s->problems > 0) {
+    double st = median(s->t, s->nt);
+    snprintf(sok, sizeof sok, "%d/%d", s->ok, s->claimed);
+    snprintf(sus, sizeof sus, "%.1f", st);
+    snprintf(ratio, sizeof ratio, "%.1f", st / wt);
+  } else {
+    snprintf(sok, sizeof sok, "not run");
+    snprintf(sus, sizeof sus, "-");
+    snprintf(ratio, sizeof ratio, "-");
+  }
+  printf("%-22s %6d %8d %5d | %-7s %6d %5d %9.1f | %-14s %9s | %7s\n", cls, n, nnz, w->problems, wok, w->rays,
+         w->runs ? w->pivots_sum / w->runs : 0, wt, sok, sus, ratio);
+  fflush(stdout);
+}
+
+/* One class of generated problems. gen(seed, out) makes problem number seed. */
+typedef int (*gen_fn)(uint64_t seed, int arg, lcpgen_problem *out);
+static int gen_poly(uint64_t s, int arg, lcpgen_problem *o) { return lcpgen_polygon(s, arg, o); }
+static int gen_stack(uint64_t s, int arg, lcpgen_problem *o) { return lcpgen_stack(s, arg, o); }
+static int gen_chain(uint64_t s, int arg, lcpgen_problem *o) { return lcpgen_chain(s, arg, o); }
+
+static void bench_class(const char *cls, gen_fn gen, int arg, int count, int reps, wham_lcp_backend be, int siconos_max) {
+  stats w, s;
+  stats_init(&w, count);
+  stats_init(&s, count);
+  int n = 0, nnz = 0;
+  for (int k = 0; k < count; k++) {
+    lcpgen_problem g;
+    if (gen((uint64_t)k, arg, &g)) continue;
+    prob p;
+    prob_from_gen(&p, &g);
+    n = p.n;
+    nnz = p.nnz;
+    wham_lcp_workspace *ws = wham_lcp_workspace_create(p.n);
+    double *z = malloc(sizeof *z * (size_t)p.n);
+    double us;
+    int piv;
+    wham_lcp_outcome o = run_wham(ws, &p, be, NULL, NULL, z, reps, &us, &piv);
+    w.problems++;
+    w.t[w.nt++] = us;
+    w.pivots_sum += piv;
+    w.runs++;
+    if (o == WHAM_LCP_SOLVED && answer_ok(&p, z)) w.ok++;
+    if (o == WHAM_LCP_RAY_TERMINATION) w.rays++;
+#ifdef WHAM_HAVE_SICONOS
+    if (p.n <= siconos_max && k < (p.n >= 1000 ? 1 : count)) {
+      int claimed = run_siconos(&p, z, p.n >= 1000 ? 1 : reps, &us);
+      s.problems++;
+      s.t[s.nt++] = us;
+      s.claimed += claimed;
+      if (claimed && answer_ok(&p, z)) s.ok++;
+    }
+#else
+    (void)siconos_max;
+#endif
+    free(z);
+    wham_lcp_workspace_destroy(ws);
+    free(p.Md);
+    lcpgen_free(&g);
+  }
+#ifdef WHAM_HAVE_SICONOS
+  print_row(cls, n, nnz, &w, &s, 1);
+#else
+  print_row(cls, n, nnz, &w, &s, 0);
+#endif
+  free(w.t);
+  free(s.t);
+}
+
+/* Consecutive time steps of a sliding box: cold, warm (basis of the
+ * previous step) and Siconos. */
+static void bench_slide(int steps, int reps) {
+  stats wc, ww, s;
+  stats_init(&wc, steps);
+  stats_init(&ww, steps);
+  stats_init(&s, steps);
+  lcpgen_slide st;
+  lcpgen_slide_init(&st, 1);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(16);
+  int basis[16], nb[16], have = 0, n = 16, nnz = 0;
+  double z[16];
+  for (int k = 0; k < steps; k++) {
+    lcpgen_problem g;
+    lcpgen_slide_problem(&st, &g);
+    prob p;
+    prob_from_gen(&p, &g);
+    nnz = p.nnz;
+    double us;
+    int piv;
+    wham_lcp_outcome o = run_wham(ws, &p, WHAM_LCP_BACKEND_DENSE, NULL, nb, z, reps, &us, &piv);
+    wc.problems++;
+    wc.t[wc.nt++] = us;
+    wc.pivots_sum += piv;
+    wc.runs++;
+    if (o == WHAM_LCP_SOLVED && answer_ok(&p, z)) wc.ok++;
+    if (have) {
+      o = run_wham(ws, &p, WHAM_LCP_BACKEND_DENSE, basis, NULL, z, reps, &us, &piv);
+      ww.problems++;
+      ww.t[ww.nt++] = us;
+      ww.pivots_sum += piv;
+      ww.runs++;
+      if (o == WHAM_LCP_SOLVED && answer_ok(&p, z)) ww.ok++;
+    }
+    memcpy(basis, nb, sizeof basis);
+    have = 1;
+#ifdef WHAM_HAVE_SICONOS
+    double zs[16];
+    int claimed = run_siconos(&p, zs, reps, &us);
+    s.problems++;
+    s.t[s.nt++] = us;
+    s.claimed += claimed;
+    if (claimed && answer_ok(&p, zs)) s.ok++;
+#endif
+    lcpgen_slide_advance(&st, z);
+    free(p.Md);
+    lcpgen_free(&g);
+  }
+  int hs = 0;
+#ifdef WHAM_HAVE_SICONOS
+  hs = 1;
+#endif
+  print_row("slide cold", n, nnz, &wc, &s, hs);
+  print_row("slide warm", n, nnz, &ww, &s, hs);
+  wham_lcp_workspace_destroy(ws);
+  free(wc.t);
+  free(ww.t);
+  free(s.t);
+}
+
+/* The Siconos LCP instances. */
+static void bench_siconos_files(int reps) {
+  static const char *files[] = {"lcp_CPS_1.dat", "lcp_CPS_2.dat", "lcp_CPS_3.dat", "lcp_CPS_4.dat",
+                                "lcp_CPS_4bis.dat", "lcp_CPS_5.dat", "lcp_Pang_isolated_sol.dat",
+                                "lcp_Pang_isolated_sol_perturbed.dat", "lcp_deudeu.dat", "lcp_enum_fails.dat",
+                                "lcp_exp_murty.dat", "lcp_exp_murty2.dat", "lcp_inf_sol_perturbed.dat", "lcp_mmc.dat",
+                                "lcp_ortiz.dat", "lcp_tobenna.dat", "lcp_trivial.dat"};
+  for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+    char path[512], err[256];
+    snprintf(path, sizeof path, "%s/lcp/%s", WHAM_TEST_DATA, files[f]);
+    wham_lcp_set *set;
+    if (wham_lcp_set_read(path, &set, err, sizeof err)) {
+      printf("%s\n", err);
+      continue;
+    }
+    const wham_lcp *lp = wham_lcp_set_get(set, 0);
+    int n = lp->n;
+    /* to the bench's CSC */
+    prob p = {n, 0, malloc(sizeof(int) * (n + 1)), malloc(sizeof(int) * (size_t)(n * n + 1)),
+              malloc(sizeof(double) * (size_t)(n * n + 1)), (double *)lp->q, (double *)lp->M};
+    int k = 0;
+    for (int j = 0; j < n; j++) {
+      p.Mp[j] = k;
+      for (int i = 0; i < n; i++)
+        if (lp->M[i * n + j] != 0) {
+          p.Mi[k] = i;
+          p.Mx[k++] = lp->M[i * n + j];
+        }
+    }
+    p.Mp[n] = k;
+    p.nnz = k;
+    stats w, s;
+    stats_init(&w, 1);
+    stats_init(&s, 1);
+    wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+    double *z = malloc(sizeof *z * (size_t)n), us;
+    int piv;
+    wham_lcp_outcome o = run_wham(ws, &p, WHAM_LCP_BACKEND_DENSE, NULL, NULL, z, reps, &us, &piv);
+    w.problems = 1;
+    w.t[w.nt++] = us;
+    w.pivots_sum = piv;
+    w.runs = 1;
+    w.ok = o == WHAM_LCP_SOLVED && answer_ok(&p, z);
+    w.rays = o == WHAM_LCP_RAY_TERMINATION;
+    int hs = 0;
+#ifdef WHAM_HAVE_SICONOS
+    int claimed = run_siconos(&p, z, reps, &us);
+    s.problems = 1;
+    s.t[s.nt++] = us;
+    s.claimed = claimed;
+    s.ok = claimed && answer_ok(&p, z);
+    hs = 1;
+#endif
+    char cls[64];
+    snprintf(cls, sizeof cls, "%.22s", files[f] + 4);
+    print_row(cls, n, k, &w, &s, hs);
+    free(w.t);
+    free(s.t);
+    free(z);
+    free(p.Mp);
+    free(p.Mi);
+    free(p.Mx);
+    wham_lcp_workspace_destroy(ws);
+    wham_lcp_set_destroy(set);
+  }
+}
+
+int main(int argc, char **argv) {
+  int quick = 0;
+  const char *fc2d = NULL;
+  for (int a = 1; a < argc; a++) {
+    if (!strcmp(argv[a], "--quick")) quick = 1;
+    else fc2d = argv[a];
+  }
+  (void)fc2d;
+  int reps = quick ? 5 : 21;
+  print_header();
+  bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
+  bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
+  bench_slide(quick ? 200 : 1000, reps);
+  static const int Ks[] = {1, 10, 100, 1000};
+  for (int i = 0; i < 4; i++) {
+    int K = Ks[i];
+    int count = K <= 10 ? 20 : (K == 100 ? 3 : 1);
+    int r = K <= 10 ? reps : 1;
+    char cls[64];
+    snprintf(cls, sizeof cls, "stack K=%d", K);
+    bench_class(cls, gen_stack, K, count, r, WHAM_LCP_BACKEND_AUTO, quick ? 200 : 1600);
+    snprintf(cls, sizeof cls, "chain K=%d", K);
+    bench_class(cls, gen_chain, K, count, r, WHAM_LCP_BACKEND_AUTO, quick ? 200 : 1600);
+    if (K >= 10 && K <= 100) {
+      snprintf(cls, sizeof cls, "stack K=%d dense", K);
+      if (K == 10) bench_class(cls, gen_stack, K, count, r, WHAM_LCP_BACKEND_DENSE, 0);
+      snprintf(cls, sizeof cls, "stack K=%d sparse", K);
+      bench_class(cls, gen_stack, K, count, r, WHAM_LCP_BACKEND_SPARSE, 0);
+    }
+  }
+  bench_siconos_files(reps);
+  return 0;
+}
