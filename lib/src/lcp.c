@@ -982,7 +982,20 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (k > 0)
       for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)k % 101u) / 101.0;
     ws->eta.count = 0;
-    if (nf == 0) {
+    int q_feasible = 0;
+    if (nf == 0 && k == 0) {
+      double qs = 1.0, qmin = 0;
+      for (int i = 0; i < N; i++) {
+        qs = dmax(qs, fabs(P->q[i]));
+        qmin = dmin(qmin, P->q[i]);
+      }
+      q_feasible = qmin >= -ws->zero_tol * qs;
+    }
+    if (q_feasible) {
+      /* q >= 0: z = 0 is the answer, no factorization needed */
+      memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
+      out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+    } else if (nf == 0) {
       /* the identity basis needs no factorization */
       if (sparse) {
         int f = basis_factor(ws);

@@ -1,7 +1,7 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only]
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
@@ -361,16 +361,222 @@ static void bench_siconos_files(int reps) {
   }
 }
 
+/* ---- Siconos FC2D files (2-D frictional contact) as Stewart-Trinkle LCPs --- */
+
+/* Read dim, nc, the Delassus matrix W (dense, or the CSparse print of a
+ * compressed-column matrix), q (2 nc) and mu (nc). Returns 0 on success. */
+static int read_fc2d(const char *path, int *nc_out, int **Wp, int **Wi, double **Wx, double **qv, double **mu) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  int dim, nc, storage, m, n2;
+  if (fscanf(f, "%d %d %d %d %d", &dim, &nc, &storage, &m, &n2) != 5 || dim != 2 || m != 2 * nc || n2 != m) {
+    fclose(f);
+    return -1;
+  }
+  int N = 2 * nc;
+  int *cnt = calloc((size_t)N + 1, sizeof *cnt);
+  int cap = 16 * N, k = 0;
+  int *ti = malloc(sizeof *ti * (size_t)cap), *tj = malloc(sizeof *tj * (size_t)cap);
+  double *tv = malloc(sizeof *tv * (size_t)cap);
+  if (storage == 0) {
+    int r, c;
+    if (fscanf(f, "%d %d", &r, &c) != 2) { fclose(f); return -1; }
+    for (int i = 0; i < N; i++)
+      for (int j = 0; j < N; j++) {
+        double v;
+        if (fscanf(f, "%lf", &v) != 1) { fclose(f); return -1; }
+        if (v != 0) {
+          if (k == cap) {
+            cap *= 2;
+            ti = realloc(ti, sizeof *ti * (size_t)cap);
+            tj = realloc(tj, sizeof *tj * (size_t)cap);
+            tv = realloc(tv, sizeof *tv * (size_t)cap);
+          }
+          ti[k] = i; tj[k] = j; tv[k++] = v;
+        }
+      }
+  } else {
+    /* skip to the first "col" line, then "col j : locations a to b" and "i : v" */
+    char line[512];
+    int col = -1;
+    long pos = ftell(f);
+    while (fgets(line, sizeof line, f)) {
+      int j, a, b, i;
+      double v;
+      if (sscanf(line, " col %d : locations %d to %d", &j, &a, &b) == 3) {
+        col = j;
+      } else if (col >= 0 && sscanf(line, " %d : %lf", &i, &v) == 2 && strchr(line, ':')) {
+        if (k == cap) {
+          cap *= 2;
+          ti = realloc(ti, sizeof *ti * (size_t)cap);
+          tj = realloc(tj, sizeof *tj * (size_t)cap);
+          tv = realloc(tv, sizeof *tv * (size_t)cap);
+        }
+        ti[k] = i; tj[k] = col; tv[k++] = v;
+      } else if (col >= 0) {
+        fseek(f, pos, SEEK_SET);
+        break;
+      }
+      pos = ftell(f);
+    }
+  }
+  *qv = malloc(sizeof **qv * (size_t)N);
+  *mu = malloc(sizeof **mu * (size_t)nc);
+  for (int i = 0; i < N; i++)
+    if (fscanf(f, "%lf", &(*qv)[i]) != 1) { fclose(f); return -1; }
+  for (int i = 0; i < nc; i++)
+    if (fscanf(f, "%lf", &(*mu)[i]) != 1) { fclose(f); return -1; }
+  fclose(f);
+  /* CSC of W */
+  for (int t = 0; t < k; t++) cnt[tj[t] + 1]++;
+  for (int j = 0; j < N; j++) cnt[j + 1] += cnt[j];
+  *Wp = cnt;
+  *Wi = malloc(sizeof **Wi * (size_t)(k + 1));
+  *Wx = malloc(sizeof **Wx * (size_t)(k + 1));
+  int *fill = malloc(sizeof *fill * (size_t)N);
+  memcpy(fill, cnt, sizeof *fill * (size_t)N);
+  for (int t = 0; t < k; t++) {
+    int p = fill[tj[t]]++;
+    (*Wi)[p] = ti[t];
+    (*Wx)[p] = tv[t];
+  }
+  free(fill);
+  free(ti);
+  free(tj);
+  free(tv);
+  *nc_out = nc;
+  return 0;
+}
+
+/* The Stewart-Trinkle LCP of a 2-D contact problem: per contact p_n, p_t+,
+ * p_t-, sigma, ordered [p_n (nc), p_t (2 nc), sigma (nc)]. */
+static void fc2d_to_lcp(int nc, const int *Wp, const int *Wi, const double *Wx, const double *qv, const double *mu,
+                        prob *p) {
+  int n = 4 * nc, cap = 4 * Wp[2 * nc] + 8 * nc + 1, k = 0;
+  int *ti = malloc(sizeof *ti * (size_t)cap), *tj = malloc(sizeof *tj * (size_t)cap);
+  double *tv = malloc(sizeof *tv * (size_t)cap);
+#define PUT(a, b, v) do { ti[k] = (a); tj[k] = (b); tv[k++] = (v); } while (0)
+  for (int c = 0; c < 2 * nc; c++)
+    for (int t = Wp[c]; t < Wp[c + 1]; t++) {
+      int r = Wi[t], i = r / 2, j = c / 2;
+      double v = Wx[t];
+      int rn = r % 2 == 0, cn = c % 2 == 0;
+      if (rn && cn) PUT(i, j, v);
+      else if (rn) { PUT(i, nc + 2 * j, v); PUT(i, nc + 2 * j + 1, -v); }
+      else if (cn) { PUT(nc + 2 * i, j, v); PUT(nc + 2 * i + 1, j, -v); }
+      else {
+        PUT(nc + 2 * i, nc + 2 * j, v); PUT(nc + 2 * i, nc + 2 * j + 1, -v);
+        PUT(nc + 2 * i + 1, nc + 2 * j, -v); PUT(nc + 2 * i + 1, nc + 2 * j + 1, v);
+      }
+    }
+  for (int i = 0; i < nc; i++) {
+    PUT(nc + 2 * i, 3 * nc + i, 1.0);
+    PUT(nc + 2 * i + 1, 3 * nc + i, 1.0);
+    PUT(3 * nc + i, i, mu[i]);
+    PUT(3 * nc + i, nc + 2 * i, -1.0);
+    PUT(3 * nc + i, nc + 2 * i + 1, -1.0);
+  }
+#undef PUT
+  p->n = n;
+  p->q = calloc((size_t)n, sizeof *p->q);
+  for (int i = 0; i < nc; i++) {
+    p->q[i] = qv[2 * i];
+    p->q[nc + 2 * i] = qv[2 * i + 1];
+    p->q[nc + 2 * i + 1] = -qv[2 * i + 1];
+  }
+  p->Mp = calloc((size_t)n + 1, sizeof *p->Mp);
+  for (int t = 0; t < k; t++) p->Mp[tj[t] + 1]++;
+  for (int j = 0; j < n; j++) p->Mp[j + 1] += p->Mp[j];
+  p->Mi = malloc(sizeof *p->Mi * (size_t)(k + 1));
+  p->Mx = malloc(sizeof *p->Mx * (size_t)(k + 1));
+  int *fill = malloc(sizeof *fill * (size_t)n);
+  memcpy(fill, p->Mp, sizeof *fill * (size_t)n);
+  for (int t = 0; t < k; t++) {
+    int q = fill[tj[t]]++;
+    p->Mi[q] = ti[t];
+    p->Mx[q] = tv[t];
+  }
+  p->nnz = k;
+  p->Md = NULL;
+  free(fill);
+  free(ti);
+  free(tj);
+  free(tv);
+}
+
+static void bench_fc2d(const char *dir, int siconos_max) {
+  static const char *files[] = {"FC2D_SliderCrankLagrangian00000.dat", "FC2D_SliderCrankLagrangian00001.dat",
+                                "fc2d_granularflowonwall_00667_00000.dat", "fc2d_granularflowonwall_02020_00213.dat",
+                                "fc2d_granularflowonwall_07002_00801.dat"};
+  for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, files[f]);
+    int nc, *Wp, *Wi;
+    double *Wx, *qv, *mu;
+    if (read_fc2d(path, &nc, &Wp, &Wi, &Wx, &qv, &mu)) {
+      printf("%s: cannot read\n", path);
+      continue;
+    }
+    prob p;
+    fc2d_to_lcp(nc, Wp, Wi, Wx, qv, mu, &p);
+    if (p.n <= 2000) {
+      p.Md = calloc((size_t)p.n * p.n, sizeof *p.Md);
+      for (int j = 0; j < p.n; j++)
+        for (int t = p.Mp[j]; t < p.Mp[j + 1]; t++) p.Md[(size_t)p.Mi[t] * p.n + j] += p.Mx[t];
+    }
+    stats w, s;
+    stats_init(&w, 1);
+    stats_init(&s, 1);
+    wham_lcp_workspace *ws = wham_lcp_workspace_create(p.n);
+    double *z = malloc(sizeof *z * (size_t)p.n), us;
+    int piv;
+    wham_lcp_outcome o = run_wham(ws, &p, WHAM_LCP_BACKEND_AUTO, NULL, NULL, z, p.n < 100 ? 21 : 1, &us, &piv);
+    w.problems = 1;
+    w.t[w.nt++] = us;
+    w.pivots_sum = piv;
+    w.runs = 1;
+    w.ok = o == WHAM_LCP_SOLVED && answer_ok(&p, z);
+    w.rays = o == WHAM_LCP_RAY_TERMINATION;
+    int hs = 0;
+#ifdef WHAM_HAVE_SICONOS
+    if (p.n <= siconos_max) {
+      int claimed = run_siconos(&p, z, p.n < 100 ? 21 : 1, &us);
+      s.problems = 1;
+      s.t[s.nt++] = us;
+      s.claimed = claimed;
+      s.ok = claimed && answer_ok(&p, z);
+    }
+    hs = 1;
+#else
+    (void)siconos_max;
+#endif
+    char cls[64];
+    snprintf(cls, sizeof cls, "%.22s", files[f] + 5);
+    print_row(cls, p.n, p.nnz, &w, &s, hs);
+    if (!w.ok) printf("%-22s   wham outcome: %s\n", "", wham_lcp_outcome_name(o));
+    free(w.t);
+    free(s.t);
+    free(z);
+    wham_lcp_workspace_destroy(ws);
+    free(p.Mp); free(p.Mi); free(p.Mx); free(p.q); free(p.Md);
+    free(Wp); free(Wi); free(Wx); free(qv); free(mu);
+  }
+}
+
 int main(int argc, char **argv) {
-  int quick = 0;
+  int quick = 0, only_fc2d = 0;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
+    else if (!strcmp(argv[a], "--fc2d-only")) only_fc2d = 1;
     else fc2d = argv[a];
   }
-  (void)fc2d;
   int reps = quick ? 5 : 21;
   print_header();
+  if (fc2d && only_fc2d) {
+    bench_fc2d(fc2d, quick ? 100 : 3000);
+    return 0;
+  }
   bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_slide(quick ? 200 : 1000, reps);
@@ -392,5 +598,6 @@ int main(int argc, char **argv) {
     }
   }
   bench_siconos_files(reps);
+  if (fc2d) bench_fc2d(fc2d, quick ? 100 : 3000);
   return 0;
 }
