@@ -124,7 +124,7 @@ wham_lcp_options wham_lcp_options_default(void) {
   o.residual_tol = 1e-9;
   o.backend = WHAM_LCP_BACKEND_AUTO;
   o.refactor_every = 100;
-  o.dense_max = 200;
+  o.dense_max = 100;
   o.warm_fallback_cold = 1;
   o.ray_retries = 2;
   return o;
@@ -904,6 +904,70 @@ static void report_init(wham_lcp_report *rep) {
   rep->residual = NAN;
 }
 
+/* The warm check of a complementary basis on the dense back end, by its
+ * principal block alone: with J the rows whose free or z variable is basic,
+ * z_J = -M_JJ^-1 q_J and w = M z + q. Returns 1 when that is the answer
+ * (xB, zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3. */
+static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf;
+  int *J = ws->cand, k = 0;
+  for (int p = 0; p < N; p++)
+    if (p < nf || ws->head[p] != p) J[k++] = p;
+  double *A = ws->LU, *b = ws->tmp;
+  for (int c = 0; c < k; c++) {
+    const double *m = P->Mc + (size_t)J[c] * N;
+    for (int r = 0; r < k; r++) A[(size_t)c * k + r] = m[J[r]];
+  }
+  for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
+  /* Gaussian elimination with partial pivoting, column-major A */
+  double amax = 0;
+  for (int t = 0; t < k * k; t++) amax = dmax(amax, fabs(A[t]));
+  for (int c = 0; c < k; c++) {
+    int piv = c;
+    for (int r = c + 1; r < k; r++)
+      if (fabs(A[(size_t)c * k + r]) > fabs(A[(size_t)c * k + piv])) piv = r;
+    if (!(fabs(A[(size_t)c * k + piv]) > 1e-13 * amax)) return 0;
+    if (piv != c) {
+      for (int t = c; t < k; t++) {
+        double x = A[(size_t)t * k + c];
+        A[(size_t)t * k + c] = A[(size_t)t * k + piv];
+        A[(size_t)t * k + piv] = x;
+      }
+      double x = b[c]; b[c] = b[piv]; b[piv] = x;
+    }
+    double inv = 1.0 / A[(size_t)c * k + c];
+    for (int r = c + 1; r < k; r++) {
+      double f = A[(size_t)c * k + r] * inv;
+      if (f == 0.0) continue;
+      for (int t = c + 1; t < k; t++) A[(size_t)t * k + r] -= f * A[(size_t)t * k + c];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = k - 1; c >= 0; c--) {
+    double x = b[c];
+    for (int t = c + 1; t < k; t++) x -= A[(size_t)t * k + c] * b[t];
+    b[c] = x / A[(size_t)c * k + c];
+  }
+  /* basic values: z on J, w = M z + q elsewhere */
+  for (int p = 0; p < N; p++) ws->xB[p] = P->q[p];
+  for (int c = 0; c < k; c++) {
+    const double *m = P->Mc + (size_t)J[c] * N;
+    double zc = b[c];
+    for (int p = 0; p < N; p++) ws->xB[p] += m[p] * zc;
+  }
+  double qs = 1.0, xmin = 0;
+  for (int c = 0; c < k; c++) ws->xB[J[c]] = b[c];
+  for (int p = 0; p < N; p++) {
+    qs = dmax(qs, fabs(P->q[p]));
+    if (p >= nf) xmin = dmin(xmin, ws->xB[p]);
+  }
+  if (!(xmin >= -ws->zero_tol * qs)) return 0;
+  double rel;
+  *res = extract(ws, &rel);
+  return rel <= tol;
+}
+
 /* The solve on the internal problem P (already validated). */
 static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                               const int *basis_in, wham_lcp_report *rep) {
@@ -930,7 +994,12 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       ws->pos[v] = p;
     }
     int f;
-    if (!sparse) {
+    if (!sparse && warm_principal(ws, tol, &res)) {
+      out = WHAM_LCP_SOLVED;
+      rep->warm_used = 1;
+      f = 1; /* skip the general check below */
+      ws->refactors++;
+    } else if (!sparse) {
       /* the check needs only an LU; the inverse only if Lemke continues */
       ws->refactors++;
       ws->since_refactor = 0;
@@ -944,7 +1013,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       if (!f) basis_xb(ws);
     }
     if (f < 0) return (wham_status)f;
-    if (f == 0) {
+    if (f == 0 && out != WHAM_LCP_SOLVED) {
       double qs = 1.0;
       for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
       double xmin = 0;
@@ -1077,7 +1146,7 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
   if (N > ws->dense_cap) return 1;
-  int dmax = opt->dense_max > 0 ? opt->dense_max : 200;
+  int dmax = opt->dense_max > 0 ? opt->dense_max : 100;
   if (N <= dmax) return 0;
   return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
 }
