@@ -96,7 +96,8 @@ typedef struct wham_lcp_workspace wham_lcp_workspace;
 /// Create a workspace for problems of up to n_max rows in all (nfree + n).
 /// The dense back end allocates nothing after this call; the sparse back end
 /// allocates (through KLU) inside each solve. Returns NULL when out of memory
-/// or n_max < 0. Dense buffers are made only when n_max <= 2048.
+/// or n_max < 0. The dense buffers hold up to min(n_max, 1024) rows
+/// (3 N^2 doubles); larger problems go to the sparse back end.
 wham_lcp_workspace *wham_lcp_workspace_create(int n_max);
 
 /// Free a workspace; NULL is a no-op.
@@ -106,8 +107,9 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 ///
 /// basis_in (n entries, or NULL for a cold start): 1 when z_i is basic, 0
 /// when w_i is basic, as returned in basis_out by an earlier solve; free
-/// variables are always basic. z and w receive N = nfree + n entries (u then
-/// z; zeros then w); basis_out (optional) n entries. Returns WHAM_OK whatever
+/// variables are always basic. z and w (either may be NULL) receive N = nfree
+/// + n entries: u then z, and M z + q (about zero on the equality rows, then
+/// w); NaN unless solved. basis_out (optional) n entries. Returns WHAM_OK whatever
 /// the outcome (see rep->outcome), WHAM_ERR_INVALID_ARG for NULL pointers,
 /// WHAM_ERR_LIMIT when N exceeds the workspace or dense storage is forced
 /// beyond it, WHAM_ERR_NO_MEMORY or WHAM_ERR_SOLVER for failures of the
