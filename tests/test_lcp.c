@@ -456,6 +456,8 @@ typedef struct sic {
 
 static const sic SICONOS[] = {
   {"lcp_CPS_1.dat", WHAM_LCP_SOLVED}, {"lcp_CPS_2.dat", WHAM_LCP_SOLVED},
+  /* a bimatrix game: Lemke ends on rays, the small-problem enumeration solves it */
+  {"lcp_CPS_3.dat", WHAM_LCP_SOLVED},
   {"lcp_CPS_4.dat", WHAM_LCP_SOLVED}, {"lcp_CPS_4bis.dat", WHAM_LCP_SOLVED},
   {"lcp_CPS_5.dat", WHAM_LCP_SOLVED}, {"lcp_Pang_isolated_sol.dat", WHAM_LCP_SOLVED},
   {"lcp_Pang_isolated_sol_perturbed.dat", WHAM_LCP_RAY_TERMINATION},

@@ -628,6 +628,10 @@ static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int
 }
 
 
+/* After a ray, problems with up to ENUM_MAX complementarity rows are settled
+ * by trying every complementary basis (2^ENUM_MAX principal solves). */
+#define ENUM_MAX 10
+
 /* Basic values within SNAP_REL of the problem's scale are degenerate zeros. */
 #define SNAP_REL 1e-11
 
@@ -1097,6 +1101,36 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       continue;
     }
     if (out != WHAM_LCP_RAY_TERMINATION) break;
+  }
+  if (do_cold && out == WHAM_LCP_RAY_TERMINATION && n <= ENUM_MAX && n > 0 && N <= ws->dense_cap) {
+    /* A ray proves nothing for a matrix that is not copositive-plus (a
+     * bimatrix game, say). Small problems get the last word from every
+     * complementary basis, on a dense copy of M. */
+    prob Pd = *P;
+    if (!P->Mc) {
+      memset(ws->Mc, 0, sizeof *ws->Mc * (size_t)N * (size_t)N);
+      for (int j = 0; j < N; j++)
+        for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) ws->Mc[(size_t)j * N + P->Mi[t]] += P->Mx[t];
+      Pd.Mc = ws->Mc;
+      Pd.Mp = NULL;
+      Pd.Mi = NULL;
+      Pd.Mx = NULL;
+    }
+    ws->P = &Pd;
+    for (unsigned mask = 0; mask < (1u << n); mask++) {
+      for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+      for (int p = 0; p < N; p++) {
+        int v = p < nf ? p : ((mask >> (p - nf)) & 1u ? p + n : p);
+        ws->head[p] = v;
+        ws->pos[v] = p;
+      }
+      if (warm_principal(ws, tol, &res)) {
+        out = WHAM_LCP_SOLVED;
+        ws->has_ray = 0;
+        break;
+      }
+    }
+    ws->P = P;
   }
   rep->outcome = (wham_lcp_outcome)out;
   rep->pivots = pivots;
