@@ -157,7 +157,7 @@ static int run_siconos(const prob *p, double *z, int reps, double *us) {
 static void print_header(void) {
   printf("%-22s %6s %8s %5s | %-7s %6s %5s %9s | %-14s %9s | %7s\n", "class", "n", "nnz", "probs", "wham", "no-sol",
          "piv", "us", "siconos", "us", "ratio");
-  printf("%-22s %6s %8s %5s | %-7s %6s %5s %9s | %-14s %9s | %7s\n", "", "", "", "", "ok", "(ray)", "med", "median",
+  printf("%-22s %6s %8s %5s | %-7s %6s %5s %9s | %-14s %9s | %7s\n", "", "", "", "", "ok", "(ray)", "mean", "median",
          "ok/claimed", "median", "sic/wham");
 }
 
