@@ -51,6 +51,10 @@
 
 #define DENSE_CAP 1024
 
+/* max and min without libm's NaN rules, which keep them from inlining */
+static inline double dmax(double a, double b) { return a > b ? a : b; }
+static inline double dmin(double a, double b) { return a < b ? a : b; }
+
 /* The problem in the form the pivoting works on: dense column-major (Mc) or
  * compressed sparse columns, of size N = nf + n. */
 typedef struct prob {
@@ -120,7 +124,7 @@ wham_lcp_options wham_lcp_options_default(void) {
   o.residual_tol = 1e-9;
   o.backend = WHAM_LCP_BACKEND_AUTO;
   o.refactor_every = 100;
-  o.dense_max = 200;
+  o.dense_max = 100;
   o.warm_fallback_cold = 1;
   o.ray_retries = 2;
   return o;
@@ -269,7 +273,7 @@ static int dense_lu(wham_lcp_workspace *ws) {
   double amax = 0;
   for (int p = 0; p < N; p++) {
     var_column(ws, ws->head[p], A + (size_t)p * N);
-    for (int k = 0; k < N; k++) amax = fmax(amax, fabs(A[(size_t)p * N + k]));
+    for (int k = 0; k < N; k++) amax = dmax(amax, fabs(A[(size_t)p * N + k]));
   }
   double tiny = 1e-14 * (amax > 0 ? amax : 1.0);
   for (int k = 0; k < N; k++) {
@@ -566,7 +570,7 @@ static void basis_xb(wham_lcp_workspace *ws) {
 
 /* ---- Lemke --------------------------------------------------------------- */
 
-static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p] < ws->P->nf; }
+static inline int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->P->nf > 0 && ws->head[p] < ws->P->nf; }
 #define is_free_pos_ws is_free_pos
 
 /* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller.
@@ -574,7 +578,7 @@ static int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->head[p]
  * so that rounding noise in B^-1 does not decide. */
 static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
   double s = 0;
-  for (int k = 0; k < N; k++) s = fmax(s, fmax(fabs(a[k] / ca), fabs(b[k] / cb)));
+  for (int k = 0; k < N; k++) s = dmax(s, dmax(fabs(a[k] / ca), fabs(b[k] / cb)));
   double tol = 1e-11 * s;
   for (int k = 0; k < N; k++) {
     double x = a[k] / ca, y = b[k] / cb;
@@ -624,6 +628,10 @@ static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int
 }
 
 
+/* After a ray, problems with up to ENUM_MAX complementarity rows are settled
+ * by trying every complementary basis (2^ENUM_MAX principal solves). */
+#define ENUM_MAX 10
+
 /* Basic values within SNAP_REL of the problem's scale are degenerate zeros. */
 #define SNAP_REL 1e-11
 
@@ -659,7 +667,7 @@ static void perturb(wham_lcp_workspace *ws, double scale) {
   for (int p = 0; p < N; p++) {
     if (is_free_pos_ws(ws, p)) continue;
     double d = 1e-9 * scale * (1.0 + (double)(var_key(p + 7 * ws->perturbed) % 1000u) / 1000.0);
-    ws->xB[p] = fmax(ws->xB[p], 0.0) + d;
+    ws->xB[p] = dmax(ws->xB[p], 0.0) + d;
   }
   ws->perturbed++;
   ws->ring_len = 0;
@@ -673,7 +681,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   int z0 = nf + 2 * n;
   double *xB = ws->xB, *col = ws->col;
   double qscale = 1.0;
-  for (int i = 0; i < N; i++) qscale = fmax(qscale, fabs(P->q[i]));
+  for (int i = 0; i < N; i++) qscale = dmax(qscale, fabs(P->q[i]));
   double feas = ws->zero_tol * qscale;
   ws->snap = SNAP_REL * qscale;
   for (int p = 0; p < N; p++)
@@ -719,11 +727,11 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     double cmax = 0, xmax = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p)) continue;
-      cmax = fmax(cmax, fabs(col[p]));
-      xmax = fmax(xmax, fabs(xB[p]));
+      cmax = dmax(cmax, fabs(col[p]));
+      xmax = dmax(xmax, fabs(xB[p]));
     }
     double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
-    ws->snap = SNAP_REL * fmax(qscale, xmax);
+    ws->snap = SNAP_REL * dmax(qscale, xmax);
     /* entries within rounding of zero are zeros, in the ratio test and in
      * the update alike */
     for (int p = 0; p < N; p++)
@@ -732,7 +740,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     double minr = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = fmax(xB[p], 0.0) / col[p];
+      double ratio = dmax(xB[p], 0.0) / col[p];
       if (r < 0 || ratio < minr) { minr = ratio; r = p; }
     }
     if (r < 0) {
@@ -756,7 +764,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     int z0tied = 0;
     for (int p = 0; p < N; p++) {
       if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = fmax(xB[p], 0.0) / col[p];
+      double ratio = dmax(xB[p], 0.0) / col[p];
       if (ratio <= minr + ttol) {
         ws->cand[nc++] = p;
         if (p == z0pos) z0tied = 1;
@@ -768,13 +776,13 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
       /* a tied row with a pivot far below the others' is likely a rounded
        * zero: leave it out before the lexicographic choice */
       double cbig = 0;
-      for (int t = 0; t < nc; t++) cbig = fmax(cbig, col[ws->cand[t]]);
+      for (int t = 0; t < nc; t++) cbig = dmax(cbig, col[ws->cand[t]]);
       int m = 0;
       for (int t = 0; t < nc; t++)
         if (col[ws->cand[t]] >= 1e-6 * cbig) ws->cand[m++] = ws->cand[t];
       r = m > 1 ? lex_pick(ws, ws->cand, m, col) : ws->cand[0];
     }
-    double step = fmax(xB[r], 0.0) / col[r];
+    double step = dmax(xB[r], 0.0) / col[r];
     st = do_pivot(ws, r, entering, col, &leaving);
     if (st) return st;
     (*pivots)++;
@@ -791,7 +799,9 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
 }
 
 /* z (N) from the basic solution; w = M z + q; the residual. */
-static double extract(wham_lcp_workspace *ws, double *scale_out) {
+/* Returns the residual; *rel_out receives the worst row residual relative
+ * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms. */
+static double extract(wham_lcp_workspace *ws, double *rel_out) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   double *z = ws->zf;
@@ -799,17 +809,18 @@ static double extract(wham_lcp_workspace *ws, double *scale_out) {
   for (int p = 0; p < N; p++) {
     int v = ws->head[p];
     if (v < nf) z[v] = ws->xB[p];
-    else if (v >= nf + n && v < nf + 2 * n) z[v - n] = fmax(ws->xB[p], 0.0);
+    else if (v >= nf + n && v < nf + 2 * n) z[v - n] = dmax(ws->xB[p], 0.0);
   }
   prob_matvec(P, z, ws->wf, ws->absrow);
-  double res = 0, scale = 1.0;
+  double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
     double w = ws->wf[i];
-    double r = i < nf ? fabs(w) : fabs(fmin(z[i], w));
+    double r = i < nf ? fabs(w) : fabs(dmin(z[i], w));
     if (!(r <= res)) res = r; /* NaN propagates */
-    scale = fmax(scale, ws->absrow[i]);
+    double ri = r / (1.0 + ws->absrow[i]);
+    if (!(ri <= rel)) rel = ri;
   }
-  if (scale_out) *scale_out = scale;
+  if (rel_out) *rel_out = rel;
   return res;
 }
 
@@ -872,17 +883,17 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
   *pivots += local;
   if (out < 0) return out;
   if (out != WHAM_LCP_SOLVED) return out;
-  double scale;
-  double res = extract(ws, &scale);
-  if (ws->perturbed || !(res <= tol * scale)) {
+  double rel;
+  double res = extract(ws, &rel);
+  if (ws->perturbed || !(rel <= tol)) {
     int f = refine(ws);
     if (f < 0) return f;
     *refined = 1;
     if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
-    res = extract(ws, &scale);
+    res = extract(ws, &rel);
   }
   *res_out = res;
-  return res <= tol * scale ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
+  return rel <= tol ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
 }
 
 static int all_finite(const double *x, size_t k) {
@@ -895,6 +906,70 @@ static void report_init(wham_lcp_report *rep) {
   memset(rep, 0, sizeof *rep);
   rep->outcome = WHAM_LCP_BAD_INPUT;
   rep->residual = NAN;
+}
+
+/* The warm check of a complementary basis on the dense back end, by its
+ * principal block alone: with J the rows whose free or z variable is basic,
+ * z_J = -M_JJ^-1 q_J and w = M z + q. Returns 1 when that is the answer
+ * (xB, zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3. */
+static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf;
+  int *J = ws->cand, k = 0;
+  for (int p = 0; p < N; p++)
+    if (p < nf || ws->head[p] != p) J[k++] = p;
+  double *A = ws->LU, *b = ws->tmp;
+  for (int c = 0; c < k; c++) {
+    const double *m = P->Mc + (size_t)J[c] * N;
+    for (int r = 0; r < k; r++) A[(size_t)c * k + r] = m[J[r]];
+  }
+  for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
+  /* Gaussian elimination with partial pivoting, column-major A */
+  double amax = 0;
+  for (int t = 0; t < k * k; t++) amax = dmax(amax, fabs(A[t]));
+  for (int c = 0; c < k; c++) {
+    int piv = c;
+    for (int r = c + 1; r < k; r++)
+      if (fabs(A[(size_t)c * k + r]) > fabs(A[(size_t)c * k + piv])) piv = r;
+    if (!(fabs(A[(size_t)c * k + piv]) > 1e-13 * amax)) return 0;
+    if (piv != c) {
+      for (int t = c; t < k; t++) {
+        double x = A[(size_t)t * k + c];
+        A[(size_t)t * k + c] = A[(size_t)t * k + piv];
+        A[(size_t)t * k + piv] = x;
+      }
+      double x = b[c]; b[c] = b[piv]; b[piv] = x;
+    }
+    double inv = 1.0 / A[(size_t)c * k + c];
+    for (int r = c + 1; r < k; r++) {
+      double f = A[(size_t)c * k + r] * inv;
+      if (f == 0.0) continue;
+      for (int t = c + 1; t < k; t++) A[(size_t)t * k + r] -= f * A[(size_t)t * k + c];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = k - 1; c >= 0; c--) {
+    double x = b[c];
+    for (int t = c + 1; t < k; t++) x -= A[(size_t)t * k + c] * b[t];
+    b[c] = x / A[(size_t)c * k + c];
+  }
+  /* basic values: z on J, w = M z + q elsewhere */
+  for (int p = 0; p < N; p++) ws->xB[p] = P->q[p];
+  for (int c = 0; c < k; c++) {
+    const double *m = P->Mc + (size_t)J[c] * N;
+    double zc = b[c];
+    for (int p = 0; p < N; p++) ws->xB[p] += m[p] * zc;
+  }
+  double qs = 1.0, xmin = 0;
+  for (int c = 0; c < k; c++) ws->xB[J[c]] = b[c];
+  for (int p = 0; p < N; p++) {
+    qs = dmax(qs, fabs(P->q[p]));
+    if (p >= nf) xmin = dmin(xmin, ws->xB[p]);
+  }
+  if (!(xmin >= -ws->zero_tol * qs)) return 0;
+  double rel;
+  *res = extract(ws, &rel);
+  return rel <= tol;
 }
 
 /* The solve on the internal problem P (already validated). */
@@ -923,7 +998,12 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       ws->pos[v] = p;
     }
     int f;
-    if (!sparse) {
+    if (!sparse && warm_principal(ws, tol, &res)) {
+      out = WHAM_LCP_SOLVED;
+      rep->warm_used = 1;
+      f = 1; /* skip the general check below */
+      ws->refactors++;
+    } else if (!sparse) {
       /* the check needs only an LU; the inverse only if Lemke continues */
       ws->refactors++;
       ws->since_refactor = 0;
@@ -937,15 +1017,15 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       if (!f) basis_xb(ws);
     }
     if (f < 0) return (wham_status)f;
-    if (f == 0) {
+    if (f == 0 && out != WHAM_LCP_SOLVED) {
       double qs = 1.0;
-      for (int i = 0; i < N; i++) qs = fmax(qs, fabs(P->q[i]));
+      for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
       double xmin = 0;
-      for (int p = nf; p < N; p++) xmin = fmin(xmin, ws->xB[p]);
+      for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
       if (xmin >= -ws->zero_tol * qs) {
-        double scale;
-        res = extract(ws, &scale);
-        if (res <= tol * scale) out = WHAM_LCP_SOLVED;
+        double rel;
+        res = extract(ws, &rel);
+        if (rel <= tol) out = WHAM_LCP_SOLVED;
       }
       if (out != WHAM_LCP_SOLVED) {
         /* continue Lemke from this basis with d = B 1 on the complementarity rows */
@@ -975,7 +1055,20 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (k > 0)
       for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)k % 101u) / 101.0;
     ws->eta.count = 0;
-    if (nf == 0) {
+    int q_feasible = 0;
+    if (nf == 0 && k == 0) {
+      double qs = 1.0, qmin = 0;
+      for (int i = 0; i < N; i++) {
+        qs = dmax(qs, fabs(P->q[i]));
+        qmin = dmin(qmin, P->q[i]);
+      }
+      q_feasible = qmin >= -ws->zero_tol * qs;
+    }
+    if (q_feasible) {
+      /* q >= 0: z = 0 is the answer, no factorization needed */
+      memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
+      out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+    } else if (nf == 0) {
       /* the identity basis needs no factorization */
       if (sparse) {
         int f = basis_factor(ws);
@@ -1008,6 +1101,36 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       continue;
     }
     if (out != WHAM_LCP_RAY_TERMINATION) break;
+  }
+  if (do_cold && out == WHAM_LCP_RAY_TERMINATION && n <= ENUM_MAX && n > 0 && N <= ws->dense_cap) {
+    /* A ray proves nothing for a matrix that is not copositive-plus (a
+     * bimatrix game, say). Small problems get the last word from every
+     * complementary basis, on a dense copy of M. */
+    prob Pd = *P;
+    if (!P->Mc) {
+      memset(ws->Mc, 0, sizeof *ws->Mc * (size_t)N * (size_t)N);
+      for (int j = 0; j < N; j++)
+        for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) ws->Mc[(size_t)j * N + P->Mi[t]] += P->Mx[t];
+      Pd.Mc = ws->Mc;
+      Pd.Mp = NULL;
+      Pd.Mi = NULL;
+      Pd.Mx = NULL;
+    }
+    ws->P = &Pd;
+    for (unsigned mask = 0; mask < (1u << n); mask++) {
+      for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+      for (int p = 0; p < N; p++) {
+        int v = p < nf ? p : ((mask >> (p - nf)) & 1u ? p + n : p);
+        ws->head[p] = v;
+        ws->pos[v] = p;
+      }
+      if (warm_principal(ws, tol, &res)) {
+        out = WHAM_LCP_SOLVED;
+        ws->has_ray = 0;
+        break;
+      }
+    }
+    ws->P = P;
   }
   rep->outcome = (wham_lcp_outcome)out;
   rep->pivots = pivots;
@@ -1057,7 +1180,7 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
   if (N > ws->dense_cap) return 1;
-  int dmax = opt->dense_max > 0 ? opt->dense_max : 200;
+  int dmax = opt->dense_max > 0 ? opt->dense_max : 100;
   if (N <= dmax) return 0;
   return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
 }
@@ -1077,11 +1200,24 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   int N = p->n + p->nfree;
   if (N > ws->n_max) return WHAM_ERR_LIMIT;
   if (!all_finite(p->q, (size_t)N)) return WHAM_OK;
-  if (p->M && !all_finite(p->M, (size_t)N * (size_t)N)) return WHAM_OK;
   if (p->Mp && !csc_ok(N, p->Mp, p->Mi, p->Mx)) return WHAM_OK;
   long nnz = 0;
+  int transposed = 0;
   if (p->M) {
-    for (size_t k = 0; k < (size_t)N * (size_t)N; k++) nnz += p->M[k] != 0.0;
+    /* one pass: finiteness, nonzeros, and (when it fits) the column-major copy */
+    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE;
+    int finite = 1;
+    for (int i = 0; i < N; i++) {
+      const double *row = p->M + (size_t)i * N;
+      for (int j = 0; j < N; j++) {
+        double v = row[j];
+        finite &= isfinite(v) != 0;
+        nnz += v != 0.0;
+        if (fits) ws->Mc[(size_t)j * N + i] = v;
+      }
+    }
+    if (!finite) return WHAM_OK;
+    transposed = fits;
   } else {
     nnz = p->Mp[N];
   }
@@ -1091,8 +1227,9 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (!sparse) {
     double *Mc = ws->Mc;
     if (p->M) {
-      for (int i = 0; i < N; i++)
-        for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+      if (!transposed)
+        for (int i = 0; i < N; i++)
+          for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
     } else {
       memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
       for (int j = 0; j < N; j++)
@@ -1195,7 +1332,7 @@ double wham_lcp_residual(const wham_lcp *p, const double *z) {
   }
   double res = 0;
   for (int i = 0; i < N; i++) {
-    double r = i < p->nfree ? fabs(w[i]) : fabs(fmin(z[i], w[i]));
+    double r = i < p->nfree ? fabs(w[i]) : fabs(dmin(z[i], w[i]));
     if (!(r <= res)) res = r;
   }
   free(w);

@@ -68,10 +68,10 @@ typedef enum wham_lcp_backend {
 typedef struct wham_lcp_options {
   int max_pivots;           ///< pivot limit; 0 = automatic, max(5000, 50 N) (default 0)
   double zero_tol;          ///< relative pivot tolerance: entries below zero_tol * max|column| are zero (default 1e-11)
-  double residual_tol;      ///< accept when the natural-map residual <= residual_tol * (1 + |q|_inf) (default 1e-9)
+  double residual_tol;      ///< accept when each row's natural-map residual <= residual_tol * (1 + |q_i| + sum_j |M_ij z_j|) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)
   int refactor_every;       ///< refactor the basis after this many pivots (default 100)
-  int dense_max;            ///< AUTO picks dense up to this N (default 200)
+  int dense_max;            ///< AUTO picks dense up to this N, and above it when denser than 20% (default 100)
   int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
   int ray_retries;          ///< after a ray, try this many other covering vectors (default 2)
 } wham_lcp_options;
@@ -96,7 +96,8 @@ typedef struct wham_lcp_workspace wham_lcp_workspace;
 /// Create a workspace for problems of up to n_max rows in all (nfree + n).
 /// The dense back end allocates nothing after this call; the sparse back end
 /// allocates (through KLU) inside each solve. Returns NULL when out of memory
-/// or n_max < 0. Dense buffers are made only when n_max <= 2048.
+/// or n_max < 0. The dense buffers hold up to min(n_max, 1024) rows
+/// (3 N^2 doubles); larger problems go to the sparse back end.
 wham_lcp_workspace *wham_lcp_workspace_create(int n_max);
 
 /// Free a workspace; NULL is a no-op.
@@ -106,8 +107,9 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 ///
 /// basis_in (n entries, or NULL for a cold start): 1 when z_i is basic, 0
 /// when w_i is basic, as returned in basis_out by an earlier solve; free
-/// variables are always basic. z and w receive N = nfree + n entries (u then
-/// z; zeros then w); basis_out (optional) n entries. Returns WHAM_OK whatever
+/// variables are always basic. z and w (either may be NULL) receive N = nfree
+/// + n entries: u then z, and M z + q (about zero on the equality rows, then
+/// w); NaN unless solved. basis_out (optional) n entries. Returns WHAM_OK whatever
 /// the outcome (see rep->outcome), WHAM_ERR_INVALID_ARG for NULL pointers,
 /// WHAM_ERR_LIMIT when N exceeds the workspace or dense storage is forced
 /// beyond it, WHAM_ERR_NO_MEMORY or WHAM_ERR_SOLVER for failures of the
