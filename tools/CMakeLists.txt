@@ -15,3 +15,4 @@ target_link_libraries(wham_cli PUBLIC wham)
 
 wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_cli)
 install(TARGETS wham-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)

@@ -6,3 +6,7 @@ target_link_libraries(bench_scene PRIVATE wham)
 target_compile_definitions(bench_scene PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_executable(bench_statics bench_statics.c)
 target_link_libraries(bench_statics PRIVATE wham)
+
+add_executable(bench_plan bench_plan.c)
+target_link_libraries(bench_plan PRIVATE wham)
+target_compile_definitions(bench_plan PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
