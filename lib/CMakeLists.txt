@@ -11,6 +11,10 @@ add_library(wham
   src/linalg.cpp
   src/nlopt_qp.c
   src/statics.c
+  src/lcp.c
+  src/lcp_io.c
+  src/dynamics.c
+  src/sim.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

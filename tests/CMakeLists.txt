@@ -23,6 +23,9 @@ wham_add_suite(statics_scenes test_statics_scenes.c)
 
 add_subdirectory(fuzz)
 wham_add_suite(plan test_plan.c)
+wham_add_suite(dynamics test_dynamics.c)
+wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
