@@ -15,6 +15,7 @@ add_library(wham
   src/lcp_io.c
   src/dynamics.c
   src/sim.c
+  src/traj.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham

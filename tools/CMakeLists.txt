@@ -17,3 +17,4 @@ wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_
 install(TARGETS wham-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)
 wham_add_tool(wham-sim wham-sim/main.c wham-sim/simtool.c LIBS wham_cli)
+wham_add_tool(wham-trajectory wham-trajectory/main.c wham-trajectory/traj_tool.c LIBS wham_cli)

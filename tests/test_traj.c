@@ -1,0 +1,500 @@
+/* Phase 2: quintic boundary conditions, mode switching on crafted ranges,
+ * Check_Caging and tau_static on crafted inputs, the paper scene end to end
+ * (kinematic consistency checked by an independent contact search,
+ * torques against the ranges, determinism), the controller's PD law, and
+ * the execution in the plant. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wham/contact.h"
+#include "wham/plan.h"
+#include "wham/scene.h"
+#include "wham/sim.h"
+#include "wham/traj.h"
+
+static wham_scene load(const char *name) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, name);
+  wham_scene s;
+  wham_error e;
+  ck_assert_int_eq(wham_scene_load(path, &s, &e), WHAM_OK);
+  return s;
+}
+
+/* ---- quintic ------------------------------------------------------------- */
+
+START_TEST(quintic_boundary_conditions) {
+  const double cases[][3] = {{0.3, 1.2, 0.5}, {2.3, 2.2143, 0.5}, {-1.0, -3.0, 1.7}, {0.5, 0.5, 0.2}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    wham_quintic q = {cases[k][0], cases[k][1], cases[k][2]};
+    double th, thd, thdd;
+    wham_quintic_eval(&q, 0.0, &th, &thd, &thdd);
+    ck_assert_double_eq_tol(th, q.th0, 1e-15);
+    ck_assert_double_eq_tol(thd, 0.0, 1e-15);
+    ck_assert_double_eq_tol(thdd, 0.0, 1e-15);
+    wham_quintic_eval(&q, q.T, &th, &thd, &thdd);
+    ck_assert_double_eq_tol(th, q.th1, 1e-14);
+    ck_assert_double_eq_tol(thd, 0.0, 1e-12);
+    ck_assert_double_eq_tol(thdd, 0.0, 1e-10);
+    /* symmetric about the middle: half way, the largest speed 15/8 d/T, no acceleration */
+    wham_quintic_eval(&q, 0.5 * q.T, &th, &thd, &thdd);
+    ck_assert_double_eq_tol(th, 0.5 * (q.th0 + q.th1), 1e-14);
+    ck_assert_double_eq_tol(thd, 15.0 / 8.0 * (q.th1 - q.th0) / q.T, 1e-12);
+    ck_assert_double_eq_tol(thdd, 0.0, 1e-9);
+    /* derivatives against central differences of the angle and of the speed */
+    double h = 1e-6, worst_v = 0.0, worst_a = 0.0;
+    for (int i = 1; i < 50; i++) {
+      double t = q.T * i / 50.0, a, b, va, vb;
+      wham_quintic_eval(&q, t - h, &a, &va, NULL);
+      wham_quintic_eval(&q, t + h, &b, &vb, NULL);
+      wham_quintic_eval(&q, t, NULL, &thd, &thdd);
+      worst_v = fmax(worst_v, fabs((b - a) / (2 * h) - thd));
+      worst_a = fmax(worst_a, fabs((vb - va) / (2 * h) - thdd));
+    }
+    ck_assert_double_le(worst_v, 1e-6);
+    ck_assert_double_le(worst_a, 1e-4);
+    /* outside [0, T] it holds the end values */
+    wham_quintic_eval(&q, -1.0, &th, &thd, NULL);
+    ck_assert_double_eq_tol(th, q.th0, 1e-15);
+    wham_quintic_eval(&q, 10.0 * q.T, &th, &thd, NULL);
+    ck_assert_double_eq_tol(th, q.th1, 1e-14);
+    ck_assert_double_eq_tol(thd, 0.0, 1e-12);
+  }
+}
+END_TEST
+
+/* ---- mode assignment on crafted ranges ------------------------------------ */
+
+static wham_torque_range R(double lo, double hi) {
+  wham_torque_range r = {false, lo, hi};
+  return r;
+}
+static const wham_torque_range EMPTY = {true, 0.0, 0.0};
+
+static void fill(wham_traj_step_ranges *in, int a, int b, int edge, int seg, wham_torque_range r) {
+  for (int i = a; i < b; i++) {
+    in[i].edge = edge;
+    in[i].segment = seg;
+    in[i].intersection = r;
+    in[i].caging_possible = false;
+  }
+}
+
+START_TEST(modes_all_quasi_static) {
+  wham_traj_step_ranges in[40];
+  wham_traj_mode m[40];
+  wham_traj_interval iv[8];
+  int n_iv = -1;
+  fill(in, 0, 20, 0, 0, R(0.1, 3.0));
+  fill(in, 20, 40, 1, 0, R(0.2, 2.0)); /* overlapping ranges across a transition */
+  ck_assert_int_eq(wham_traj_assign_modes(in, 40, 5, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 0);
+  for (int i = 0; i < 40; i++) ck_assert_int_eq(m[i], WHAM_TRAJ_QUASI_STATIC);
+}
+END_TEST
+
+START_TEST(modes_vanished_range_is_case_2) {
+  wham_traj_step_ranges in[60];
+  wham_traj_mode m[60];
+  wham_traj_interval iv[8];
+  int n_iv = -1;
+  fill(in, 0, 60, 0, 0, R(1.0, 7.0));
+  fill(in, 12, 25, 0, 0, EMPTY);
+  fill(in, 40, 43, 0, 0, EMPTY);
+  ck_assert_int_eq(wham_traj_assign_modes(in, 60, 5, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 2);
+  ck_assert_int_eq(iv[0].first, 12);
+  ck_assert_int_eq(iv[0].last, 24);
+  ck_assert_int_eq(iv[0].dyn_case, 2);
+  ck_assert_int_eq(iv[1].first, 40);
+  ck_assert_int_eq(iv[1].last, 42);
+  ck_assert_int_eq(iv[1].dyn_case, 2);
+  for (int i = 0; i < 60; i++)
+    ck_assert_int_eq(m[i], (i >= 12 && i < 25) || (i >= 40 && i < 43) ? WHAM_TRAJ_DYNAMIC
+                                                                       : WHAM_TRAJ_QUASI_STATIC);
+}
+END_TEST
+
+START_TEST(modes_split_range_is_case_1) {
+  wham_traj_step_ranges in[50];
+  wham_traj_mode m[50];
+  wham_traj_interval iv[8];
+  int n_iv = -1;
+  /* before the transition at step 30 only [0.5, 1.5], after it only [2.0, 7.0] */
+  fill(in, 0, 30, 3, 1, R(0.5, 1.5));
+  fill(in, 30, 50, 4, 1, R(2.0, 7.0));
+  ck_assert_int_eq(wham_traj_assign_modes(in, 50, 8, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 1);
+  ck_assert_int_eq(iv[0].first, 22);
+  ck_assert_int_eq(iv[0].last, 29);
+  ck_assert_int_eq(iv[0].dyn_case, 1);
+  for (int i = 0; i < 50; i++)
+    ck_assert_int_eq(m[i], i >= 22 && i < 30 ? WHAM_TRAJ_DYNAMIC : WHAM_TRAJ_QUASI_STATIC);
+  /* lead 0: the split is found but no step is given to it */
+  ck_assert_int_eq(wham_traj_assign_modes(in, 50, 0, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 0);
+  /* a lead longer than the edge stops at the segment's start */
+  ck_assert_int_eq(wham_traj_assign_modes(in, 50, 100, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 1);
+  ck_assert_int_eq(iv[0].first, 0);
+  /* touching ranges are not a split (Condition 2 holds at the common torque) */
+  fill(in, 30, 50, 4, 1, R(1.5, 7.0));
+  ck_assert_int_eq(wham_traj_assign_modes(in, 50, 8, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 0);
+  /* between segments the torque finger changes: never a split */
+  fill(in, 30, 50, 4, 2, R(2.0, 7.0));
+  ck_assert_int_eq(wham_traj_assign_modes(in, 50, 8, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 0);
+}
+END_TEST
+
+START_TEST(modes_caging_crossing) {
+  wham_traj_step_ranges in[60];
+  wham_traj_mode m[60];
+  wham_traj_interval iv[8];
+  int n_iv = -1;
+  fill(in, 0, 40, 0, 0, R(0.3, 7.0));
+  fill(in, 40, 60, 1, 1, R(0.3, 7.0));
+  fill(in, 25, 40, 0, 0, EMPTY); /* the range vanishes once the object tips over */
+  for (int i = 20; i < 30; i++) in[i].caging_possible = true; /* the crossing at 20 */
+  ck_assert_int_eq(wham_traj_assign_modes(in, 60, 5, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 0); /* caging covers the empty steps: no dynamic interval */
+  for (int i = 0; i < 60; i++) {
+    wham_traj_mode want = i >= 20 && i < 40 ? WHAM_TRAJ_CAGING : WHAM_TRAJ_QUASI_STATIC;
+    ck_assert_int_eq(m[i], want);
+  }
+  /* without the crossing the empty run is dynamic */
+  for (int i = 20; i < 30; i++) in[i].caging_possible = false;
+  ck_assert_int_eq(wham_traj_assign_modes(in, 60, 5, m, iv, 8, &n_iv), WHAM_OK);
+  ck_assert_int_eq(n_iv, 1);
+  ck_assert_int_eq(iv[0].first, 25);
+  ck_assert_int_eq(iv[0].last, 39);
+}
+END_TEST
+
+START_TEST(modes_bad_input) {
+  wham_traj_step_ranges in[4];
+  wham_traj_mode m[4];
+  wham_traj_interval iv[1];
+  int n_iv;
+  fill(in, 0, 4, 0, 0, EMPTY);
+  in[2].intersection = R(0, 1);
+  ck_assert_int_eq(wham_traj_assign_modes(NULL, 4, 0, m, iv, 1, &n_iv), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_traj_assign_modes(in, 0, 0, m, iv, 1, &n_iv), WHAM_ERR_INVALID_ARG);
+  ck_assert_int_eq(wham_traj_assign_modes(in, 4, -1, m, iv, 1, &n_iv), WHAM_ERR_INVALID_ARG);
+  /* two empty runs, room for one */
+  ck_assert_int_eq(wham_traj_assign_modes(in, 4, 0, m, iv, 1, &n_iv), WHAM_ERR_LIMIT);
+  ck_assert_int_eq(n_iv, 2);
+}
+END_TEST
+
+/* ---- tau_static and Check_Caging ------------------------------------------ */
+
+START_TEST(tau_static_rule) {
+  /* pushing with positive torque: tau_min + margin (the paper) */
+  ck_assert_double_eq_tol(wham_traj_tau_static(R(-0.05, 7.0), 2.0), 1.95, 1e-15);
+  ck_assert_int_eq(wham_traj_push_sign(R(-0.05, 7.0)), 1);
+  /* pushing with negative torque: the mirror, tau_max - margin */
+  ck_assert_double_eq_tol(wham_traj_tau_static(R(-7.0, 0.0017), 2.0), -1.9983, 1e-15);
+  ck_assert_int_eq(wham_traj_push_sign(R(-7.0, 0.0017)), -1);
+  /* a narrow range clips */
+  ck_assert_double_eq_tol(wham_traj_tau_static(R(0.21, 0.39), 2.0), 0.39, 1e-15);
+  ck_assert_double_eq_tol(wham_traj_tau_static(R(-0.39, -0.21), 2.0), -0.39, 1e-15);
+  ck_assert_double_eq(wham_traj_tau_static(EMPTY, 2.0), 0.0);
+}
+END_TEST
+
+static wham_contact palm_vertex(double x, double y) {
+  wham_contact c;
+  memset(&c, 0, sizeof c);
+  c.body = WHAM_BODY_PALM;
+  c.kind = WHAM_CONTACT_OBJECT_VERTEX;
+  c.point = wham_v2(x, y);
+  c.normal = wham_v2(0, 1);
+  c.tangent = wham_v2(-1, 0);
+  return c;
+}
+
+START_TEST(caging_check_crafted) {
+  wham_scene s = load("paper_hexagon.yaml");
+  wham_config q = {0.01, 0.05, 0.3, {1.0, 2.0}};
+  wham_contact c[4];
+  memset(c, 0, sizeof c);
+  c[0] = palm_vertex(0.0, 0.0); /* pivot left of the centroid */
+  c[1].body = WHAM_BODY_LEFT;
+  c[2].body = WHAM_BODY_RIGHT;
+  c[3].body = WHAM_BODY_RIGHT;
+  /* gravity about a pivot left of the centroid turns the object clockwise */
+  ck_assert(wham_traj_caging_check(&s, &q, c, 4, -0.2));
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, +0.2));
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, 0.0));
+  /* the centroid crosses the vertical through the pivot: counter-clockwise now */
+  q.x = -0.01;
+  ck_assert(wham_traj_caging_check(&s, &q, c, 4, +0.2));
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, -0.2));
+  /* exactly above the pivot: no moment */
+  q.x = 0.0;
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, +0.2));
+  /* two palm contacts: no pivot */
+  q.x = -0.01;
+  c[1] = palm_vertex(0.05, 0.0);
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, +0.2));
+  /* a palm vertex on an object edge is no pivot vertex of the object */
+  c[1].body = WHAM_BODY_LEFT;
+  c[0].kind = WHAM_CONTACT_BODY_VERTEX;
+  ck_assert(!wham_traj_caging_check(&s, &q, c, 4, +0.2));
+}
+END_TEST
+
+/* ---- the paper scene end to end ------------------------------------------- */
+
+static wham_traj *paper_traj(wham_scene *s, wham_traj_report *rep, uint64_t seed) {
+  *s = load("paper_hexagon.yaml");
+  wham_plan_options po = wham_plan_options_from_scene(s);
+  po.seed = seed;
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(s, &po, &p), WHAM_OK);
+  wham_plan_report pr;
+  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
+  ck_assert_int_eq(pr.outcome, WHAM_PLAN_FOUND);
+  wham_traj *tr = NULL;
+  ck_assert_int_eq(wham_traj_generate_from_planner(s, p, NULL, &tr, rep), WHAM_OK);
+  wham_planner_destroy(p);
+  ck_assert_ptr_nonnull(tr);
+  return tr;
+}
+
+START_TEST(paper_scene_trajectory) {
+  wham_scene s;
+  wham_traj_report rep;
+  wham_traj *tr = paper_traj(&s, &rep, 1);
+  int n = wham_traj_sample_count(tr);
+  double dt = s.trajectory.dt;
+  ck_assert_int_eq(n, rep.n_samples);
+  ck_assert_double_eq_tol(wham_traj_sample_at(tr, n - 1)->t, rep.duration, 1e-9);
+  /* every segment lasts segment_time (time_per_rad = 0) */
+  for (int k = 0; k < wham_traj_segment_count(tr); k++) {
+    const wham_traj_segment *g = wham_traj_segment_at(tr, k);
+    ck_assert_double_eq_tol(g->quintic.T, s.trajectory.segment_time, 0.5 * dt);
+    /* the segment's samples follow its quintic, and its last planned
+     * configuration reaches theta_B */
+    for (int i = g->first_sample; i < g->first_sample + g->n_samples; i++) {
+      const wham_traj_sample *sm = wham_traj_sample_at(tr, i);
+      double th;
+      wham_quintic_eval(&g->quintic, sm->t - g->t0, &th, NULL, NULL);
+      ck_assert_double_eq_tol(sm->theta_v, th, 1e-12);
+      ck_assert_double_eq_tol(sm->q.theta[g->vel_finger], sm->theta_v, 1e-9);
+    }
+    /* consecutive segments reverse or change the velocity finger */
+    if (k > 0) {
+      const wham_traj_segment *p = wham_traj_segment_at(tr, k - 1);
+      ck_assert(p->vel_finger != g->vel_finger || p->direction != g->direction);
+    }
+  }
+  /* planned configurations: at least four contacts within 1e-6 m by an
+   * independent contact search, and no penetration */
+  int modes[3] = {0, 0, 0};
+  double worst_pen = 0.0;
+  for (int i = 0; i < n; i++) {
+    const wham_traj_sample *sm = wham_traj_sample_at(tr, i);
+    wham_contact_options co = {1e-6, 1e-6, 1e-6};
+    wham_contact c[WHAM_MAX_CONTACTS];
+    int nc = 0;
+    ck_assert_int_eq(wham_contacts_find(&s, &sm->q, &co, c, WHAM_MAX_CONTACTS, &nc), WHAM_OK);
+    ck_assert_int_ge(nc, 4);
+    double pen = wham_config_penetration(&s, &sm->q, NULL, NULL);
+    if (pen > worst_pen) worst_pen = pen;
+    /* torques: within the limit; quasi-static steps inside the intersection */
+    int T = 1 - sm->vel_finger;
+    ck_assert_double_le(fabs(sm->tau_t), s.finger[T].torque_limit + 1e-12);
+    if (sm->mode == WHAM_TRAJ_QUASI_STATIC) {
+      ck_assert(!sm->intersection.empty);
+      ck_assert_double_ge(sm->tau_t, sm->intersection.lo - 1e-12);
+      ck_assert_double_le(sm->tau_t, sm->intersection.hi + 1e-12);
+    }
+    /* the intersection is inside both ranges */
+    if (!sm->intersection.empty) {
+      ck_assert(!sm->range_mu_min.empty && !sm->range_mu_max.empty);
+      ck_assert_double_ge(sm->intersection.lo, fmax(sm->range_mu_min.lo, sm->range_mu_max.lo) - 1e-12);
+      ck_assert_double_le(sm->intersection.hi, fmin(sm->range_mu_min.hi, sm->range_mu_max.hi) + 1e-12);
+    }
+    modes[sm->mode]++;
+  }
+  printf("paper scene: %d samples, %.3f s, deepest penetration of a planned configuration %.3g m; "
+         "steps quasi-static %d, dynamic %d, caging %d\n",
+         n, rep.duration, worst_pen, modes[0], modes[1], modes[2]);
+  ck_assert_double_le(worst_pen, 1e-6);
+  ck_assert_int_gt(modes[WHAM_TRAJ_QUASI_STATIC], 0);
+  ck_assert_int_gt(modes[WHAM_TRAJ_DYNAMIC], 0);
+  ck_assert_int_gt(modes[WHAM_TRAJ_CAGING], 0);
+  /* the timeline covers the samples once, in order */
+  int next = 0;
+  for (int k = 0; k < wham_traj_interval_count(tr); k++) {
+    const wham_traj_interval *v = wham_traj_interval_at(tr, k);
+    ck_assert_int_eq(v->first, next);
+    for (int i = v->first; i <= v->last; i++) ck_assert_int_eq(wham_traj_sample_at(tr, i)->mode, v->mode);
+    printf("  %-12s %.3f - %.3f s tau %.3f margin %.3f%s\n", wham_traj_mode_name(v->mode), v->t0, v->t1,
+           v->tau, v->margin, v->mode == WHAM_TRAJ_DYNAMIC && !v->verified ? " (not verified)" : "");
+    next = v->last + 1;
+  }
+  ck_assert_int_eq(next, n);
+  wham_traj_destroy(tr);
+}
+END_TEST
+
+static bool same_range(wham_torque_range a, wham_torque_range b) {
+  return a.empty == b.empty && a.lo == b.lo && a.hi == b.hi;
+}
+
+/* bit-identical values (compared field by field: struct padding is not data) */
+static bool same_sample(const wham_traj_sample *a, const wham_traj_sample *b) {
+  return a->t == b->t && a->segment == b->segment && a->edge == b->edge && a->vel_finger == b->vel_finger &&
+         a->theta_v == b->theta_v && a->theta_v_dot == b->theta_v_dot && a->theta_v_ddot == b->theta_v_ddot &&
+         a->tau_t == b->tau_t && a->tau_v_ff == b->tau_v_ff && a->mode == b->mode &&
+         same_range(a->range_mu_min, b->range_mu_min) && same_range(a->range_mu_max, b->range_mu_max) &&
+         same_range(a->intersection, b->intersection) && same_range(a->robust, b->robust) &&
+         a->caging_possible == b->caging_possible && a->static_ok == b->static_ok && a->q.x == b->q.x &&
+         a->q.y == b->q.y && a->q.phi == b->q.phi && a->q.theta[0] == b->q.theta[0] &&
+         a->q.theta[1] == b->q.theta[1] && memcmp(a->x_dot, b->x_dot, sizeof a->x_dot) == 0 &&
+         memcmp(a->theta_dot, b->theta_dot, sizeof a->theta_dot) == 0;
+}
+
+START_TEST(determinism) {
+  wham_scene s;
+  wham_traj_report r1, r2;
+  wham_traj *a = paper_traj(&s, &r1, 1);
+  wham_traj *b = paper_traj(&s, &r2, 1);
+  ck_assert_int_eq(wham_traj_sample_count(a), wham_traj_sample_count(b));
+  for (int i = 0; i < wham_traj_sample_count(a); i++)
+    ck_assert(same_sample(wham_traj_sample_at(a, i), wham_traj_sample_at(b, i)));
+  ck_assert_int_eq(wham_traj_interval_count(a), wham_traj_interval_count(b));
+  for (int i = 0; i < wham_traj_interval_count(a); i++) {
+    const wham_traj_interval *u = wham_traj_interval_at(a, i), *v = wham_traj_interval_at(b, i);
+    ck_assert(u->mode == v->mode && u->first == v->first && u->last == v->last && u->tau == v->tau &&
+              u->margin == v->margin && u->verified == v->verified && u->dyn_error == v->dyn_error);
+  }
+  ck_assert_int_eq(r1.n_samples, r2.n_samples);
+  ck_assert_int_eq(r1.sim_steps, r2.sim_steps);
+  ck_assert_int_eq(r1.static_raised, r2.static_raised);
+  wham_traj_destroy(a);
+  wham_traj_destroy(b);
+}
+END_TEST
+
+START_TEST(controller_pd_law) {
+  wham_scene s;
+  wham_traj_report rep;
+  wham_traj *tr = paper_traj(&s, &rep, 1);
+  wham_traj_options o = wham_traj_options_of(tr);
+  int n = wham_traj_sample_count(tr);
+  for (int i = 0; i < n; i += 97) {
+    const wham_traj_sample *sm = wham_traj_sample_at(tr, i);
+    int V = sm->vel_finger, T = 1 - V;
+    double th[2] = {sm->q.theta[0] + 0.01, sm->q.theta[1] - 0.02};
+    double thd[2] = {0.3, -0.1};
+    wham_traj_command cmd;
+    ck_assert_int_eq(wham_traj_control(tr, &s, sm->t + 0.25 * o.dt, th, thd, &cmd), WHAM_OK);
+    ck_assert_int_eq(cmd.sample, i);
+    double want = o.kp * (sm->theta_v - th[V]) + o.kd * (sm->theta_v_dot - thd[V]) + sm->tau_v_ff;
+    double L = s.finger[V].torque_limit;
+    want = fmax(-L, fmin(L, want));
+    ck_assert_double_eq_tol(cmd.tau[V], want, 1e-12);
+    ck_assert_double_eq(cmd.tau[T], sm->tau_t);
+  }
+  /* after the end: the last sample */
+  double th[2] = {0, 0}, thd[2] = {0, 0};
+  wham_traj_command cmd;
+  ck_assert_int_eq(wham_traj_control(tr, &s, 100.0, th, thd, &cmd), WHAM_OK);
+  ck_assert_int_eq(cmd.sample, n - 1);
+  ck_assert_int_eq(wham_traj_control(tr, &s, NAN, th, thd, &cmd), WHAM_ERR_INVALID_ARG);
+  wham_traj_destroy(tr);
+}
+END_TEST
+
+START_TEST(bad_input) {
+  wham_scene s = load("paper_hexagon.yaml");
+  wham_traj *tr = (wham_traj *)&s;
+  wham_traj_report rep;
+  wham_subgoal path[2];
+  memset(path, 0, sizeof path);
+  ck_assert_int_eq(wham_traj_generate(&s, path, 1, NULL, &tr, &rep), WHAM_ERR_INVALID_ARG);
+  ck_assert_ptr_null(tr);
+  path[1].finger = 3;
+  path[1].direction = 1;
+  ck_assert_int_eq(wham_traj_generate(&s, path, 2, NULL, &tr, &rep), WHAM_ERR_INVALID_ARG);
+  wham_traj_options o = wham_traj_options_from_scene(&s);
+  o.dt = 0.0;
+  path[1].finger = 0;
+  ck_assert_int_eq(wham_traj_generate(&s, path, 2, &o, &tr, &rep), WHAM_ERR_INVALID_ARG);
+  wham_traj_destroy(NULL);
+}
+END_TEST
+
+/* ---- execution in the plant (the decisive test) ---------------------------- */
+
+START_TEST(execution_reaches_goal) {
+  wham_scene s;
+  wham_traj_report rep;
+  wham_traj *tr = paper_traj(&s, &rep, 1);
+  static const double mus[5] = {0.0, 0.025, 0.05, 0.075, 0.1};
+  int reached = 0, runs = 0;
+  for (int k = 0; k < 25; k++) {
+    wham_sim_options so = wham_sim_options_default(&s);
+    if (k < 5) {
+      so.friction = WHAM_SIM_MU_FIXED;
+      so.mu = mus[k];
+    } else {
+      so.friction = WHAM_SIM_MU_RANDOM;
+      so.seed = (uint64_t)(k - 4);
+    }
+    wham_traj_exec_report er;
+    ck_assert_int_eq(wham_traj_execute(tr, &s, &so, 0.5, NULL, NULL, &er), WHAM_OK);
+    runs++;
+    reached += er.reached;
+    printf("execution %s %.3f: %s, final error %.4f m %.4f m %.4f rad, off plan from sample %d (segment %d, %s)\n",
+           k < 5 ? "mu" : "draw", k < 5 ? mus[k] : (double)(k - 4), er.reached ? "goal" : "MISSED",
+           er.goal_error[0], er.goal_error[1], er.goal_error[2], er.first_off, er.first_off_segment,
+           er.first_off >= 0 ? wham_traj_mode_name(er.first_off_mode) : "-");
+  }
+  printf("execution: %d of %d runs reached the goal\n", reached, runs);
+  ck_assert_int_eq(reached, runs);
+  wham_traj_destroy(tr);
+}
+END_TEST
+
+int main(void) {
+  Suite *s = suite_create("traj");
+  TCase *tc = tcase_create("units");
+  tcase_add_test(tc, quintic_boundary_conditions);
+  tcase_add_test(tc, modes_all_quasi_static);
+  tcase_add_test(tc, modes_vanished_range_is_case_2);
+  tcase_add_test(tc, modes_split_range_is_case_1);
+  tcase_add_test(tc, modes_caging_crossing);
+  tcase_add_test(tc, modes_bad_input);
+  tcase_add_test(tc, tau_static_rule);
+  tcase_add_test(tc, caging_check_crafted);
+  suite_add_tcase(s, tc);
+  TCase *tp = tcase_create("paper");
+  tcase_set_timeout(tp, 120);
+  tcase_add_test(tp, paper_scene_trajectory);
+  tcase_add_test(tp, determinism);
+  tcase_add_test(tp, controller_pd_law);
+  tcase_add_test(tp, bad_input);
+  suite_add_tcase(s, tp);
+  /* The decisive test runs when WHAM_TRAJ_EXECUTE is set (see the
+   * registration in tests/CMakeLists.txt). */
+  if (getenv("WHAM_TRAJ_EXECUTE")) {
+    TCase *te = tcase_create("execution");
+    tcase_set_timeout(te, 600);
+    tcase_add_test(te, execution_reaches_goal);
+    suite_add_tcase(s, te);
+  }
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

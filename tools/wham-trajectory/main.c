@@ -1,0 +1,75 @@
+/* wham-trajectory: Phase 2 offline, the trajectory of a scene's plan. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "traj_tool.h"
+
+static void usage(FILE *f) {
+  fputs("usage: wham-trajectory SCENE [--seed N] [--json] [--samples] [--execute] [--draws N] [--trace MU]\n"
+        "  Plans SCENE (Phase 1, wham-planner's path), generates the trajectory of\n"
+        "  Phase 2 and prints its mode timeline beside the paper's (Fig. 7).\n"
+        "  --seed N     planner seed (default: the scene's planner.seed)\n"
+        "  --json       one JSON object: segments, intervals, summary\n"
+        "  --samples    with --json: every control step too\n"
+        "  --execute    run the trajectory in the plant for mu = 0, 0.025, 0.05, 0.075, 0.1\n"
+        "               (within the scene's bounds) and for per-contact draws\n"
+        "  --draws N    per-contact draws for --execute (default 20)\n"
+        "  --trace MU   run the plant once at friction MU, print plan and plant every 10 steps\n"
+        "  Exit 0 a trajectory exists (with --execute: every run reached the goal),\n"
+        "  1 no path or no trajectory or a run missed the goal, 2 bad input.\n", f);
+}
+
+int main(int argc, char **argv) {
+  traj_args a;
+  memset(&a, 0, sizeof a);
+  a.draws = 20;
+  for (int i = 1; i < argc; i++) {
+    const char *arg = argv[i];
+    long long v = 0;
+    if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
+      usage(stdout);
+      return WHAM_EXIT_OK;
+    } else if (!strcmp(arg, "--json")) {
+      a.json = true;
+    } else if (!strcmp(arg, "--samples")) {
+      a.samples = true;
+    } else if (!strcmp(arg, "--execute")) {
+      a.execute = true;
+    } else if (!strcmp(arg, "--seed") && i + 1 < argc) {
+      if (!wham_cli_parse_int(argv[++i], 0, 9223372036854775807LL, &v)) {
+        fprintf(stderr, "wham-trajectory: --seed wants a non-negative integer, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_seed = true;
+      a.seed = (unsigned long long)v;
+    } else if (!strcmp(arg, "--trace") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.trace_mu) || !(a.trace_mu >= 0.0)) {
+        fprintf(stderr, "wham-trajectory: --trace wants a friction coefficient >= 0, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.trace = true;
+    } else if (!strcmp(arg, "--draws") && i + 1 < argc) {
+      if (!wham_cli_parse_int(argv[++i], 0, 100000, &v)) {
+        fprintf(stderr, "wham-trajectory: --draws wants an integer in [0, 100000], got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.draws = (int)v;
+    } else if (arg[0] == '-' && arg[1]) {
+      fprintf(stderr, "wham-trajectory: unknown or incomplete option '%s'\n", arg);
+      usage(stderr);
+      return WHAM_EXIT_BAD_INPUT;
+    } else if (!a.scene_path) {
+      a.scene_path = arg;
+    } else {
+      fprintf(stderr, "wham-trajectory: more than one scene given ('%s')\n", arg);
+      return WHAM_EXIT_BAD_INPUT;
+    }
+  }
+  if (!a.scene_path) {
+    fprintf(stderr, "wham-trajectory: no scene given\n");
+    usage(stderr);
+    return WHAM_EXIT_BAD_INPUT;
+  }
+  return traj_tool_run(&a, stdout, stderr);
+}
