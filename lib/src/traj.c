@@ -78,6 +78,7 @@ wham_traj_options wham_traj_options_from_scene(const wham_scene *s) {
   o.kp = s ? s->plant.kp : 60.0;
   o.kd = s ? s->plant.kd : 1.5;
   o.feedforward = true;
+  o.v_torque_share = 0.8;
   return o;
 }
 
@@ -410,30 +411,38 @@ static wham_status sample_statics(const wham_traj *tr, const edge_info *ei, wham
 
 /* Feed-forward torque of the velocity finger at sample i with torque tau_t:
  * quasi-static: its share of eq. (3) at the mid friction, else gravity. */
-static void sample_ff(const wham_traj *tr, int i) {
+static double ff_value(const wham_traj *tr, int i, double tau_t, wham_traj_mode mode) {
   const wham_scene *s = &tr->scene;
-  wham_traj_sample *sm = &tr->samples[i];
+  const wham_traj_sample *sm = &tr->samples[i];
   int V = sm->vel_finger;
   double gh[2];
   wham_scene_gravity_torques(s, sm->q.theta, gh);
-  sm->tau_v_ff = gh[V];
-  if (sm->mode != WHAM_TRAJ_QUASI_STATIC) return;
-  wham_contact *c = &tr->contacts[i * 4];
+  if (mode != WHAM_TRAJ_QUASI_STATIC) return gh[V];
+  const wham_contact *c = &tr->contacts[i * 4];
   wham_statics_problem p;
-  if (wham_statics_problem_from_contacts(&p, s, &sm->q, c, 4, V) != WHAM_OK) return;
+  if (wham_statics_problem_from_contacts(&p, s, &sm->q, c, 4, V) != WHAM_OK) return gh[V];
   double xd[3], thd[2];
   int xi[4];
   int dir = sm->theta_v_dot >= 0.0 ? 1 : -1;
-  if (i + 1 < tr->n_samples) dir = tr->samples[i + 1].theta_v >= sm->theta_v ? 1 : -1;
-  if (unit_fk(s, &sm->q, c, V, dir, xd, thd, xi, NULL) != WHAM_OK) return;
+  if (i + 1 < tr->n_samples && tr->samples[i + 1].segment == sm->segment)
+    dir = tr->samples[i + 1].theta_v >= sm->theta_v ? 1 : -1;
+  if (unit_fk(s, &sm->q, c, V, dir, xd, thd, xi, NULL) != WHAM_OK) return gh[V];
   memcpy(p.xi, xi, sizeof xi);
   double mu[4], mm = 0.5 * (tr->opt.mu_min + tr->opt.mu_max);
   for (int k = 0; k < 4; k++) mu[k] = mm;
   wham_statics_forces_report fr;
-  if (wham_statics_forces(&p, mu, sm->tau_t, WHAM_STATICS_AUTO, NULL, &fr) != WHAM_OK) return;
+  if (wham_statics_forces(&p, mu, tau_t, WHAM_STATICS_AUTO, NULL, &fr) != WHAM_OK) return gh[V];
   double tv = gh[V];
   for (int k = 0; k < 4; k++) tv += (p.Jn[k * 2 + V] - mu[k] * xi[k] * p.Jt[k * 2 + V]) * fr.f[k];
-  if (isfinite(tv)) sm->tau_v_ff = tv;
+  return isfinite(tv) ? tv : gh[V];
+}
+
+/* Feed-forward torque of the velocity finger at sample i: in quasi-static
+ * steps its share of eq. (3) at the mid friction with the sample's tau_T,
+ * else its gravity torque. */
+static void sample_ff(wham_traj *tr, int i) {
+  wham_traj_sample *sm = &tr->samples[i];
+  sm->tau_v_ff = ff_value(tr, i, sm->tau_t, sm->mode);
 }
 
 /* Check_Static at sample i with torque tau: one forward-dynamics step at
@@ -846,6 +855,22 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
           }
         }
       }
+      /* the velocity finger's own torque limit: lower the margin until the
+       * torque it needs for equilibrium leaves room for the PD */
+      double capv = o->v_torque_share * s->finger[sm->vel_finger].torque_limit;
+      if (fabs(ff_value(tr, i, sm->tau_t, WHAM_TRAJ_QUASI_STATIC)) > capv) {
+        const wham_torque_range Rg = sm->intersection;
+        double weak = wham_traj_push_sign(Rg) > 0 ? Rg.lo : Rg.hi;
+        double from = sm->tau_t;
+        for (int j = o->tau_scan - 1; j >= 0; j--) {
+          double tj = weak + (from - weak) * j / (o->tau_scan - 1);
+          if (fabs(ff_value(tr, i, tj, WHAM_TRAJ_QUASI_STATIC)) <= capv) {
+            sm->tau_t = tj;
+            rep->v_limited++;
+            break;
+          }
+        }
+      }
     } else {
       sm->tau_t = 0.0; /* set by the search */
     }
@@ -1114,6 +1139,9 @@ wham_status wham_traj_execute(const wham_traj *tr, const wham_scene *s,
     rep->steps++;
     if (st != WHAM_OK) {
       rep->plant_failed = true;
+      rep->plant_status = st;
+      rep->fail_time = cur.t;
+      rep->fail_report = wham_sim_last_report(sim);
       break;
     }
   }

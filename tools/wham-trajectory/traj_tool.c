@@ -187,7 +187,8 @@ static int execute_all(FILE *out, FILE *err, const wham_scene *s, const wham_tra
       fprintf(out, "; off the plan from t = %.3f s (segment %d, %s)", sm->t, er.first_off_segment,
               wham_traj_mode_name(er.first_off_mode));
     }
-    if (er.plant_failed) fprintf(out, "; the plant failed");
+    if (er.plant_failed)
+      fprintf(out, "; the plant failed at t = %.3f s: %s", er.fail_time, wham_status_str(er.plant_status));
     fputc('\n', out);
   }
   fprintf(out, "execution: %d of %d runs reached the goal\n", runs - missed, runs);
@@ -216,7 +217,12 @@ static int trace_run(FILE *out, const wham_scene *s, const wham_traj *tr, double
   trace_state ts = {out, 0};
   wham_traj_exec_report er;
   if (wham_traj_execute(tr, s, &so, 0.5, on_trace, &ts, &er) != WHAM_OK) return WHAM_EXIT_FAILED;
-  fprintf(out, "trace mu = %.3f: %s\n", mu, er.reached ? "goal reached" : "goal MISSED");
+  fprintf(out, "trace mu = %.3f: %s", mu, er.reached ? "goal reached" : "goal MISSED");
+  if (er.plant_failed)
+    fprintf(out, "; the plant failed at t = %.3f s: %s (%d contacts, %d limit rows, LCP outcome %d, relaxed %d)", er.fail_time,
+            wham_status_str(er.plant_status), er.fail_report.n_contacts, er.fail_report.n_limits,
+            (int)er.fail_report.lcp.outcome, (int)er.fail_report.relaxed);
+  fputc('\n', out);
   return er.reached ? WHAM_EXIT_OK : WHAM_EXIT_FAILED;
 }
 

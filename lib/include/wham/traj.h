@@ -117,6 +117,9 @@ typedef struct wham_traj_options {
   double kd;            ///< PD gain [N m s/rad]; default plant.kd
   bool feedforward;     ///< add the velocity finger's planned quasi-static torque (gravity and
                         ///< contact forces at the mid friction) to the PD; default true
+  double v_torque_share;///< share of the velocity finger's torque limit its quasi-static torque may
+                        ///< take; where tau_static would need more, the margin is lowered
+                        ///< (towards the weak end of the intersection) until it does not [1]; default 0.8
 } wham_traj_options;
 
 /// Defaults taken from scene s where the fields say so.
@@ -195,6 +198,7 @@ typedef struct wham_traj_report {
   double duration;             ///< total duration [s]
   int static_failures;         ///< quasi-static steps whose Check_Static failed at every torque tried
   int static_raised;           ///< quasi-static steps whose torque was raised to pass Check_Static
+  int v_limited;               ///< quasi-static steps whose margin was lowered for the velocity finger's limit
   int dyn_unverified;          ///< dynamic intervals with no passing torque
   int sim_steps;               ///< plant steps spent verifying dynamic intervals
   bool assignment_fallback;    ///< the assigned fingers failed, the planner's were used
@@ -307,6 +311,9 @@ wham_status wham_traj_control(const wham_traj *tr, const wham_scene *s, double t
 typedef struct wham_traj_exec_report {
   bool reached;            ///< the object's final pose is within the scene's goal tolerance
   bool plant_failed;       ///< a plant step failed (then the run stopped there)
+  wham_status plant_status;///< the failing step's status (WHAM_OK when none failed)
+  double fail_time;        ///< time of the failing step [s]
+  wham_sim_report fail_report; ///< the plant's report of the failing step
   wham_config final;       ///< configuration at the end [m, m, rad, rad, rad]
   double goal_error[3];    ///< |x - x_goal|, |y - y_goal| [m], |phi - phi_goal| [rad] at the end
   double max_dev[3];       ///< largest deviation from the planned configuration while the
