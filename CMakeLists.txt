@@ -51,6 +51,9 @@ foreach(_ss klu amd colamd btf suitesparseconfig)
   list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_ss}_LIBRARY})
 endforeach()
 
+# Debian's lcm-gen (1.3.1, the same release as liblcm): a newer lcm-gen that
+# a Python package may have put first on PATH writes other code.
+find_program(LCM_GEN lcm-gen PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_subdirectory(lib)

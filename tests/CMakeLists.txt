@@ -17,15 +17,16 @@ endfunction()
 
 wham_add_suite(geom test_geom.c)
 wham_add_suite(contact test_contact.c)
+wham_add_suite(dynamics test_dynamics.c)
+wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+wham_add_suite(lcp test_lcp.c lcp_gen.c)
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)
 
 add_subdirectory(fuzz)
 wham_add_suite(plan test_plan.c)
-wham_add_suite(dynamics test_dynamics.c)
-wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
-target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)
@@ -117,3 +118,48 @@ add_test(NAME cli_planner_missing_scene
 wham_add_suite(traj test_traj.c)
 add_test(NAME traj_execute COMMAND test_traj)
 set_tests_properties(traj_execute PROPERTIES ENVIRONMENT WHAM_TRAJ_EXECUTE=1 DISABLED TRUE)
+wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
+find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
+wham_add_suite(logger test_logger.c LIBS wham_node)
+target_compile_definitions(test_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
+                           LCM_LOGPLAYER_BIN="${LCM_LOGPLAYER}")
+add_dependencies(test_logger wham-logger)
+# The lcm package from PyPI decodes what the C encoder wrote (skipped without it).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_decode COMMAND ${Python3_EXECUTABLE}
+           ${PROJECT_SOURCE_DIR}/lcmtypes/test_python_decode.py $<TARGET_FILE:test_messages>
+           ${WHAM_LCMTYPES_PYTHON_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_decode.lcmlog
+           ${PROJECT_SOURCE_DIR}/lcmtypes)
+  set_tests_properties(python_decode PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# The jar for lcm-spy holds every type.
+if(TARGET wham_lcmtypes_java)
+  add_test(NAME java_types_jar COMMAND ${CMAKE_COMMAND} -DJAR_EXE=${Java_JAR_EXECUTABLE}
+           -DJAR=${CMAKE_BINARY_DIR}/lcmtypes/wham_types.jar "-DTYPES=${WHAM_LCM_TYPES}"
+           -P ${PROJECT_SOURCE_DIR}/lcmtypes/check_jar.cmake)
+endif()
+# wham-sim: bad input exits 2 with one clear message, the shipped scenes run,
+# and a JSON sample carries the keys of its contract.
+add_test(NAME cli_sim_bad_scene
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_negative_mass.yaml
+                 -DEXPECT_LINE=15 "-DEXPECT_TEXT=object.mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_sim_missing_file
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml
+                 "-DEXPECT_TEXT=No such file" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+foreach(_case "mu=--mu -0.1" "torques=--torques 1,nan" "duration=--duration 0" "seed=--seed -3")
+  string(REGEX MATCH "^([a-z]+)=(.*)$" _m "${_case}")
+  add_test(NAME cli_sim_bad_${CMAKE_MATCH_1}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                   "-DARGS=${CMAKE_MATCH_2}" "-DEXPECT_TEXT=--${CMAKE_MATCH_1}" -DNO_NAME=ON
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+foreach(_s paper_hexagon regular_hexagon pentagon)
+  add_test(NAME cli_sim_${_s} COMMAND wham-sim ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --duration 0.5 --mu random)
+endforeach()
+add_test(NAME cli_sim_json_keys
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-sim>
+                 "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --duration 0.01 --sample 0.01"
+                 "-DKEYS=t;object;object.2;joints;joints.1;contacts.0.body;contacts.0.point;contacts.0.normal;contacts.0.p_n;contacts.0.mode"
+                 "-DEQUALS=contacts.0.body=palm;contacts.2.body=left;contacts.3.body=right;contacts.0.mode=rolling"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)

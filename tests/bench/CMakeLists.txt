@@ -13,3 +13,7 @@ target_compile_definitions(bench_plan PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}
 add_executable(bench_sim bench_sim.c)
 target_link_libraries(bench_sim PRIVATE wham)
 target_compile_definitions(bench_sim PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_executable(bench_logger bench_logger.c)
+target_link_libraries(bench_logger PRIVATE wham_node)
+target_compile_definitions(bench_logger PRIVATE WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>")
+add_dependencies(bench_logger wham-logger)
