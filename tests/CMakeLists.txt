@@ -118,6 +118,32 @@ add_test(NAME cli_planner_missing_scene
 wham_add_suite(traj test_traj.c)
 add_test(NAME traj_execute COMMAND test_traj)
 set_tests_properties(traj_execute PROPERTIES ENVIRONMENT WHAM_TRAJ_EXECUTE=1 DISABLED TRUE)
+# wham-trajectory: bad input exits 2 with one message; no path exits 1 with
+# the reason; the paper scene prints its timeline beside the paper's, and
+# exits 1 naming the dynamic interval no torque verifies; JSON keys.
+add_test(NAME cli_trajectory_bad_scene
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_negative_mass.yaml
+                 -DEXPECT_LINE=15 "-DEXPECT_TEXT=object.mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_trajectory_bad_seed
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--seed -3" "-DEXPECT_TEXT=--seed" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_trajectory_bad_time
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--segment-time 0" "-DEXPECT_TEXT=--segment-time" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_trajectory_unreachable
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/unreachable.yaml
+                 -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal" -P ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
+add_test(NAME cli_trajectory_paper
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 -DEXPECT_RC=1 "-DEXPECT_ERR=no trajectory for the plan"
+                 "-DEXPECT_OUT_REGEX=mode timeline:.*quasi-static.*dynamic.*caging.*goal at [0-9.]+ s.*paper [(]Fig. 7[)]"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
+add_test(NAME cli_trajectory_json_keys
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DEXPECT_RC=1
+                 "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --samples"
+                 "-DKEYS=outcome;duration;samples;segments.0.vel_finger;intervals.0.mode;intervals.1.tau;trajectory.0.theta_v;trajectory.0.tau_t;trajectory.0.mu_min;trajectory.0.mu_max;trajectory.0.intersection"
+                 "-DEQUALS=intervals.0.mode=quasi-static;outcome=unverified"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
 wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
 find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
 wham_add_suite(logger test_logger.c LIBS wham_node)

@@ -1,4 +1,5 @@
 /* wham-trajectory: Phase 2 offline, the trajectory of a scene's plan. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -7,6 +8,7 @@
 
 static void usage(FILE *f) {
   fputs("usage: wham-trajectory SCENE [--seed N] [--json] [--samples] [--execute] [--draws N] [--trace MU]\n"
+        "       [--segment-time S] [--time-per-rad R] [--planner-fingers]\n"
         "  Plans SCENE (Phase 1, wham-planner's path), generates the trajectory of\n"
         "  Phase 2 and prints its mode timeline beside the paper's (Fig. 7).\n"
         "  --seed N     planner seed (default: the scene's planner.seed)\n"
@@ -16,6 +18,9 @@ static void usage(FILE *f) {
         "               (within the scene's bounds) and for per-contact draws\n"
         "  --draws N    per-contact draws for --execute (default 20)\n"
         "  --trace MU   run the plant once at friction MU, print plan and plant every 10 steps\n"
+        "  --segment-time S   base duration of a segment (default: trajectory.segment_time)\n"
+        "  --time-per-rad R   added duration per radian the velocity finger turns (default 0)\n"
+        "  --planner-fingers  keep the planner's velocity fingers (no control-mode assignment)\n"
         "  Exit 0 a trajectory exists (with --execute: every run reached the goal),\n"
         "  1 no path or no trajectory or a run missed the goal, 2 bad input.\n", f);
 }
@@ -49,6 +54,22 @@ int main(int argc, char **argv) {
         return WHAM_EXIT_BAD_INPUT;
       }
       a.trace = true;
+    } else if (!strcmp(arg, "--segment-time") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.segment_time) || !(a.segment_time > 0.0) ||
+          !isfinite(a.segment_time)) {
+        fprintf(stderr, "wham-trajectory: --segment-time wants a time > 0 in seconds, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_segment_time = true;
+    } else if (!strcmp(arg, "--time-per-rad") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.time_per_rad) || !(a.time_per_rad >= 0.0) ||
+          !isfinite(a.time_per_rad)) {
+        fprintf(stderr, "wham-trajectory: --time-per-rad wants a value >= 0 in s/rad, got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_time_per_rad = true;
+    } else if (!strcmp(arg, "--planner-fingers")) {
+      a.planner_fingers = true;
     } else if (!strcmp(arg, "--draws") && i + 1 < argc) {
       if (!wham_cli_parse_int(argv[++i], 0, 100000, &v)) {
         fprintf(stderr, "wham-trajectory: --draws wants an integer in [0, 100000], got '%s'\n", argv[i]);

@@ -142,6 +142,10 @@ static void print_json(FILE *out, const wham_traj *tr, const wham_traj_report *r
       wham_json_number(&j, sm->theta_v_dot);
       wham_json_key(&j, "tau_t");
       wham_json_number(&j, sm->tau_t);
+      wham_json_key(&j, "tau_v_ff");
+      wham_json_number(&j, sm->tau_v_ff);
+      wham_json_key(&j, "vel_finger");
+      wham_json_string(&j, finger_name(sm->vel_finger));
       wham_json_key(&j, "mode");
       wham_json_string(&j, wham_traj_mode_name(sm->mode));
       json_range(&j, "mu_min", sm->range_mu_min);
@@ -252,7 +256,11 @@ int traj_tool_run(const traj_args *a, FILE *out, FILE *err) {
   double t0 = now_s();
   wham_traj *tr = NULL;
   wham_traj_report r;
-  st = wham_traj_generate_from_planner(&s, p, NULL, &tr, &r);
+  wham_traj_options to = wham_traj_options_from_scene(&s);
+  if (a->have_segment_time) to.segment_time = a->segment_time;
+  if (a->have_time_per_rad) to.time_per_rad = a->time_per_rad;
+  if (a->planner_fingers) to.assign_fingers = false;
+  st = wham_traj_generate_from_planner(&s, p, &to, &tr, &r);
   double ms = 1e3 * (now_s() - t0);
   wham_planner_destroy(p);
   if (st != WHAM_OK) {
@@ -269,8 +277,24 @@ int traj_tool_run(const traj_args *a, FILE *out, FILE *err) {
   else
     print_text(out, &s, tr, &r, ms);
   int code = WHAM_EXIT_OK;
-  if (a->execute) code = execute_all(a->json ? err : out, err, &s, tr, a->draws);
-  if (a->trace) code = trace_run(a->json ? err : out, &s, tr, a->trace_mu);
+  if (r.outcome == WHAM_TRAJ_UNVERIFIED) {
+    /* the paper's GET_TRAJ stops when Check_Static or Check_Dyn fails */
+    for (int i = 0; i < wham_traj_interval_count(tr); i++) {
+      const wham_traj_interval *v = wham_traj_interval_at(tr, i);
+      if (v->mode == WHAM_TRAJ_DYNAMIC && !v->verified)
+        fprintf(err,
+                "wham-trajectory: %s: no trajectory for the plan: no torque in [-tau_limit, tau_limit] makes the "
+                "dynamic interval %.3f-%.3f s (case %d) reach the planned configuration without rolling "
+                "(best pose error %.2f x dyn_tol)\n",
+                a->scene_path, v->t0, v->t1, v->dyn_case, v->dyn_error);
+    }
+    if (r.static_failures > 0)
+      fprintf(err, "wham-trajectory: %s: no trajectory for the plan: %d quasi-static steps fail Check_Static\n",
+              a->scene_path, r.static_failures);
+    code = WHAM_EXIT_FAILED;
+  }
+  if (a->execute && execute_all(a->json ? err : out, err, &s, tr, a->draws) != WHAM_EXIT_OK) code = WHAM_EXIT_FAILED;
+  if (a->trace && trace_run(a->json ? err : out, &s, tr, a->trace_mu) != WHAM_EXIT_OK) code = WHAM_EXIT_FAILED;
   wham_traj_destroy(tr);
   return code;
 }

@@ -15,7 +15,12 @@ typedef struct traj_args {
   bool execute;    /* --execute: run the plant for the friction set of the issue */
   bool trace;      /* --trace MU: plan beside plant every 10 steps at a fixed mu */
   double trace_mu;
-  int draws;       /* --draws N: per-contact draws for --execute (default 20) */
+  int draws;
+  bool have_segment_time;
+  double segment_time;  /* --segment-time S */
+  bool have_time_per_rad;
+  double time_per_rad;  /* --time-per-rad R */
+  bool planner_fingers; /* --planner-fingers: no control-mode assignment */       /* --draws N: per-contact draws for --execute (default 20) */
 } traj_args;
 
 /* Load, plan (Phase 1), generate (Phase 2), print; with execute also run the
