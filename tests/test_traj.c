@@ -478,7 +478,7 @@ int main(void) {
   tcase_add_test(tc, caging_check_crafted);
   suite_add_tcase(s, tc);
   TCase *tp = tcase_create("paper");
-  tcase_set_timeout(tp, 120);
+  tcase_set_timeout(tp, 900);
   tcase_add_test(tp, paper_scene_trajectory);
   tcase_add_test(tp, determinism);
   tcase_add_test(tp, controller_pd_law);
@@ -488,7 +488,7 @@ int main(void) {
    * registration in tests/CMakeLists.txt). */
   if (getenv("WHAM_TRAJ_EXECUTE")) {
     TCase *te = tcase_create("execution");
-    tcase_set_timeout(te, 600);
+    tcase_set_timeout(te, 1800);
     tcase_add_test(te, execution_reaches_goal);
     suite_add_tcase(s, te);
   }

@@ -79,6 +79,7 @@ wham_traj_options wham_traj_options_from_scene(const wham_scene *s) {
   o.kd = s ? s->plant.kd : 1.5;
   o.feedforward = true;
   o.v_torque_share = 0.8;
+  o.dyn_check = WHAM_TRAJ_CHECK_PRESCRIBED;
   return o;
 }
 
@@ -536,15 +537,83 @@ static wham_status run_plant(wham_traj *tr, wham_sim *sim, int a, int b, double 
   return WHAM_OK;
 }
 
+/* The paper's check: the forward dynamics of eqs. (9)-(14) stepped over
+ * samples [a, b] with the velocity finger prescribed (theta_V' of the
+ * trajectory) and the object and the torque finger dynamic, from the
+ * planned state at a, with the planned contact set of each step (their
+ * gaps re-evaluated at the simulated configuration); every contact must
+ * slide or break (none rolls). Returns the pose error at the end relative
+ * to dyn_tol. */
+static wham_status run_prescribed(wham_traj *tr, wham_dyn_workspace *ws, int a, int b, double mu,
+                                  double *err, bool *rolled, int *steps) {
+  const wham_scene *s = &tr->scene;
+  const wham_traj_sample *sa = &tr->samples[a];
+  int V = sa->vel_finger, T = 1 - V;
+  wham_config q = sa->q;
+  double xd[3], thT = sa->theta_dot[T];
+  memcpy(xd, sa->x_dot, sizeof xd);
+  wham_dyn_options dopt = wham_dyn_options_default();
+  dopt.gap_factor = 0.2;
+  int basis[16];
+  memset(basis, 0, sizeof basis);
+  double mus[4] = {mu, mu, mu, mu};
+  *rolled = false;
+  for (int i = a; i <= b; i++) {
+    int nx = i + 1 < tr->n_samples ? i + 1 : i;
+    wham_contact c[4];
+    memcpy(c, &tr->contacts[i * 4], sizeof c);
+    update_contacts(s, &q, c, 4);
+    wham_dyn_problem dp;
+    memset(&dp, 0, sizeof dp);
+    dp.scene = s;
+    dp.q = q;
+    dp.contacts = c;
+    dp.n = 4;
+    dp.mu = mus;
+    dp.torque_finger = T;
+    dp.h = tr->opt.dt;
+    dp.tau_T = tr->samples[i].tau_t;
+    memcpy(dp.x_dot, xd, sizeof xd);
+    dp.theta_dot[T] = thT;
+    dp.theta_dot[V] = tr->samples[nx].theta_v_dot;
+    wham_dyn_result r;
+    wham_status rc = wham_dyn_step(ws, &dp, &dopt, basis, &r);
+    (*steps)++;
+    if (rc != WHAM_OK) return rc;
+    for (int k = 0; k < 4; k++)
+      if (r.mode[k] == WHAM_MODE_ROLLING) *rolled = true;
+    memcpy(xd, r.x_dot, sizeof xd);
+    thT = r.theta_dot[T];
+    q.x += dp.h * xd[0];
+    q.y += dp.h * xd[1];
+    q.phi += dp.h * xd[2];
+    q.theta[T] += dp.h * thT;
+    q.theta[V] = tr->samples[nx].theta_v;
+    if (!isfinite(q.x) || !isfinite(q.y) || !isfinite(q.phi) || !isfinite(q.theta[T])) return WHAM_ERR_NUMERIC;
+  }
+  int e = b + 1 < tr->n_samples ? b + 1 : b;
+  const wham_config *qp = &tr->samples[e].q;
+  double d[3] = {fabs(q.x - qp->x), fabs(q.y - qp->y), fabs(remainder(q.phi - qp->phi, 2.0 * WHAM_PI))};
+  double m = 0.0;
+  for (int k = 0; k < 3; k++) {
+    double rr = d[k] / tr->opt.dyn_tol[k];
+    if (rr > m) m = rr;
+  }
+  *err = m;
+  return WHAM_OK;
+}
+
 /* tau_dyn by a scan over the torque at every friction sample. */
-static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_traj_interval *iv,
-                              wham_traj_report *rep) {
+static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_dyn_workspace *ws,
+                              wham_traj_interval *iv, wham_traj_report *rep) {
   const wham_scene *s = &tr->scene;
   int T = 1 - tr->samples[iv->first].vel_finger;
   double L = s->finger[T].torque_limit;
   int N = tr->opt.tau_scan;
   double best_err = INFINITY, best_tau = 0.0;
   int run_a = -1, run_b = -1, cur_a = -1;
+  iv->mu_verified = -1.0;
+  iv->tau_mu_verified = 0.0;
   double saved_err[64];
   bool pass[64];
   for (int j = 0; j < N && j < 64; j++) {
@@ -552,16 +621,22 @@ static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_traj_interval
     for (int i = iv->first; i <= iv->last; i++) tr->samples[i].tau_t = tau;
     double worst = 0.0;
     bool ok = true;
+    int lead_ok = 0; /* friction samples passed from mu_min on */
     for (int m = 0; m < tr->opt.mu_samples; m++) {
       double err;
       bool rolled;
-      wham_status rc = run_plant(tr, sims[m], iv->first, iv->last, &err, &rolled, &rep->sim_steps);
+      const wham_traj_options *o = &tr->opt;
+      double mu = o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1);
+      wham_status rc = o->dyn_check == WHAM_TRAJ_CHECK_PLANT
+                           ? run_plant(tr, sims[m], iv->first, iv->last, &err, &rolled, &rep->sim_steps)
+                           : run_prescribed(tr, ws, iv->first, iv->last, mu, &err, &rolled, &rep->sim_steps);
       if (rc != WHAM_OK) {
         ok = false;
         worst = INFINITY;
         break;
       }
       if (err > worst) worst = err;
+      if (ok && !rolled && err <= 1.0) lead_ok = m + 1;
       if (rolled || err > 1.0) {
         ok = false;
         if (!isfinite(worst)) break;
@@ -570,6 +645,14 @@ static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_traj_interval
     }
     pass[j] = ok;
     saved_err[j] = worst;
+    if (lead_ok > 0) {
+      const wham_traj_options *o = &tr->opt;
+      double mu_ok = o->mu_min + (o->mu_max - o->mu_min) * (lead_ok - 1) / (o->mu_samples - 1);
+      if (mu_ok > iv->mu_verified) {
+        iv->mu_verified = mu_ok;
+        iv->tau_mu_verified = tau;
+      }
+    }
     if (worst < best_err) {
       best_err = worst;
       best_tau = tau;
@@ -908,7 +991,7 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
       for (int v = 0; v < n_iv; v++) {
         if (iv[v].dyn_case != 1) continue;
         for (int i = iv[v].first; i <= iv[v].last; i++) tr->samples[i].mode = WHAM_TRAJ_DYNAMIC;
-        st = search_dyn(tr, sims, &iv[v], rep);
+        st = search_dyn(tr, sims, ws, &iv[v], rep);
         if (st != WHAM_OK) break;
         score += iv[v].verified ? -iv[v].margin : 1e3 + iv[v].dyn_error;
         /* restore the quasi-static steps for the next lead */
@@ -934,7 +1017,7 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
     }
     for (int v = 0; v < n_iv; v++) {
       for (int i = iv[v].first; i <= iv[v].last; i++) sample_ff(tr, i);
-      st = search_dyn(tr, sims, &iv[v], rep);
+      st = search_dyn(tr, sims, ws, &iv[v], rep);
       if (st != WHAM_OK) goto out;
       if (!iv[v].verified) rep->dyn_unverified++;
     }

@@ -284,9 +284,16 @@ int traj_tool_run(const traj_args *a, FILE *out, FILE *err) {
       if (v->mode == WHAM_TRAJ_DYNAMIC && !v->verified)
         fprintf(err,
                 "wham-trajectory: %s: no trajectory for the plan: no torque in [-tau_limit, tau_limit] makes the "
-                "dynamic interval %.3f-%.3f s (case %d) reach the planned configuration without rolling "
-                "(best pose error %.2f x dyn_tol)\n",
-                a->scene_path, v->t0, v->t1, v->dyn_case, v->dyn_error);
+                "dynamic interval %.3f-%.3f s (case %d) reach the planned configuration without a rolling contact "
+                "at every friction sample in [%.3g, %.3g] (best pose error %.2f x dyn_tol; ",
+                a->scene_path, v->t0, v->t1, v->dyn_case, s.friction.mu_min, s.friction.mu_max, v->dyn_error);
+      if (v->mode == WHAM_TRAJ_DYNAMIC && !v->verified) {
+        if (v->mu_verified >= 0.0)
+          fprintf(err, "tau = %.3f N m passes from mu = %.3g up to mu = %.3g only)\n", v->tau_mu_verified,
+                  s.friction.mu_min, v->mu_verified);
+        else
+          fprintf(err, "no torque passes even at mu = %.3g)\n", s.friction.mu_min);
+      }
     }
     if (r.static_failures > 0)
       fprintf(err, "wham-trajectory: %s: no trajectory for the plan: %d quasi-static steps fail Check_Static\n",

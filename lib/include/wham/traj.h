@@ -36,12 +36,13 @@
 ///    time before the transition). tau_dyn is constant over the interval
 ///    and chosen by search (wham_traj_options.tau_scan torques over
 ///    [-tau_limit, tau_limit], and for case 1 the lead times of
-///    wham_traj_options.lead): each candidate is verified by running the
-///    plant (sim.h) from the planned state at the interval's start with the
-///    controller below, for mu_min, mu_max and interior values
-///    (mu_samples in all); it passes when no contact rolls during the
-///    interval and the object ends the interval within dyn_tol of the
-///    planned configuration. The chosen torque is the middle of the
+///    wham_traj_options.lead): each candidate is verified by forward
+///    dynamics from the planned state at the interval's start, for mu_min,
+///    mu_max and interior values (mu_samples in all): by default the
+///    paper's (dynamics.h, velocity finger prescribed), or the plant (sim.h)
+///    with the controller below (options.dyn_check); it passes when no
+///    contact rolls during the interval and the object ends the interval
+///    within dyn_tol of the planned configuration. The chosen torque is the middle of the
 ///    longest run of passing torques; the margin is half that run's width.
 ///  - the configuration is advanced by the planner's motion (wham_plan_move:
 ///    eq. (4) stepped and projected onto the four contact constraints by
@@ -95,6 +96,15 @@ typedef struct wham_quintic {
 /// (clamped to [0, T]); any output pointer may be NULL.
 void wham_quintic_eval(const wham_quintic *q, double t, double *th, double *thd, double *thdd);
 
+/// How a dynamic interval's torque is verified.
+typedef enum wham_traj_dyn_check {
+  WHAM_TRAJ_CHECK_PRESCRIBED = 0, ///< the paper's forward dynamics (dynamics.h, eqs. 9-14): the velocity
+                                  ///< finger follows theta_V' exactly, the object and the torque finger
+                                  ///< are stepped with the planned contact sets
+  WHAM_TRAJ_CHECK_PLANT = 1       ///< the plant (sim.h) with the controller: both fingers dynamic, the
+                                  ///< velocity finger PD-driven within its torque limit, contacts found anew
+} wham_traj_dyn_check;
+
 /// Settings of Phase 2.
 typedef struct wham_traj_options {
   double dt;            ///< control step [s], > 0; default the scene's trajectory.dt
@@ -117,6 +127,7 @@ typedef struct wham_traj_options {
   double kd;            ///< PD gain [N m s/rad]; default plant.kd
   bool feedforward;     ///< add the velocity finger's planned quasi-static torque (gravity and
                         ///< contact forces at the mid friction) to the PD; default true
+  wham_traj_dyn_check dyn_check; ///< how tau_dyn candidates are verified; default PRESCRIBED
   double v_torque_share;///< share of the velocity finger's torque limit its quasi-static torque may
                         ///< take; where tau_static would need more, the margin is lowered
                         ///< (towards the weak end of the intersection) until it does not [1]; default 0.8
@@ -177,6 +188,9 @@ typedef struct wham_traj_interval {
   double lead;               ///< dynamic case 1: lead time before the transition [s]
   bool verified;             ///< dynamic: some torque passed the forward-dynamics check
   double dyn_error;          ///< dynamic: largest pose error (relative to dyn_tol) of the chosen torque [1]
+  double mu_verified;        ///< dynamic: the largest friction sample m such that one torque passes at
+                             ///< every sample from mu_min to m; -1 when none passes at mu_min [-]
+  double tau_mu_verified;    ///< dynamic: that torque [N m]
 } wham_traj_interval;
 
 /// Outcome of Phase 2.
