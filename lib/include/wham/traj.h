@@ -25,11 +25,16 @@
 ///  - quasi-static where the intersection is nonempty:
 ///    tau_static = tau_min + tau_margin clipped to the intersection (mirrored
 ///    for a finger that pushes with negative torque, wham_traj_tau_static), then
-///    Check_Static: one forward-dynamics step (wham_dyn_step) at mu_min and
-///    at mu_max with every contact required to slide (no rolling, no
-///    breaking); when it fails the torque is raised through the
-///    intersection (tau_scan steps) until it passes, else the step is
-///    counted as a failed check;
+///    Check_Static: one forward-dynamics step (wham_dyn_step, the velocity
+///    finger prescribed) from the planned state at mu_min and at mu_max; every
+///    contact must slide the way the plan slides it (no rolling, no
+///    breaking). Steps where some planned sliding speed is below 100 times
+///    the dynamics' vel_tol (the rest at a segment's ends) are not checked.
+///    When the check fails the torque is scanned through the intersection
+///    (tau_scan values from tau_min up) until one passes, else the step is
+///    counted as a failed check. Where the torque the velocity finger needs
+///    for equilibrium would exceed v_torque_share of its limit, the margin is
+///    lowered towards the weak end of the intersection;
 ///  - dynamic where the intersection vanishes (case 2: a run of empty
 ///    steps) or splits (case 1: the ranges just before and just after a
 ///    contact transition do not intersect; the dynamic interval is a lead
