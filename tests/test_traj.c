@@ -379,6 +379,16 @@ START_TEST(determinism) {
   ck_assert_int_eq(r1.n_samples, r2.n_samples);
   ck_assert_int_eq(r1.sim_steps, r2.sim_steps);
   ck_assert_int_eq(r1.static_raised, r2.static_raised);
+  /* executing either in the plant gives bit-identical runs */
+  wham_sim_options so = wham_sim_options_default(&s);
+  so.friction = WHAM_SIM_MU_RANDOM;
+  so.seed = 7;
+  wham_traj_exec_report ea, eb;
+  ck_assert_int_eq(wham_traj_execute(a, &s, &so, 0.1, NULL, NULL, &ea), WHAM_OK);
+  ck_assert_int_eq(wham_traj_execute(b, &s, &so, 0.1, NULL, NULL, &eb), WHAM_OK);
+  ck_assert_int_eq(ea.steps, eb.steps);
+  ck_assert(ea.final.x == eb.final.x && ea.final.y == eb.final.y && ea.final.phi == eb.final.phi &&
+            ea.final.theta[0] == eb.final.theta[0] && ea.final.theta[1] == eb.final.theta[1]);
   wham_traj_destroy(a);
   wham_traj_destroy(b);
 }

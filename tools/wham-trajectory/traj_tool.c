@@ -54,7 +54,7 @@ static void print_text(FILE *out, const wham_scene *s, const wham_traj *tr, cons
   fprintf(out, "  goal at %.3f s\n", r->duration);
   fprintf(out, "paper (Fig. 7): %s\n", paper_timeline);
   fprintf(out, "checks: %d quasi-static steps failed Check_Static, %d raised to pass, %d dynamic intervals "
-               "unverified, %d plant steps of verification%s\n",
+               "unverified, %d forward-dynamics steps of verification%s\n",
           r->static_failures, r->static_raised, r->dyn_unverified, r->sim_steps,
           r->assignment_fallback ? "; the assigned fingers failed, the planner's were used" : "");
 }

@@ -219,7 +219,7 @@ typedef struct wham_traj_report {
   int static_raised;           ///< quasi-static steps whose torque was raised to pass Check_Static
   int v_limited;               ///< quasi-static steps whose margin was lowered for the velocity finger's limit
   int dyn_unverified;          ///< dynamic intervals with no passing torque
-  int sim_steps;               ///< plant steps spent verifying dynamic intervals
+  int sim_steps;               ///< forward-dynamics steps (dynamics.h or the plant) spent verifying dynamic intervals
   bool assignment_fallback;    ///< the assigned fingers failed, the planner's were used
   int fail_edge;               ///< NO_TRAJECTORY: the edge that could not be followed, else -1
   char message[160];           ///< NO_TRAJECTORY: what failed
