@@ -20,3 +20,9 @@ add_dependencies(bench_logger wham-logger)
 add_executable(bench_traj bench_traj.c)
 target_link_libraries(bench_traj PRIVATE wham)
 target_compile_definitions(bench_traj PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+# The pictures of a run: how long wham-run's last step takes.
+add_executable(bench_draw bench_draw.c)
+target_link_libraries(bench_draw PRIVATE wham_draw)
+target_include_directories(bench_draw PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+
