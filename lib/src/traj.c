@@ -545,7 +545,8 @@ static wham_status run_plant(wham_traj *tr, wham_sim *sim, int a, int b, double 
  * slide or break (none rolls). Returns the pose error at the end relative
  * to dyn_tol. */
 static wham_status run_prescribed(wham_traj *tr, wham_dyn_workspace *ws, int a, int b, double mu,
-                                  double *err, bool *rolled, int *steps) {
+                                  double *err, bool *rolled, int *steps, int *roll_sample,
+                                  wham_contact *roll_contact) {
   const wham_scene *s = &tr->scene;
   const wham_traj_sample *sa = &tr->samples[a];
   int V = sa->vel_finger, T = 1 - V;
@@ -581,7 +582,13 @@ static wham_status run_prescribed(wham_traj *tr, wham_dyn_workspace *ws, int a, 
     (*steps)++;
     if (rc != WHAM_OK) return rc;
     for (int k = 0; k < 4; k++)
-      if (r.mode[k] == WHAM_MODE_ROLLING) *rolled = true;
+      if (r.mode[k] == WHAM_MODE_ROLLING) {
+        if (!*rolled && roll_sample) {
+          *roll_sample = i;
+          *roll_contact = c[k];
+        }
+        *rolled = true;
+      }
     memcpy(xd, r.x_dot, sizeof xd);
     thT = r.theta_dot[T];
     q.x += dp.h * xd[0];
@@ -629,7 +636,8 @@ static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_dyn_workspace
       double mu = o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1);
       wham_status rc = o->dyn_check == WHAM_TRAJ_CHECK_PLANT
                            ? run_plant(tr, sims[m], iv->first, iv->last, &err, &rolled, &rep->sim_steps)
-                           : run_prescribed(tr, ws, iv->first, iv->last, mu, &err, &rolled, &rep->sim_steps);
+                           : run_prescribed(tr, ws, iv->first, iv->last, mu, &err, &rolled, &rep->sim_steps, NULL,
+                                            NULL);
       if (rc != WHAM_OK) {
         ok = false;
         worst = INFINITY;
@@ -684,6 +692,28 @@ static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_dyn_workspace
   }
   (void)pass;
   for (int i = iv->first; i <= iv->last; i++) tr->samples[i].tau_t = iv->tau;
+  iv->fail_mu = -1.0;
+  iv->roll_sample = -1;
+  if (!iv->verified && tr->opt.dyn_check == WHAM_TRAJ_CHECK_PRESCRIBED) {
+    /* say where the chosen torque fails: the first friction sample, and
+     * the first contact that rolls there */
+    const wham_traj_options *o = &tr->opt;
+    for (int m = 0; m < o->mu_samples; m++) {
+      double mu = o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1), err;
+      bool rolled;
+      int rs = -1;
+      wham_contact rc;
+      memset(&rc, 0, sizeof rc);
+      if (run_prescribed(tr, ws, iv->first, iv->last, mu, &err, &rolled, &rep->sim_steps, &rs, &rc) != WHAM_OK ||
+          rolled || err > 1.0) {
+        iv->fail_mu = mu;
+        iv->roll_sample = rs;
+        iv->roll_contact = rc;
+        iv->fail_error = err;
+        break;
+      }
+    }
+  }
   return WHAM_OK;
 }
 

@@ -43,10 +43,14 @@ static void print_text(FILE *out, const wham_scene *s, const wham_traj *tr, cons
   for (int i = 0; i < wham_traj_interval_count(tr); i++) {
     const wham_traj_interval *v = wham_traj_interval_at(tr, i);
     fprintf(out, "  %-12s %6.3f - %6.3f s", wham_traj_mode_name(v->mode), v->t0, v->t1);
-    if (v->mode == WHAM_TRAJ_DYNAMIC)
-      fprintf(out, "  case %d, tau_dyn %.3f N m, passing %.3f..%.3f, margin %.3f N m%s%s", v->dyn_case, v->tau,
-              v->tau_pass_lo, v->tau_pass_hi, v->margin, v->verified ? "" : " (NOT verified)",
-              v->dyn_case == 1 ? ", lead" : "");
+    if (v->mode == WHAM_TRAJ_DYNAMIC) {
+      if (v->verified)
+        fprintf(out, "  case %d, tau_dyn %.3f N m, passing %.3f..%.3f, margin %.3f N m%s", v->dyn_case, v->tau,
+                v->tau_pass_lo, v->tau_pass_hi, v->margin, v->dyn_case == 1 ? ", lead" : "");
+      else
+        fprintf(out, "  case %d, NOT verified: no torque passes; closest tau_dyn %.3f N m%s", v->dyn_case, v->tau,
+                v->dyn_case == 1 ? ", lead" : "");
+    }
     if (v->mode == WHAM_TRAJ_DYNAMIC && v->dyn_case == 1) fprintf(out, " %.3f s", v->lead);
     if (v->mode == WHAM_TRAJ_CAGING) fprintf(out, "  tau_caging %.3f N m", v->tau);
     fputc('\n', out);
@@ -293,6 +297,19 @@ int traj_tool_run(const traj_args *a, FILE *out, FILE *err) {
                   s.friction.mu_min, v->mu_verified);
         else
           fprintf(err, "no torque passes even at mu = %.3g)\n", s.friction.mu_min);
+        const wham_traj_sample *first = wham_traj_sample_at(tr, v->first);
+        fprintf(err, "wham-trajectory: %s: the interval lies on path edge %d", a->scene_path, first->edge);
+        if (v->fail_mu >= 0.0) {
+          fprintf(err, "; with tau_dyn %.3f N m it fails at mu = %.3g", v->tau, v->fail_mu);
+          if (v->roll_sample >= 0)
+            fprintf(err, ": the %s contact (%s %d on %s feature %d) rolls from t = %.3f s", wham_body_name(v->roll_contact.body),
+                    v->roll_contact.kind == WHAM_CONTACT_OBJECT_VERTEX ? "object vertex" : "object edge",
+                    v->roll_contact.object_feature, wham_body_name(v->roll_contact.body), v->roll_contact.body_feature,
+                    wham_traj_sample_at(tr, v->roll_sample)->t);
+          else
+            fprintf(err, ": the object ends %.2f x dyn_tol from the plan", v->fail_error);
+        }
+        fputc('\n', err);
       }
     }
     if (r.static_failures > 0)

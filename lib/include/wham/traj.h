@@ -196,6 +196,11 @@ typedef struct wham_traj_interval {
   double mu_verified;        ///< dynamic: the largest friction sample m such that one torque passes at
                              ///< every sample from mu_min to m; -1 when none passes at mu_min [-]
   double tau_mu_verified;    ///< dynamic: that torque [N m]
+  double fail_mu;            ///< dynamic, not verified (prescribed check): the first friction sample at
+                             ///< which the chosen torque fails; -1 otherwise [-]
+  double fail_error;         ///< its pose error at the interval's end relative to dyn_tol [1]
+  int roll_sample;           ///< the first sample where a contact rolls there, -1 none
+  wham_contact roll_contact; ///< that contact (valid when roll_sample >= 0)
 } wham_traj_interval;
 
 /// Outcome of Phase 2.
