@@ -64,8 +64,8 @@ int main(void) {
   double full = median_ms(&s, p, &o, runs, &rep);
   printf("Phase 2, paper scene (%s one core), %d samples = %.3f s of motion at %.4g s steps, median of %d:\n",
          pinned ? "pinned to" : "NOT pinned to", rep.n_samples, rep.duration, o.dt, runs);
-  printf("  whole Phase 2 (defaults)                    %8.1f ms  (anchor < 200 ms: %s)  plant steps of "
-         "verification %d\n",
+  printf("  whole Phase 2 (defaults)                    %8.1f ms  (anchor < 200 ms: %s)  forward-dynamics "
+         "steps of verification %d\n",
          full, full < 200.0 ? "met" : "NOT met", rep.sim_steps);
   wham_traj_options a = o;
   a.robust = false;
