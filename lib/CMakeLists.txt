@@ -9,12 +9,13 @@ add_library(wham
   src/plan.c
   src/plan_motion.c
   src/linalg.cpp
+  src/nlopt_qp.c
+  src/statics.c
   src/lcp.c
   src/lcp_io.c
   src/dynamics.c
   src/sim.c
-  src/nlopt_qp.c
-  src/statics.c
+  src/traj.c
 )
 # the pivoting loops of the LCP solver gain from vectorization
 set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
