@@ -305,6 +305,106 @@ START_TEST(energy_with_joint_work) {
 }
 END_TEST
 
+/* The same frictionless squeeze at 1, 0.5 and 0.25 ms on the shipped
+ * scenes and on the 4.8 cm pentagon the shipped one grew from: the excess
+ * stays below 0.1 mJ and falls with the step. At 5 cm the pentagon once
+ * slid until its vertex 1 rested on the palm's top face within 2 mm of
+ * the palm's corner, and later on the right link's face near its end; the
+ * plant took the vertex's distance behind the adjacent side face's line
+ * for a penetration and pushed it out at 0.2 depth / h, so the excess grew
+ * as the step shrank (7.7 mJ, 43 mJ, 170 mJ). */
+START_TEST(frictionless_excess_falls_with_dt) {
+  const double tau[2] = {-0.5, 0.2};
+  const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
+                         WHAM_SCENES "/pentagon.yaml", WHAM_TEST_DATA "/sim/pentagon_r048.yaml"};
+  for (int k = 0; k < 4; k++) {
+    double e[3];
+    for (int j = 0; j < 3; j++) e[j] = energy_excess(paths[k], 0.0, 1e-3 / (double)(1 << j), tau, 3.0);
+    ck_assert_msg(e[0] < 1e-4, "%s: frictionless excess %g J at 1 ms", paths[k], e[0]);
+    for (int j = 1; j < 3; j++)
+      ck_assert_msg(e[j] < fmax(0.6 * e[j - 1], 1e-9), "%s: frictionless excess %g J at %g ms vs %g J at %g ms",
+                    paths[k], e[j], 1.0 / (1 << j), e[j - 1], 2.0 / (1 << j));
+  }
+}
+END_TEST
+
+/* A box on a frictionless level palm 17 cm wide, at rest near the palm's
+ * right corner: its bottom right vertex 1 mm short of the corner (then it
+ * lies 1 mm behind the line of the palm's right face, onto whose end it
+ * projects), or overhanging the corner by 1 mm (then the palm's corner lies
+ * 1 mm behind the line of the box's right face). Neither is a penetration:
+ * the box stays where it is, reports no contact deeper than a micrometre
+ * and gains no energy. */
+static wham_scene corner_scene(double x) {
+  wham_scene s = load(WHAM_TEST_DATA "/sim/drop.yaml");
+  s.palm[0] = (wham_polygon){4, {{-0.085, -0.03}, {0.085, -0.03}, {0.085, 0.0}, {-0.085, 0.0}}};
+  s.object.pose = (wham_pose){x, 0.02, 0.0};
+  return s;
+}
+
+START_TEST(box_rests_near_palm_corner) {
+  const double xs[2] = {0.085 - 0.001 - 0.03, 0.085 + 0.001 - 0.03};
+  const double dts[3] = {1e-3, 0.5e-3, 0.25e-3};
+  for (int k = 0; k < 2; k++)
+    for (int j = 0; j < 3; j++) {
+      wham_scene s = corner_scene(xs[k]);
+      wham_sim_options o = wham_sim_options_default(&s);
+      o.mu = 0.0;
+      o.dt = dts[j];
+      wham_sim *sim = wham_sim_create(&s, &o, NULL);
+      ck_assert_ptr_nonnull(sim);
+      double E0 = wham_sim_energy(sim), worst_e = -INFINITY, deepest = 0.0;
+      int steps = (int)lround(0.5 / dts[j]);
+      for (int i = 0; i < steps; i++) {
+        ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+        worst_e = fmax(worst_e, wham_sim_energy(sim) - E0);
+        const wham_sim_contact *c;
+        int n = wham_sim_contacts(sim, &c);
+        for (int m = 0; m < n; m++) deepest = fmin(deepest, c[m].contact.gap);
+      }
+      wham_sim_state st = wham_sim_get_state(sim);
+      ck_assert_msg(fabs(st.q.x - xs[k]) < 1e-9 && fabs(st.q.y - 0.02) < 1e-9 && fabs(st.q.phi) < 1e-9,
+                    "x0 %g dt %g: moved to %.9g %.9g %.3g", xs[k], dts[j], st.q.x, st.q.y, st.q.phi);
+      ck_assert_msg(worst_e <= 1e-12, "x0 %g dt %g: energy grew by %g J", xs[k], dts[j], worst_e);
+      ck_assert_msg(deepest > -1e-6, "x0 %g dt %g: a contact %g m deep", xs[k], dts[j], deepest);
+      wham_sim_destroy(sim);
+    }
+}
+END_TEST
+
+/* The same box sliding frictionless to the right at 0.3 m/s from 3 cm
+ * short of the corner: its bottom right vertex crosses the corner and
+ * runs on past it while the energy never exceeds its start by more than
+ * 1e-5 J, at any step size. (Where the vertex meets the corner flush, the
+ * palm's corner against the end of the box's right face and the vertex
+ * against the end of the palm's right face stop part of the motion, as an
+ * inelastic impact would: energy is lost there, not made.) */
+START_TEST(box_slides_over_palm_corner) {
+  const double dts[3] = {1e-3, 0.5e-3, 0.25e-3};
+  for (int j = 0; j < 3; j++) {
+    wham_scene s = corner_scene(0.085 - 0.03 - 0.03);
+    wham_sim_options o = wham_sim_options_default(&s);
+    o.mu = 0.0;
+    o.dt = dts[j];
+    wham_sim *sim = wham_sim_create(&s, &o, NULL);
+    ck_assert_ptr_nonnull(sim);
+    wham_sim_state st = wham_sim_get_state(sim);
+    st.x_dot[0] = 0.3;
+    ck_assert_int_eq(wham_sim_set_state(sim, &st), WHAM_OK);
+    double E0 = wham_sim_energy(sim), worst_e = -INFINITY;
+    int steps = (int)lround(0.4 / dts[j]);
+    for (int i = 0; i < steps; i++) {
+      ck_assert_int_eq(wham_sim_step(sim, ZERO), WHAM_OK);
+      worst_e = fmax(worst_e, wham_sim_energy(sim) - E0);
+    }
+    st = wham_sim_get_state(sim);
+    ck_assert_msg(st.q.x + 0.03 > 0.085 + 0.005, "dt %g: the vertex did not cross the corner (x %g)", dts[j], st.q.x);
+    ck_assert_msg(worst_e <= 1e-5, "dt %g: energy grew by %g J", dts[j], worst_e);
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
 /* The shipped scenes under constant torques up to 0.6 N m off the holding
  * torques, random friction: no step fails, and no body sinks into the
  * object by more than 20 um (the worst seen is about 8 um, during impacts
@@ -588,6 +688,9 @@ int main(void) {
   tcase_add_test(tc, finger_presses_box);
   tcase_add_test(tc, energy_does_not_grow);
   tcase_add_test(tc, energy_with_joint_work);
+  tcase_add_test(tc, frictionless_excess_falls_with_dt);
+  tcase_add_test(tc, box_rests_near_palm_corner);
+  tcase_add_test(tc, box_slides_over_palm_corner);
   tcase_add_test(tc, determinism);
   tcase_add_test(tc, steps_do_not_allocate);
   tcase_add_test(tc, shipped_scenes_stay_apart);

@@ -282,6 +282,63 @@ static wham_status complete_vertex_vertex(const wham_scene *sc, const wham_confi
   return WHAM_OK;
 }
 
+/* A vertex is reported against every edge whose line it lies within the
+ * margin of, on either side, as long as it projects onto the edge. A
+ * vertex resting on a face near the face's end also projects onto the end
+ * of the adjacent face, and lies behind that face's line by its distance
+ * from the corner (up to the margin, 2 mm), though it is outside the
+ * polygon or barely inside it: taken as a penetration, that depth would be
+ * pushed out at penetration_factor * depth / h, an impulse that grows as
+ * the step shrinks and creates energy. A vertex behind an edge's line
+ * enters the polygon only through the edge it lies least deep behind (the
+ * largest signed distance over the polygon's edges; outside the polygon
+ * that edge's line separates them), so such a contact is moved to that
+ * edge, or dropped when the vertex already has it. Ties within tol keep
+ * the contact as found. */
+static int keep_true_penetrations(const wham_scene *sc, const wham_config *q, wham_contact *c, int count,
+                                  double tol) {
+  wham_polygon world;
+  int n = 0;
+  for (int i = 0; i < count; i++) {
+    wham_contact ci = c[i];
+    if (ci.gap < 0.0) {
+      if (ci.kind == WHAM_CONTACT_BODY_VERTEX)
+        world = wham_object_world(sc, q);
+      else if (ci.body == WHAM_BODY_PALM)
+        world = sc->palm[ci.body_index];
+      else
+        world = wham_link_world(sc, q, ci.body == WHAM_BODY_LEFT ? WHAM_LEFT : WHAM_RIGHT);
+      const wham_polygon *E = &world;
+      int edge = ci.kind == WHAM_CONTACT_BODY_VERTEX ? ci.object_feature : ci.body_feature;
+      int best = edge;
+      double best_d = ci.gap;
+      for (int e = 0; e < E->n; e++) {
+        double d = wham_dot(wham_polygon_edge_normal(E, e), wham_sub(ci.point, E->v[e]));
+        if (d > best_d) {
+          best_d = d;
+          best = e;
+        }
+      }
+      if (best != edge && best_d > ci.gap + tol) {
+        if (ci.kind == WHAM_CONTACT_BODY_VERTEX)
+          ci.object_feature = best;
+        else
+          ci.body_feature = best;
+        ci = wham_contact_update(sc, q, &ci);
+      }
+    }
+    bool dup = false;
+    for (int m = 0; m < n && !dup; m++)
+      dup = c[m].body == ci.body && c[m].body_index == ci.body_index && c[m].kind == ci.kind &&
+            c[m].object_feature == ci.object_feature && c[m].body_feature == ci.body_feature;
+    for (int m = i + 1; m < count && !dup; m++)
+      dup = c[m].body == ci.body && c[m].body_index == ci.body_index && c[m].kind == ci.kind &&
+            c[m].object_feature == ci.object_feature && c[m].body_feature == ci.body_feature;
+    if (!dup) c[n++] = ci;
+  }
+  return n;
+}
+
 /* The gap term of a normal or limit row: a gap may close in one step, a
  * penetration is removed by a share per step. */
 static double gap_term(double gap, double h, double pf) {
@@ -321,6 +378,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   if (fst != WHAM_OK) return fst;
   fst = complete_vertex_vertex(sc, &st.q, sim->found, &nc);
   if (fst != WHAM_OK) return fst;
+  nc = keep_true_penetrations(sc, &st.q, sim->found, nc, 1e-9);
 
   /* joint limits within their margin */
   int lim_f[WHAM_SIM_MAX_LIMITS], lim_sign[WHAM_SIM_MAX_LIMITS], nl = 0;

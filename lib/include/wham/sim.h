@@ -6,7 +6,11 @@
 /// Each step (h = dt):
 ///  1. finds the contacts within a margin with wham_contacts_find (every
 ///     palm polygon, both links, the object) and the joint limits within an
-///     angular margin;
+///     angular margin; a vertex found behind an edge's line is kept against
+///     the edge of that polygon it lies least deep behind (the largest
+///     signed distance), since only through that edge can it have entered:
+///     a vertex on a face near the face's end is not taken for a
+///     penetration of the adjacent face;
 ///  2. builds the Stewart-Trinkle LCP in (p_n, p_f+, p_f-, sigma, p_lim)
 ///     after eliminating the velocities, v+ = v + M^-1 (W z + h u): the
 ///     normal rows are W_n^T v+ + gap/h >= 0 (a positive gap only limits

@@ -1,0 +1,38 @@
+# The pentagon of scenes/pentagon.yaml before it grew to 5 cm: 250 g, circumradius 4.8 cm
+name: pentagon
+gravity: 9.81            # m/s^2
+tilt_deg: 15             # support plane tilted 15 deg from vertical: in-plane g = 9.81 cos 15
+palm:                    # fixed palm, CCW, narrower than the 0.20 m joint spacing
+  - [[-0.085, -0.03], [0.085, -0.03], [0.085, 0.0], [-0.085, 0.0]]
+fingers:
+  left:
+    joint: [-0.10, 0.0]
+    link: [[0.0, -0.006], [0.15, -0.006], [0.15, 0.006], [0.0, 0.006]]   # 0.15 m link
+    mass: 0.12
+    angle: 0.857711008256303   # lower face of the link on object vertex 4
+    limits: [0.45, 2.6]
+    torque_limit: 7.0
+  right:
+    joint: [0.10, 0.0]
+    link: [[0.0, -0.006], [0.15, -0.006], [0.15, 0.006], [0.0, 0.006]]
+    mass: 0.12
+    angle: 2.283881645333491   # upper face of the link on object vertex 2
+    limits: [0.541592653589793, 2.691592653589793]
+    torque_limit: 7.0
+object:
+  # written about its centroid (to 1e-6 m); edge 0 (vertex 0 to 1) rests on the palm
+  polygon: [[-0.028214, -0.038833], [0.028214, -0.038833], [0.045651, 0.014833], [0.000000, 0.048000], [-0.045651, 0.014833]]
+  mass: 0.25
+  pose: [0.000000, 0.038833, 0.0]
+goal:
+  # turned by 72.0 deg counter-clockwise about vertex 0, which has slid
+  # 1 cm to the right: the object rests on its last edge
+  pose: [-0.046428, 0.038833, 1.256639]
+  tolerance: [0.01, 0.01, 0.05]
+friction:
+  bounds: [0.0, 0.1]
+  nominal: 0.0
+statics: { f_min: 0.001 }
+planner: { seed: 1, max_iterations: 500, joint_speed: 0.5 }
+trajectory: { tau_margin: 2.0, tau_caging: 0.5, segment_time: 0.5, dt: 0.001 }
+plant: { dt: 0.001, kp: 60.0, kd: 1.5 }
