@@ -328,6 +328,39 @@ START_TEST(frictionless_excess_falls_with_dt) {
 }
 END_TEST
 
+/* The shipped grasps without friction, held by the holding torques, for
+ * 1 s at 0.25 ms: every step is solved (the regular hexagon at rest used to
+ * end on a ray at its 74th step, from the degenerate friction rows of
+ * frictionless contacts) and no contact carries a tangential impulse. */
+START_TEST(frictionless_grasps_are_solved) {
+  const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
+                         WHAM_SCENES "/pentagon.yaml"};
+  for (int k = 0; k < 3; k++) {
+    wham_scene s = load(paths[k]);
+    double th[2] = {s.finger[0].angle, s.finger[1].angle}, gh[2];
+    wham_scene_gravity_torques(&s, th, gh);
+    wham_sim_options o = wham_sim_options_default(&s);
+    o.mu = 0.0;
+    o.dt = 0.25e-3;
+    wham_sim *sim = wham_sim_create(&s, &o, NULL);
+    ck_assert_ptr_nonnull(sim);
+    int touching = 0;
+    for (int i = 0; i < 4000; i++) {
+      wham_status st = wham_sim_step(sim, gh);
+      ck_assert_msg(st == WHAM_OK, "%s: step %d: %s", paths[k], i, wham_status_str(st));
+      const wham_sim_contact *c;
+      int n = wham_sim_contacts(sim, &c);
+      for (int m = 0; m < n; m++) {
+        ck_assert_msg(c[m].p_t == 0.0, "%s: step %d: tangential impulse %g", paths[k], i, c[m].p_t);
+        touching += c[m].p_n > 0.0;
+      }
+    }
+    ck_assert_int_gt(touching, 4000);
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
 /* A box on a frictionless level palm 17 cm wide, at rest near the palm's
  * right corner: its bottom right vertex 1 mm short of the corner (then it
  * lies 1 mm behind the line of the palm's right face, onto whose end it
@@ -689,6 +722,7 @@ int main(void) {
   tcase_add_test(tc, energy_does_not_grow);
   tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, frictionless_excess_falls_with_dt);
+  tcase_add_test(tc, frictionless_grasps_are_solved);
   tcase_add_test(tc, box_rests_near_palm_corner);
   tcase_add_test(tc, box_slides_over_palm_corner);
   tcase_add_test(tc, determinism);

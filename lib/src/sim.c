@@ -478,6 +478,25 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   for (int i = 0; i < nc; i++) sim->q[i] += sim->stab[i];
   for (int j = 0; j < nl; j++) sim->q[4 * nc + j] += sim->stab[4 * nc + j];
 
+  /* A frictionless contact's friction impulses and sigma are zero in every
+   * solution (mu p_n - p_f+ - p_f- >= 0 with mu = 0), but their rows make
+   * the LCP degenerate (the sigma row is 0 >= 0 at p_f = 0), on which
+   * Lemke can end on a ray even for a body at rest. Their rows are
+   * replaced by w = z + 1, which gives z = 0 and leaves the other rows as
+   * they were. */
+  for (int i = 0; i < nc; i++) {
+    if (mu[i] != 0.0) continue;
+    for (int k = 1; k < 4; k++) {
+      int a = k * nc + i;
+      for (int b = 0; b < N; b++) {
+        Mm[(size_t)a * N + b] = 0.0;
+        Mm[(size_t)b * N + a] = 0.0;
+      }
+      Mm[(size_t)a * N + a] = 1.0;
+      sim->q[a] = 1.0;
+    }
+  }
+
   /* 3. solve, warm-started when the active set is the same as last step's */
   bool same = sim->n_prev_keys == sim->n_keys && sim->prev_basis_n == N &&
               memcmp(sim->keys, sim->prev_keys, sizeof(uint32_t) * (size_t)sim->n_keys) == 0;
