@@ -361,6 +361,36 @@ START_TEST(frictionless_grasps_are_solved) {
 }
 END_TEST
 
+/* Random friction, the left finger driven onto its upper limit while the
+ * right one pushes the pentagon along the palm: Lemke used to end in a
+ * basis it could not factor (at step 105 on the 4.8 cm pentagon at 1 ms,
+ * at step 419 on the 5 cm one at 0.25 ms), in every retry; the last retry,
+ * with a coarser pivot tolerance, solves it. */
+START_TEST(finger_at_limit_steps_are_solved) {
+  const char *paths[2] = {WHAM_TEST_DATA "/sim/pentagon_r048.yaml", WHAM_SCENES "/pentagon.yaml"};
+  const double dts[2] = {1e-3, 0.25e-3}, off[2][2] = {{0.5, 1.0}, {0.5, 0.5}};
+  for (int k = 0; k < 2; k++) {
+    wham_scene s = load(paths[k]);
+    double th[2] = {s.finger[0].angle, s.finger[1].angle}, gh[2];
+    wham_scene_gravity_torques(&s, th, gh);
+    wham_sim_options o = wham_sim_options_default(&s);
+    o.friction = WHAM_SIM_MU_RANDOM;
+    o.dt = dts[k];
+    wham_sim *sim = wham_sim_create(&s, &o, NULL);
+    ck_assert_ptr_nonnull(sim);
+    double tau[2] = {gh[0] + off[k][0], gh[1] + off[k][1]};
+    bool at_limit = false;
+    for (int i = 0; i < 1000; i++) {
+      wham_status st = wham_sim_step(sim, tau);
+      ck_assert_msg(st == WHAM_OK, "%s: step %d: %s", paths[k], i, wham_status_str(st));
+      at_limit = at_limit || wham_sim_last_report(sim).n_limits > 0;
+    }
+    ck_assert(at_limit);
+    wham_sim_destroy(sim);
+  }
+}
+END_TEST
+
 /* A box on a frictionless level palm 17 cm wide, at rest near the palm's
  * right corner: its bottom right vertex 1 mm short of the corner (then it
  * lies 1 mm behind the line of the palm's right face, onto whose end it
@@ -723,6 +753,7 @@ int main(void) {
   tcase_add_test(tc, energy_with_joint_work);
   tcase_add_test(tc, frictionless_excess_falls_with_dt);
   tcase_add_test(tc, frictionless_grasps_are_solved);
+  tcase_add_test(tc, finger_at_limit_steps_are_solved);
   tcase_add_test(tc, box_rests_near_palm_corner);
   tcase_add_test(tc, box_slides_over_palm_corner);
   tcase_add_test(tc, determinism);

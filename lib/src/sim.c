@@ -543,6 +543,18 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
         if (lst != WHAM_OK) return lst;
         rep->lcp.pivots += pivots;
       }
+      if (rep->lcp.outcome != WHAM_LCP_SOLVED && o->lcp.zero_tol < 1e-9) {
+        /* a nearly dependent pair of rows (a finger at its joint limit
+         * with a contact on its link) can let Lemke pivot on an entry just
+         * above its zero tolerance into a basis it cannot factor: a coarser
+         * pivot tolerance passes over that entry */
+        wham_lcp_options coarse = o->lcp;
+        coarse.zero_tol = 1e-9;
+        pivots = rep->lcp.pivots;
+        lst = wham_lcp_solve(sim->lcp, &prob, &coarse, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+        if (lst != WHAM_OK) return lst;
+        rep->lcp.pivots += pivots;
+      }
     }
     if (rep->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
     for (int k = 0; k < N; k++) {

@@ -104,7 +104,8 @@ typedef struct wham_sim_report {
   bool relaxed;           ///< the LCP with the position terms was not solved and was solved again
                           ///< with only the positive gaps (no penetration recovery, no curvature term),
                           ///< and once more with a compliance of 1e-10 of its largest diagonal entry on
-                          ///< the normal rows when that failed too
+                          ///< the normal rows when that failed too, and at last with a pivot
+                          ///< tolerance (lcp.zero_tol) of 1e-9 when it was finer
   wham_lcp_report lcp;    ///< what the solver did
 } wham_sim_report;
 
