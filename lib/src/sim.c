@@ -282,6 +282,63 @@ static wham_status complete_vertex_vertex(const wham_scene *sc, const wham_confi
   return WHAM_OK;
 }
 
+/* A vertex is reported against every edge whose line it lies within the
+ * margin of, on either side, as long as it projects onto the edge. A
+ * vertex resting on a face near the face's end also projects onto the end
+ * of the adjacent face, and lies behind that face's line by its distance
+ * from the corner (up to the margin, 2 mm), though it is outside the
+ * polygon or barely inside it: taken as a penetration, that depth would be
+ * pushed out at penetration_factor * depth / h, an impulse that grows as
+ * the step shrinks and creates energy. A vertex behind an edge's line
+ * enters the polygon only through the edge it lies least deep behind (the
+ * largest signed distance over the polygon's edges; outside the polygon
+ * that edge's line separates them), so such a contact is moved to that
+ * edge, or dropped when the vertex already has it. Ties within tol keep
+ * the contact as found. */
+static int keep_true_penetrations(const wham_scene *sc, const wham_config *q, wham_contact *c, int count,
+                                  double tol) {
+  wham_polygon world;
+  int n = 0;
+  for (int i = 0; i < count; i++) {
+    wham_contact ci = c[i];
+    if (ci.gap < 0.0) {
+      if (ci.kind == WHAM_CONTACT_BODY_VERTEX)
+        world = wham_object_world(sc, q);
+      else if (ci.body == WHAM_BODY_PALM)
+        world = sc->palm[ci.body_index];
+      else
+        world = wham_link_world(sc, q, ci.body == WHAM_BODY_LEFT ? WHAM_LEFT : WHAM_RIGHT);
+      const wham_polygon *E = &world;
+      int edge = ci.kind == WHAM_CONTACT_BODY_VERTEX ? ci.object_feature : ci.body_feature;
+      int best = edge;
+      double best_d = ci.gap;
+      for (int e = 0; e < E->n; e++) {
+        double d = wham_dot(wham_polygon_edge_normal(E, e), wham_sub(ci.point, E->v[e]));
+        if (d > best_d) {
+          best_d = d;
+          best = e;
+        }
+      }
+      if (best != edge && best_d > ci.gap + tol) {
+        if (ci.kind == WHAM_CONTACT_BODY_VERTEX)
+          ci.object_feature = best;
+        else
+          ci.body_feature = best;
+        ci = wham_contact_update(sc, q, &ci);
+      }
+    }
+    bool dup = false;
+    for (int m = 0; m < n && !dup; m++)
+      dup = c[m].body == ci.body && c[m].body_index == ci.body_index && c[m].kind == ci.kind &&
+            c[m].object_feature == ci.object_feature && c[m].body_feature == ci.body_feature;
+    for (int m = i + 1; m < count && !dup; m++)
+      dup = c[m].body == ci.body && c[m].body_index == ci.body_index && c[m].kind == ci.kind &&
+            c[m].object_feature == ci.object_feature && c[m].body_feature == ci.body_feature;
+    if (!dup) c[n++] = ci;
+  }
+  return n;
+}
+
 /* The gap term of a normal or limit row: a gap may close in one step, a
  * penetration is removed by a share per step. */
 static double gap_term(double gap, double h, double pf) {
@@ -321,6 +378,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   if (fst != WHAM_OK) return fst;
   fst = complete_vertex_vertex(sc, &st.q, sim->found, &nc);
   if (fst != WHAM_OK) return fst;
+  nc = keep_true_penetrations(sc, &st.q, sim->found, nc, 1e-9);
 
   /* joint limits within their margin */
   int lim_f[WHAM_SIM_MAX_LIMITS], lim_sign[WHAM_SIM_MAX_LIMITS], nl = 0;
@@ -420,6 +478,25 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   for (int i = 0; i < nc; i++) sim->q[i] += sim->stab[i];
   for (int j = 0; j < nl; j++) sim->q[4 * nc + j] += sim->stab[4 * nc + j];
 
+  /* A frictionless contact's friction impulses and sigma are zero in every
+   * solution (mu p_n - p_f+ - p_f- >= 0 with mu = 0), but their rows make
+   * the LCP degenerate (the sigma row is 0 >= 0 at p_f = 0), on which
+   * Lemke can end on a ray even for a body at rest. Their rows are
+   * replaced by w = z + 1, which gives z = 0 and leaves the other rows as
+   * they were. */
+  for (int i = 0; i < nc; i++) {
+    if (mu[i] != 0.0) continue;
+    for (int k = 1; k < 4; k++) {
+      int a = k * nc + i;
+      for (int b = 0; b < N; b++) {
+        Mm[(size_t)a * N + b] = 0.0;
+        Mm[(size_t)b * N + a] = 0.0;
+      }
+      Mm[(size_t)a * N + a] = 1.0;
+      sim->q[a] = 1.0;
+    }
+  }
+
   /* 3. solve, warm-started when the active set is the same as last step's */
   bool same = sim->n_prev_keys == sim->n_keys && sim->prev_basis_n == N &&
               memcmp(sim->keys, sim->prev_keys, sizeof(uint32_t) * (size_t)sim->n_keys) == 0;
@@ -463,6 +540,18 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
         for (int j = 0; j < nl; j++) Mm[(size_t)(4 * nc + j) * N + 4 * nc + j] += 1e-10 * dmax;
         pivots = rep->lcp.pivots;
         lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+        if (lst != WHAM_OK) return lst;
+        rep->lcp.pivots += pivots;
+      }
+      if (rep->lcp.outcome != WHAM_LCP_SOLVED && o->lcp.zero_tol < 1e-9) {
+        /* a nearly dependent pair of rows (a finger at its joint limit
+         * with a contact on its link) can let Lemke pivot on an entry just
+         * above its zero tolerance into a basis it cannot factor: a coarser
+         * pivot tolerance passes over that entry */
+        wham_lcp_options coarse = o->lcp;
+        coarse.zero_tol = 1e-9;
+        pivots = rep->lcp.pivots;
+        lst = wham_lcp_solve(sim->lcp, &prob, &coarse, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
         if (lst != WHAM_OK) return lst;
         rep->lcp.pivots += pivots;
       }
