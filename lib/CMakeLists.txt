@@ -5,9 +5,17 @@ add_library(wham
   src/geom.c
   src/scene.c
   src/contact.c
+  src/rng.c
+  src/plan.c
+  src/plan_motion.c
   src/linalg.cpp
   src/nlopt_qp.c
   src/statics.c
+  src/lcp.c
+  src/lcp_io.c
+  src/dynamics.c
+  src/sim.c
+  src/traj.c
 )
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham
