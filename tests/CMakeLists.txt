@@ -28,6 +28,14 @@ wham_add_suite(statics_scenes test_statics_scenes.c)
 add_subdirectory(fuzz)
 wham_add_suite(draw test_draw.c LIBS wham_draw)
 wham_add_suite(plan test_plan.c)
+# wham-replay: logs written by the suite, the tool run as a process and
+# lcm-logplayer replaying into --live; fontconfig's own allocations are
+# suppressed for the tool under LeakSanitizer.
+wham_add_suite(replay test_replay.c LIBS wham_replay)
+target_compile_definitions(test_replay PRIVATE WHAM_REPLAY_BIN="$<TARGET_FILE:wham-replay>")
+add_dependencies(test_replay wham-replay)
+set_tests_properties(replay PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/data/replay/lsan.supp")
 
 if(WHAM_BUILD_BENCH)
   add_subdirectory(bench)

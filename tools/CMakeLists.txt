@@ -28,3 +28,9 @@ add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot
             replay/draw_network.c)
 target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
+# wham-replay: a run's log to its summary, check and pictures.
+add_library(wham_replay STATIC replay/replay.c replay/replay_summary.c replay/replay_verify.c
+            replay/replay_draw.c replay/replay_run.c)
+target_include_directories(wham_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(wham_replay PUBLIC wham_draw wham_node wham_cli)
+wham_add_tool(wham-replay wham-replay/main.c LIBS wham_replay)
