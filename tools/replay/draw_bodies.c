@@ -345,8 +345,16 @@ wham_status wham_draw_subgoals(const wham_draw_run *run, const wham_draw_options
   double y = H - LEGEND_H * 0.5;
   legend_contacts(cr, 20, y + 6);
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  wd_text(cr, W - 16, y, 14, false, 1.0, 0.5,
-          "arrow: rotation of the velocity-controlled finger; label: kind, id, finger, direction");
+  /* on a narrow strip (few subgoals) the two legend texts would overlap:
+   * the right one shrinks into the room the left one leaves */
+  static const char arrow_text[] =
+      "arrow: rotation of the velocity-controlled finger; label: kind, id, finger, direction";
+  double room = W - 16 - (32 + wd_text_width(cr, 14, false, "contact and its normal (into the object)") + 24);
+  double fs_arrow = 14;
+  double need = wd_text_width(cr, fs_arrow, false, arrow_text);
+  if (need > room && room > 0) fs_arrow = fs_arrow * room / need;
+  if (fs_arrow < 7) fs_arrow = 7;
+  wd_text(cr, W - 16, y, fs_arrow, false, 1.0, 0.5, arrow_text);
   return wd_page_close(&page);
 }
 
