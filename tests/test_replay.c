@@ -689,6 +689,60 @@ START_TEST(truncated_log) {
 }
 END_TEST
 
+/* An event cut out of the middle of the file: the reader notices the gap in
+ * the event numbers, and the check the missing state tick. */
+START_TEST(event_cut_out) {
+  make_tmpdir();
+  char log[512];
+  snprintf(log, sizeof log, "%s", in_tmp("run.lcmlog"));
+  log_edits ed = {0};
+  int events = write_log(log, &ed);
+  /* the byte range of event 300 (a state or command in the middle) */
+  lcm_eventlog_t *l = lcm_eventlog_create(log, "r");
+  long from = 0, to = 0;
+  char channel[64] = "";
+  for (int i = 0; i <= 300; i++) {
+    from = (long)ftello(l->f);
+    lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(l);
+    ck_assert_ptr_nonnull(ev);
+    snprintf(channel, sizeof channel, "%s", ev->channel);
+    lcm_eventlog_free_event(ev);
+  }
+  to = (long)ftello(l->f);
+  lcm_eventlog_destroy(l);
+  char *bytes = NULL;
+  FILE *f = fopen(log, "rb");
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  bytes = malloc((size_t)n);
+  ck_assert_int_eq(fread(bytes, 1, (size_t)n, f), n);
+  fclose(f);
+  f = fopen(log, "wb");
+  fwrite(bytes, 1, (size_t)from, f);
+  fwrite(bytes + to, 1, (size_t)(n - to), f);
+  fclose(f);
+  free(bytes);
+
+  wham_replay_read_report rd;
+  wham_replay *r = collect(log, &rd);
+  ck_assert_int_eq(rd.events, events - 1);
+  ck_assert_int_eq(rd.skipped_events, 1);
+  ck_assert(!rd.truncated);
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, rd.truncated, &v), WHAM_OK);
+  ck_assert(!v.log_ok);
+  bool state = !strcmp(channel, WHAM_CHANNEL_STATE);
+  ck_assert_int_eq(state ? v.state_ticks.missing : v.command_ticks.missing, 1);
+  wham_replay_destroy(r);
+  run_result res = run_replay(log, in_tmp("out"), true, false);
+  ck_assert_int_eq(res.rc, 1);
+  ck_assert_ptr_nonnull(strstr(res.err, "1 event(s) missing from the log's numbering"));
+  free_result(&res);
+  drop_tmpdir();
+}
+END_TEST
+
 START_TEST(no_wham_channels) {
   make_tmpdir();
   char log[512];
@@ -843,6 +897,7 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, verify_edited_state);
   tcase_add_test(tc, verify_missing_state_and_bad_command);
   tcase_add_test(tc, truncated_log);
+  tcase_add_test(tc, event_cut_out);
   tcase_add_test(tc, no_wham_channels);
   tcase_add_test(tc, plant_setting_words);
   suite_add_tcase(s, tc);

@@ -221,7 +221,10 @@ wham_status wham_replay_read_file(wham_replay *r, const char *path, wham_replay_
   }
   wham_status st = WHAM_OK;
   lcm_eventlog_event_t *ev;
+  int64_t prev_num = -1;
   while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+    if (rep->events > 0 && ev->eventnum > prev_num + 1) rep->skipped_events += ev->eventnum - prev_num - 1;
+    prev_num = ev->eventnum;
     rep->events++;
     rep->good_bytes = (int64_t)ftello(log->f);
     st = wham_replay_add(r, ev->channel ? ev->channel : "", ev->data,

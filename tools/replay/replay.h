@@ -93,6 +93,8 @@ typedef struct wham_replay_read_report {
   int64_t good_bytes;    ///< bytes up to the end of the last complete event
   bool truncated;        ///< bytes follow the last complete event that do not make an event
                          ///< (the log was cut mid-event, or is damaged there)
+  int64_t skipped_events; ///< event numbers missing between consecutive events (a writer numbers
+                          ///< them 0, 1, 2, ...; LCM's reader skips damaged bytes silently)
 } wham_replay_read_report;
 
 /// Read every event of the LCM log file at path (lcm_eventlog_*) into r, up

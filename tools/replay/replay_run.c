@@ -67,7 +67,13 @@ int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
       wham_replay_destroy(r);
       return st == WHAM_ERR_NO_MEMORY ? 1 : 2;
     }
-    if (rd.truncated) {
+    if (rd.truncated && rd.events == 0) {
+      fprintf(err,
+              "wham-replay: warning: %s holds no complete LCM event in its %lld bytes (not an "
+              "LCM log, or cut inside its first event)\n",
+              opt->log_path, (long long)rd.bytes);
+      rc = 1;
+    } else if (rd.truncated) {
       fprintf(err,
               "wham-replay: warning: %s is truncated: the %lld bytes after its last complete "
               "event (event %lld, ending at byte %lld of %lld) do not make an event; read up to "
@@ -76,6 +82,12 @@ int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
               (long long)rd.good_bytes, (long long)rd.bytes);
       rc = 1;
     }
+  }
+  if (rd.skipped_events > 0) {
+    fprintf(err, "wham-replay: warning: %s: %lld event(s) missing from the log's numbering "
+                 "(damaged or cut out)\n",
+            opt->log_path, (long long)rd.skipped_events);
+    rc = 1;
   }
   if (wham_replay_wham_events(r) == 0) {
     fprintf(err, "wham-replay: %s: no message on a WHAM_ channel (%lld on other channels); "
