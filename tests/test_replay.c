@@ -768,6 +768,9 @@ START_TEST(plant_setting_words) {
   ck_assert(wham_replay_parse_plant_setting("running mu=0.25 dt=0.001", &p));
   ck_assert(p.known && p.friction == WHAM_SIM_MU_FIXED);
   ck_assert_double_eq(p.mu, 0.25);
+  ck_assert(p.has_dt);
+  ck_assert_double_eq(p.dt, 0.001);
+  ck_assert(!p.has_seed);
   ck_assert(wham_replay_parse_plant_setting("friction=random seed=17", &p));
   ck_assert(p.friction == WHAM_SIM_MU_RANDOM && p.has_seed && p.seed == 17);
   ck_assert(!wham_replay_parse_plant_setting("mu=-1", &p));

@@ -345,6 +345,9 @@ bool wham_replay_parse_plant_setting(const char *message, wham_replay_plant_sett
       if (!strncmp(word, "mu=", 3) && wham_node_parse_double(word + 3, &v) && v >= 0) {
         mu = true;
         p.mu = v;
+      } else if (!strncmp(word, "dt=", 3) && wham_node_parse_double(word + 3, &v) && v > 0) {
+        p.has_dt = true;
+        p.dt = v;
       } else if (!strcmp(word, "friction=random")) {
         random = true;
       } else if (!strncmp(word, "seed=", 5) && wham_node_parse_int64(word + 5, &k) && k >= 0) {

@@ -137,12 +137,15 @@ typedef struct wham_replay_plant_setting {
   double mu;                   ///< the fixed coefficient [-] (when fixed and known)
   bool has_seed;               ///< "seed=N" was given with friction=random
   uint64_t seed;               ///< that seed
+  bool has_dt;                 ///< "dt=VALUE" was given (with mu= or friction=random)
+  double dt;                   ///< the plant's step [s]
   char process[64];            ///< the process whose status carried it
 } wham_replay_plant_setting;
 
 /// The plant setting found in the status messages: the first status whose
 /// message holds the words "mu=VALUE" (fixed coefficient) or
-/// "friction=random" (optionally with "seed=N"), separated by spaces.
+/// "friction=random" (optionally with "seed=N"), and optionally "dt=VALUE"
+/// (the plant's step when it is not the scene's plant.dt), separated by spaces.
 wham_replay_plant_setting wham_replay_plant(const wham_replay *r);
 
 /// Parse one status message for the words above; false when it has none.

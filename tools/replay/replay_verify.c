@@ -127,6 +127,7 @@ wham_status wham_replay_verify(const wham_replay *r, const wham_replay_verify_op
       so.friction = r->plant.friction;
       if (r->plant.friction == WHAM_SIM_MU_FIXED) so.mu = r->plant.mu;
       if (r->plant.has_seed) so.seed = r->plant.seed;
+      if (r->plant.has_dt) so.dt = r->plant.dt;
       v->mu_from_log = true;
     }
     v->friction = so.friction;
