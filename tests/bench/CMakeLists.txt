@@ -25,3 +25,7 @@ target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}
 add_executable(bench_traj bench_traj.c)
 target_link_libraries(bench_traj PRIVATE wham)
 target_compile_definitions(bench_traj PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+# A paper-scene run written as a log, and wham-replay's steps on it.
+add_executable(bench_replay bench_replay.c)
+target_link_libraries(bench_replay PRIVATE wham_replay)
+target_compile_definitions(bench_replay PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
