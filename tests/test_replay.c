@@ -51,7 +51,13 @@ const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"
 #define EDITED_TICK 150
 #define EDIT_DX 1e-4
 
-static const double TAU[2] = {-0.35, 0.25}; /* constant joint torques [N m] */
+static const double TAU[2] = {-0.35, 0.25}; /* joint torques about which the commands vary [N m] */
+
+/* The torques of the command for tick k. */
+static void tau_of(int k, double tau[2]) {
+  tau[0] = TAU[0] * (1.0 + 0.3 * sin(0.05 * k));
+  tau[1] = TAU[1] * (1.0 + 0.3 * cos(0.07 * k));
+}
 
 static wham_scene scene;
 static char *scene_text;
@@ -92,6 +98,8 @@ typedef struct log_edits {
   bool corrupt_command;  /* spoil the fingerprint of the command of EDITED_TICK */
   bool no_plant_mu;      /* the plant's status does not name its mu */
   bool only_others;      /* nothing on WHAM_ channels */
+  bool wall_clock;       /* commands of ticks 100..109 are not heard: the plant steps
+                          * on with the last one it heard (tick 99), as on the wall clock */
 } log_edits;
 
 typedef struct log_writer {
@@ -224,6 +232,8 @@ static int write_log(const char *path, const log_edits *ed) {
   wham_status cst;
   wham_sim *sim = wham_sim_create(&scene, &so, &cst);
   ck_assert_ptr_nonnull(sim);
+  int64_t applied = -1;  /* tick of the last command the plant applied */
+  double held[2] = {0, 0};
   for (int k = 0; k <= N_TICKS; k++) {
     wham_sim_state s = wham_sim_get_state(sim);
     fx_states[k] = s;
@@ -246,15 +256,22 @@ static int write_log(const char *path, const log_edits *ed) {
     memcpy(st.theta_dot, s.theta_dot, sizeof st.theta_dot);
     st.num_contacts = nc;
     st.contacts = cm;
-    st.last_command_tick = k - 1;
+    st.last_command_tick = applied;
     st.ignored_stale = k >= 200 ? 2 : 0;
     if (!(ed->drop_state && k == EDITED_TICK)) put(&w, WHAM_CHANNEL_STATE, &wham_msg_state, &st, false);
     if (k == N_TICKS) break;
     w.utime += 1000;
-    wham_command_t c = {w.utime, k, {TAU[0], TAU[1]}, {0, th[k]}, {0, thd[k]}, {0, 0},
+    double tk[2];
+    tau_of(k, tk);
+    wham_command_t c = {w.utime, k, {tk[0], tk[1]}, {0, th[k]}, {0, thd[k]}, {0, 0},
                         (int8_t)fx_modes[k], 1};
-    put(&w, WHAM_CHANNEL_COMMAND, &wham_msg_command, &c, ed->corrupt_command && k == EDITED_TICK);
-    ck_assert_int_eq(wham_sim_step(sim, TAU), WHAM_OK);
+    bool heard = !(ed->wall_clock && k >= 100 && k < 110);
+    if (heard) {
+      put(&w, WHAM_CHANNEL_COMMAND, &wham_msg_command, &c, ed->corrupt_command && k == EDITED_TICK);
+      applied = k;
+      memcpy(held, tk, sizeof held);
+    }
+    ck_assert_int_eq(wham_sim_step(sim, held), WHAM_OK);
   }
   wham_sim_destroy(sim);
   w.utime += 1000;
@@ -589,6 +606,29 @@ START_TEST(verify_edited_state) {
 }
 END_TEST
 
+/* A plant that steps on the wall clock applies the last command it heard;
+ * the states say which, and the check follows them. */
+START_TEST(verify_wall_clock_plant) {
+  make_tmpdir();
+  char log[512];
+  snprintf(log, sizeof log, "%s", in_tmp("run.lcmlog"));
+  log_edits ed = {0};
+  ed.wall_clock = true;
+  write_log(log, &ed);
+  wham_replay_read_report rd;
+  wham_replay *r = collect(log, &rd);
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, rd.truncated, &v), WHAM_OK);
+  ck_assert_int_eq(v.outcome, WHAM_REPLAY_VERIFY_MATCH);
+  ck_assert_double_eq(v.max_deviation, 0.0);
+  ck_assert_int_eq(v.compared, N_TICKS);
+  ck_assert_int_eq(v.command_ticks.missing, 10); /* reported: a lock-step run has none */
+  ck_assert(!v.log_ok);
+  wham_replay_destroy(r);
+  drop_tmpdir();
+}
+END_TEST
+
 START_TEST(verify_missing_state_and_bad_command) {
   make_tmpdir();
   char log[512];
@@ -898,6 +938,7 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, verify_untouched_log);
   tcase_add_test(tc, verify_needs_the_plant_mu);
   tcase_add_test(tc, verify_edited_state);
+  tcase_add_test(tc, verify_wall_clock_plant);
   tcase_add_test(tc, verify_missing_state_and_bad_command);
   tcase_add_test(tc, truncated_log);
   tcase_add_test(tc, event_cut_out);

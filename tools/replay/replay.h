@@ -258,10 +258,14 @@ typedef struct wham_replay_verify_report {
 } wham_replay_verify_report;
 
 /// Check the log and re-simulate: from the logged state with the smallest
-/// tick (the initial one), step a plant made from the scene (friction as
-/// the log states it, else the scene's fixed nominal coefficient) with the
-/// first logged command for each tick, and compare every logged state of a
-/// later tick with the plant's state at that tick. truncated says whether
+/// tick (the initial one), step a plant made from the scene (friction and
+/// step as the log states them, else the scene's fixed nominal coefficient
+/// and plant.dt), and compare every logged state of a later tick with the
+/// plant's state at that tick. The step from tick k to k + 1 applies the
+/// torques of the first logged command whose tick is the last_command_tick
+/// of the logged state of tick k + 1 (k itself in lock-step; none, zero
+/// torques, when it is -1), or of the command for tick k when that state is
+/// not in the log. truncated says whether
 /// the log was cut (it makes log_ok false). Returns WHAM_OK with *rep filled
 /// (failures of the run are in the report), WHAM_ERR_INVALID_ARG,
 /// WHAM_ERR_NO_MEMORY.

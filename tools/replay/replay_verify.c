@@ -173,12 +173,24 @@ wham_status wham_replay_verify(const wham_replay *r, const wham_replay_verify_op
       while (pos < r->n_states && order[pos].tick <= k) pos++;
       bool stopped = !ok;
       while (!stopped && k < last_tick) {
-        int ci = command_for(r, k, &hint);
-        if (ci < 0) {
-          problem(v, ml, "no command for tick %lld: the re-simulation stops there", (long long)k);
-          break;
+        /* the command the plant says it applied on this step (the next
+         * state's last_command_tick: k in lock-step, the latest one heard
+         * when the plant steps on the wall clock), else the one for tick k */
+        int64_t want = k;
+        if (pos < r->n_states && order[pos].tick == k + 1)
+          want = r->states[order[pos].index].last_command_tick;
+        static const double no_torque[2] = {0.0, 0.0};
+        const double *tau = no_torque;
+        if (want >= 0) {
+          int ci = command_for(r, want, &hint);
+          if (ci < 0) {
+            problem(v, ml, "no command for tick %lld: the re-simulation stops there",
+                    (long long)want);
+            break;
+          }
+          tau = r->commands[ci].tau;
         }
-        wham_status sst = wham_sim_step(sim, r->commands[ci].tau);
+        wham_status sst = wham_sim_step(sim, tau);
         if (sst != WHAM_OK) {
           problem(v, ml, "the plant step of tick %lld failed: %s", (long long)k, wham_status_str(sst));
           break;
