@@ -364,10 +364,14 @@ void wham_replay_write_text(FILE *out, const wham_replay_summary *s,
             v->mu_from_log ? "log" : "scene");
     fprintf(out, "  %lld steps from tick %lld, %lld states compared\n", (long long)v->steps,
             (long long)v->start_tick, (long long)v->compared);
-    fprintf(out, "  max deviation %.6g (tick %lld; x %.3g m, y %.3g m, phi %.3g, theta %.3g %.3g rad), "
-                 "velocities %.6g\n",
-            v->max_deviation, (long long)v->max_tick, v->max_dev[0], v->max_dev[1], v->max_dev[2],
-            v->max_dev[3], v->max_dev[4], v->max_velocity_deviation);
+    if (v->max_deviation > 0)
+      fprintf(out, "  max deviation %.6g (tick %lld; x %.3g m, y %.3g m, phi %.3g, theta %.3g %.3g rad), "
+                   "velocities %.6g\n",
+              v->max_deviation, (long long)v->max_tick, v->max_dev[0], v->max_dev[1], v->max_dev[2],
+              v->max_dev[3], v->max_dev[4], v->max_velocity_deviation);
+    else
+      fprintf(out, "  max deviation %.6g, velocities %.6g\n", v->max_deviation,
+              v->max_velocity_deviation);
     fprintf(out, "  %lld states beyond the tolerance %.3g\n", (long long)v->deviating, v->tolerance);
     fprintf(out, "  state ticks %lld..%lld: %lld missing, %lld out of order, %lld repeated\n",
             (long long)v->state_ticks.first, (long long)v->state_ticks.last,
