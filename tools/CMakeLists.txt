@@ -34,3 +34,4 @@ add_library(wham_replay STATIC replay/replay.c replay/replay_summary.c replay/re
 target_include_directories(wham_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_replay PUBLIC wham_draw wham_node wham_cli)
 wham_add_tool(wham-replay wham-replay/main.c LIBS wham_replay)
+install(TARGETS wham-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
