@@ -915,7 +915,8 @@ START_TEST(live_equals_file) {
   ck_assert_int_eq(wait_exit(pp), 0);
   int rc = wait_exit(rp);
   char *live_err = slurp(in_tmp("live.err"));
-  ck_assert_msg(rc == 0, "wham-replay --live exit %d: %s", rc, live_err);
+  if (rc != 0) fprintf(stderr, "wham-replay --live said:\n%s", live_err);
+  ck_assert_msg(rc == 0, "wham-replay --live exit %d", rc);
   free(live_err);
   char *a = slurp(in_tmp("file/summary.json")), *b = slurp(in_tmp("live/summary.json"));
   ck_assert_str_eq(a, b);

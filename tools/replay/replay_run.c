@@ -23,6 +23,20 @@ static bool ensure_dir(const char *dir) {
   return mkdir(dir, 0777) == 0;
 }
 
+typedef struct listening {
+  FILE *err;
+  const char *url;
+  const wham_replay_run_options *opt;
+} listening;
+
+/* Say so once subscribed: whoever waits for the line may start publishing. */
+static void on_ready(void *user) {
+  listening *l = user;
+  fprintf(l->err, "wham-replay: listening on %s\n", l->url);
+  fflush(l->err);
+  if (l->opt->ready) l->opt->ready(l->opt->ready_user);
+}
+
 int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
   if (!opt || !out || !err) return 2;
   if (!opt->live && !opt->log_path) {
@@ -47,10 +61,9 @@ int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
       wham_replay_destroy(r);
       return 2;
     }
-    fprintf(err, "wham-replay: listening on %s\n", url ? url : "LCM's default URL");
-    fflush(err);
+    listening ctx = {err, url ? url : "LCM's default URL", opt};
     bool eor = false;
-    wham_status st = wham_replay_listen(r, lcm, opt->timeout_s, opt->ready, opt->ready_user, &eor);
+    wham_status st = wham_replay_listen(r, lcm, opt->timeout_s, on_ready, &ctx, &eor);
     lcm_destroy(lcm);
     if (st != WHAM_OK) {
       fprintf(err, "wham-replay: listening failed: %s\n", wham_status_str(st));
@@ -116,7 +129,14 @@ int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
       wham_replay_destroy(r);
       return 1;
     }
-    if (ver.outcome != WHAM_REPLAY_VERIFY_MATCH || !ver.log_ok) rc = 1;
+    if (ver.outcome != WHAM_REPLAY_VERIFY_MATCH || !ver.log_ok) {
+      static const char *const what[] = {"the re-simulation matches", "the re-simulation deviates",
+                                         "the re-simulation is incomplete"};
+      fprintf(err, "wham-replay: the check: %s, the log is %s; %lld problem(s)%s%s\n",
+              what[ver.outcome], ver.log_ok ? "ok" : "broken", (long long)ver.problems,
+              ver.n_listed ? ", first: " : "", ver.n_listed ? ver.problem[0] : "");
+      rc = 1;
+    }
   }
 
   /* the output directory */
