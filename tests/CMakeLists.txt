@@ -24,10 +24,13 @@ wham_add_suite(lcp test_lcp.c lcp_gen.c)
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)
-
-add_subdirectory(fuzz)
 wham_add_suite(draw test_draw.c LIBS wham_draw)
 wham_add_suite(plan test_plan.c)
+if(WHAM_SANITIZE)
+  target_compile_definitions(test_plan PRIVATE WHAM_TEST_SANITIZE)
+endif()
+
+add_subdirectory(fuzz)
 # wham-replay: logs written by the suite, the tool run as a process and
 # lcm-logplayer replaying into --live; fontconfig's own allocations are
 # suppressed for the tool under LeakSanitizer.

@@ -14,6 +14,22 @@
 #include "wham/rng.h"
 #include "wham/scene.h"
 
+/* The sanitizer build (Debug, instrumented) runs the same checks on fewer
+ * seeds and scenes, so that it ends in minutes. */
+#ifdef WHAM_TEST_SANITIZE
+#define PAPER_SEEDS 20
+#define PAPER_MIN_FOUND 19
+#define GENERATED_SCENES 4
+#define VARIANT_SEEDS 5
+#define VARIANT_MIN_FOUND 5
+#else
+#define PAPER_SEEDS 100
+#define PAPER_MIN_FOUND 95
+#define GENERATED_SCENES 12
+#define VARIANT_SEEDS 20
+#define VARIANT_MIN_FOUND 19
+#endif
+
 /* ---- independent geometry ------------------------------------------------ */
 
 typedef struct pt { double x, y; } pt;
@@ -363,6 +379,41 @@ START_TEST(crafted_x_through_other_side) {
 }
 END_TEST
 
+START_TEST(crafted_y_new_at_known_angle) {
+  /* the same push towards a small fixed wedge whose tip, at x = -0.075 m,
+   * sits halfway up the box's left edge: the fifth contact (the wedge's tip
+   * on edge 3) appears when the box's left edge reaches the tip, at a right
+   * finger angle that follows from the box's position */
+  wham_scene s = box_scene();
+  s.n_palm = 2;
+  s.palm[1] = (wham_polygon){3, {{-0.085, 0.01}, {-0.075, 0.02}, {-0.085, 0.03}}};
+  wham_error err;
+  ck_assert_int_eq(wham_scene_validate(&s, &err), WHAM_OK);
+  wham_contact c[WHAM_MAX_CONTACTS];
+  ck_assert_int_eq(initial_contacts(&s, c), 4);
+  wham_config q0 = wham_scene_initial_config(&s);
+  wham_plan_options opt = wham_plan_options_default();
+  wham_motion m;
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q0, c, WHAM_RIGHT, +1, 2.0, false, &m), WHAM_OK);
+  ck_assert_str_eq(wham_motion_event_name(m.event), "y_new");
+  ck_assert_int_eq(m.n_contacts, 5);
+  double xc = -0.075 + BOX_W / 2;
+  double dr = RIGHT_JX - (xc + BOX_W / 2);
+  double sr = sqrt(dr * dr + BOX_H * BOX_H - LINK_T * LINK_T);
+  double theta_star = atan2(BOX_H, -dr) - atan2(LINK_T, sr);
+  ck_assert_double_eq_tol(m.q.theta[WHAM_RIGHT], theta_star, 1e-6);
+  ck_assert_double_eq_tol(m.q.x, xc, 1e-9);
+  const wham_contact *nc = &m.contacts[4];
+  ck_assert_int_eq(nc->body, WHAM_BODY_PALM);
+  ck_assert_int_eq(nc->body_index, 1);
+  ck_assert_int_eq(nc->kind, WHAM_CONTACT_BODY_VERTEX);
+  ck_assert_int_eq(nc->body_feature, 1);
+  ck_assert_int_eq(nc->object_feature, 3);
+  for (int i = 0; i < 5; i++) ck_assert_double_lt(fabs(contact_gap(&s, &m.q, &m.contacts[i])), 1e-12);
+  ck_assert_double_lt(deepest_vertex(&s, &m.q), 1e-9);
+}
+END_TEST
+
 START_TEST(bad_arguments) {
   wham_scene s = box_scene();
   wham_contact c[WHAM_MAX_CONTACTS];
@@ -478,7 +529,7 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
 START_TEST(paper_hexagon_seeds) {
   wham_scene s = load("paper_hexagon.yaml");
   int found = 0;
-  for (int seed = 1; seed <= 100; seed++) {
+  for (int seed = 1; seed <= PAPER_SEEDS; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -494,7 +545,7 @@ START_TEST(paper_hexagon_seeds) {
     }
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, 95);
+  ck_assert_int_ge(found, PAPER_MIN_FOUND);
 }
 END_TEST
 
@@ -580,7 +631,7 @@ static const char *const VARIANTS[] = {"hexagon_wide.yaml", "pentagon_r050.yaml"
 START_TEST(scene_variants) {
   wham_scene s = load(VARIANTS[_i]);
   int found = 0;
-  for (int seed = 1; seed <= 20; seed++) {
+  for (int seed = 1; seed <= VARIANT_SEEDS; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -594,7 +645,7 @@ START_TEST(scene_variants) {
     }
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, 19);
+  ck_assert_int_ge(found, VARIANT_MIN_FOUND);
 }
 END_TEST
 
@@ -714,7 +765,7 @@ START_TEST(generated_scenes) {
   /* random hexagons and pentagons: every network must satisfy the
    * invariants, every path found must re-check; the success rate is printed */
   int scenes = 0, found = 0, runs = 0;
-  for (int k = 0; k < 12; k++) {
+  for (int k = 0; k < GENERATED_SCENES; k++) {
     int n = k % 2 ? 5 : 6;
     wham_scene s;
     if (!random_scene(1000 + (uint64_t)k, n, &s)) continue;
@@ -736,8 +787,8 @@ START_TEST(generated_scenes) {
       wham_planner_destroy(p);
     }
   }
-  printf("generated scenes: %d of 12 drawn, paths found in %d of %d runs\n", scenes, found, runs);
-  ck_assert_int_ge(scenes, 10);
+  printf("generated scenes: %d of %d drawn, paths found in %d of %d runs\n", scenes, GENERATED_SCENES, found, runs);
+  ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
 }
 END_TEST
 
@@ -751,10 +802,11 @@ static Suite *suite(void) {
   tcase_add_test(t, crafted_x_through_at_known_angle);
   tcase_add_test(t, crafted_motion_stays_on_constraints);
   tcase_add_test(t, crafted_x_through_other_side);
+  tcase_add_test(t, crafted_y_new_at_known_angle);
   tcase_add_test(t, bad_arguments);
   suite_add_tcase(s, t);
   t = tcase_create("network");
-  tcase_set_timeout(t, 120);
+  tcase_set_timeout(t, 1200);
   tcase_add_test(t, paper_hexagon_seeds);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);

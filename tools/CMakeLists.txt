@@ -14,7 +14,6 @@ target_include_directories(wham_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(wham_cli PUBLIC wham)
 
 wham_add_tool(wham-inspect wham-inspect/main.c wham-inspect/inspect.c LIBS wham_cli)
-wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)
 wham_add_tool(wham-sim wham-sim/main.c wham-sim/simtool.c LIBS wham_cli)
 wham_add_tool(wham-trajectory wham-trajectory/main.c wham-trajectory/traj_tool.c LIBS wham_cli)
 
@@ -28,6 +27,7 @@ add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot
             replay/draw_network.c)
 target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
+wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)
 # wham-replay: a run's log to its summary, check and pictures.
 add_library(wham_replay STATIC replay/replay.c replay/replay_summary.c replay/replay_verify.c
             replay/replay_draw.c replay/replay_run.c)

@@ -25,11 +25,16 @@
 ///  - quasi-static where the intersection is nonempty:
 ///    tau_static = tau_min + tau_margin clipped to the intersection (mirrored
 ///    for a finger that pushes with negative torque, wham_traj_tau_static), then
-///    Check_Static: one forward-dynamics step (wham_dyn_step) at mu_min and
-///    at mu_max with every contact required to slide (no rolling, no
-///    breaking); when it fails the torque is raised through the
-///    intersection (tau_scan steps) until it passes, else the step is
-///    counted as a failed check;
+///    Check_Static: one forward-dynamics step (wham_dyn_step, the velocity
+///    finger prescribed) from the planned state at mu_min and at mu_max; every
+///    contact must slide the way the plan slides it (no rolling, no
+///    breaking). Steps where some planned sliding speed is below 100 times
+///    the dynamics' vel_tol (the rest at a segment's ends) are not checked.
+///    When the check fails the torque is scanned through the intersection
+///    (tau_scan values from tau_min up) until one passes, else the step is
+///    counted as a failed check. Where the torque the velocity finger needs
+///    for equilibrium would exceed v_torque_share of its limit, the margin is
+///    lowered towards the weak end of the intersection;
 ///  - dynamic where the intersection vanishes (case 2: a run of empty
 ///    steps) or splits (case 1: the ranges just before and just after a
 ///    contact transition do not intersect; the dynamic interval is a lead
@@ -191,6 +196,11 @@ typedef struct wham_traj_interval {
   double mu_verified;        ///< dynamic: the largest friction sample m such that one torque passes at
                              ///< every sample from mu_min to m; -1 when none passes at mu_min [-]
   double tau_mu_verified;    ///< dynamic: that torque [N m]
+  double fail_mu;            ///< dynamic, not verified (prescribed check): the first friction sample at
+                             ///< which the chosen torque fails; -1 otherwise [-]
+  double fail_error;         ///< its pose error at the interval's end relative to dyn_tol [1]
+  int roll_sample;           ///< the first sample where a contact rolls there, -1 none
+  wham_contact roll_contact; ///< that contact (valid when roll_sample >= 0)
 } wham_traj_interval;
 
 /// Outcome of Phase 2.
@@ -214,7 +224,7 @@ typedef struct wham_traj_report {
   int static_raised;           ///< quasi-static steps whose torque was raised to pass Check_Static
   int v_limited;               ///< quasi-static steps whose margin was lowered for the velocity finger's limit
   int dyn_unverified;          ///< dynamic intervals with no passing torque
-  int sim_steps;               ///< plant steps spent verifying dynamic intervals
+  int sim_steps;               ///< forward-dynamics steps (dynamics.h or the plant) spent verifying dynamic intervals
   bool assignment_fallback;    ///< the assigned fingers failed, the planner's were used
   int fail_edge;               ///< NO_TRAJECTORY: the edge that could not be followed, else -1
   char message[160];           ///< NO_TRAJECTORY: what failed
