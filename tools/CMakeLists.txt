@@ -29,3 +29,10 @@ target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
 wham_add_tool(wham-planner wham-planner/main.c wham-planner/planner_tool.c LIBS wham_cli)
 wham_add_tool(wham-lcp wham-lcp/main.c LIBS wham_cli)
+# wham-replay: a run's log to its summary, check and pictures.
+add_library(wham_replay STATIC replay/replay.c replay/replay_summary.c replay/replay_verify.c
+            replay/replay_draw.c replay/replay_run.c)
+target_include_directories(wham_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+target_link_libraries(wham_replay PUBLIC wham_draw wham_node wham_cli)
+wham_add_tool(wham-replay wham-replay/main.c LIBS wham_replay)
+install(TARGETS wham-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -42,3 +42,7 @@ if(SICONOS_INCLUDE_DIR AND SICONOS_NUMERICS_LIBRARY)
 else()
   message(STATUS "Siconos numerics not found: bench_lcp runs wham alone")
 endif()
+# A paper-scene run written as a log, and wham-replay's steps on it.
+add_executable(bench_replay bench_replay.c)
+target_link_libraries(bench_replay PRIVATE wham_replay)
+target_compile_definitions(bench_replay PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
