@@ -28,3 +28,9 @@ add_library(wham_draw STATIC replay/draw.c replay/draw_bodies.c replay/draw_plot
             replay/draw_network.c)
 target_include_directories(wham_draw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_draw PUBLIC wham PkgConfig::CAIRO)
+wham_add_tool(wham-plant wham-plant/main.c wham-plant/plant_node.c LIBS wham_node wham_cli)
+# Process mode of wham-trajectory and wham-planner (--lcm-url): publishing and the controller.
+target_sources(wham-trajectory PRIVATE wham-trajectory/traj_node.c)
+target_link_libraries(wham-trajectory PRIVATE wham_node)
+target_sources(wham-planner PRIVATE wham-planner/planner_node.c)
+target_link_libraries(wham-planner PRIVATE wham_node)

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "planner_node.h"
 #include "planner_tool.h"
 
 static void usage(FILE *f) {
@@ -14,12 +15,17 @@ static void usage(FILE *f) {
         "  --once              plan once and exit (the only mode until LCM publishing lands)\n"
 "  --network           list every subgoal of the network, not only the path\n"
         "  --json              one JSON object: found, iterations, subgoals, path_length, path, ms\n"
+        "  --lcm-url URL, --node  run as the process of a run: plan, publish the\n"
+        "               scene on WHAM_SCENE and the plan on WHAM_PLAN (again every 0.1 s\n"
+        "               until wham-trajectory acknowledges it); --node uses $LCM_DEFAULT_URL\n"
         "  Exit 0 a path was found, 1 none within the limit, 2 bad input.\n", f);
 }
 
 int main(int argc, char **argv) {
   planner_args a;
   memset(&a, 0, sizeof a);
+  const char *lcm_url = NULL;
+  bool node = false;
   a.progress = true;
   for (int i = 1; i < argc; i++) {
     const char *arg = argv[i];
@@ -31,6 +37,11 @@ int main(int argc, char **argv) {
       a.json = true;
     } else if (!strcmp(arg, "--network")) {
       a.network = true;
+    } else if (!strcmp(arg, "--lcm-url") && i + 1 < argc) {
+      lcm_url = argv[++i];
+      node = true;
+    } else if (!strcmp(arg, "--node")) {
+      node = true;
     } else if (!strcmp(arg, "--once")) {
       a.once = true;
     } else if (!strcmp(arg, "--seed") && i + 1 < argc) {
@@ -63,5 +74,6 @@ int main(int argc, char **argv) {
     usage(stderr);
     return WHAM_EXIT_BAD_INPUT;
   }
+  if (node) return planner_node_main(&a, lcm_url);
   return planner_tool_run(&a, stdout, stderr);
 }

@@ -4,11 +4,13 @@
 #include <string.h>
 
 #include "cli.h"
+#include "traj_node.h"
 #include "traj_tool.h"
 
 static void usage(FILE *f) {
   fputs("usage: wham-trajectory SCENE [--seed N] [--json] [--samples] [--execute] [--draws N] [--trace MU]\n"
         "       [--segment-time S] [--time-per-rad R] [--planner-fingers]\n"
+        "       wham-trajectory SCENE --lcm-url URL | --node [--plan-log FILE] [--seed N] ...\n"
         "  Plans SCENE (Phase 1, wham-planner's path), generates the trajectory of\n"
         "  Phase 2 and prints its mode timeline beside the paper's (Fig. 7).\n"
         "  --seed N     planner seed (default: the scene's planner.seed)\n"
@@ -21,6 +23,13 @@ static void usage(FILE *f) {
         "  --segment-time S   base duration of a segment (default: trajectory.segment_time)\n"
         "  --time-per-rad R   added duration per radian the velocity finger turns (default 0)\n"
         "  --planner-fingers  keep the planner's velocity fingers (no control-mode assignment)\n"
+        "  --lcm-url URL, --node  run as the process of a run: take the plan from\n"
+        "               WHAM_PLAN, publish WHAM_TRAJECTORY, then answer every WHAM_STATE\n"
+        "               with the WHAM_COMMAND of its tick, and end the run (WHAM_STATUS\n"
+        "               end_of_run) 0.5 s after the trajectory's end; --node uses\n"
+        "               $LCM_DEFAULT_URL. Exit 0 goal reached, 1 no plan, no trajectory\n"
+        "               or goal missed, 2 bad input\n"
+        "  --plan-log FILE  with --node/--lcm-url: the plan from an LCM log instead\n"
         "  Exit 0 a trajectory exists (with --execute: every run reached the goal),\n"
         "  1 no path or no trajectory or a run missed the goal, 2 bad input.\n", f);
 }
@@ -28,6 +37,8 @@ static void usage(FILE *f) {
 int main(int argc, char **argv) {
   traj_args a;
   memset(&a, 0, sizeof a);
+  const char *lcm_url = NULL, *plan_log = NULL;
+  bool node = false;
   a.draws = 20;
   for (int i = 1; i < argc; i++) {
     const char *arg = argv[i];
@@ -68,6 +79,14 @@ int main(int argc, char **argv) {
         return WHAM_EXIT_BAD_INPUT;
       }
       a.have_time_per_rad = true;
+    } else if (!strcmp(arg, "--lcm-url") && i + 1 < argc) {
+      lcm_url = argv[++i];
+      node = true;
+    } else if (!strcmp(arg, "--plan-log") && i + 1 < argc) {
+      plan_log = argv[++i];
+      node = true;
+    } else if (!strcmp(arg, "--node")) {
+      node = true;
     } else if (!strcmp(arg, "--planner-fingers")) {
       a.planner_fingers = true;
     } else if (!strcmp(arg, "--draws") && i + 1 < argc) {
@@ -92,5 +111,6 @@ int main(int argc, char **argv) {
     usage(stderr);
     return WHAM_EXIT_BAD_INPUT;
   }
+  if (node) return traj_node_main(&a, lcm_url, plan_log);
   return traj_tool_run(&a, stdout, stderr);
 }

@@ -1,0 +1,177 @@
+/* planner_node.c: Phase 1 as the process of a run. LCM keeps nothing for
+ * late subscribers, so the plan is published again and again until the
+ * trajectory process shows (in its heartbeat) that it has it. */
+#include "planner_node.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "wham_channels.h"
+#include "wham_convert.h"
+#include "wham_node.h"
+
+planner_node_options planner_node_options_default(const wham_scene *s) {
+  planner_node_options o;
+  o.plan = wham_plan_options_from_scene(s);
+  o.resend_s = 0.1;
+  o.ack_timeout_s = 10.0;
+  return o;
+}
+
+static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  (void)channel;
+  bool *ack = user;
+  wham_status_t m;
+  if (wham_msg_decode(&wham_msg_status, rbuf->data, rbuf->data_size, &m) != WHAM_OK) return;
+  if (strcmp(m.process, "wham-trajectory") == 0 && (m.state != WHAM_STATUS_T_STATE_STARTING || m.end_of_run))
+    *ack = true;
+  wham_msg_release(&wham_msg_status, &m);
+}
+
+wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_yaml,
+                             const planner_node_options *opt, planner_node_report *rep, char *err,
+                             size_t err_size) {
+  if (!lcm || !s || !opt || !rep || !err || err_size == 0) return WHAM_ERR_INVALID_ARG;
+  memset(rep, 0, sizeof *rep);
+  err[0] = '\0';
+  wham_heartbeat *hb = wham_heartbeat_create(lcm, "wham-planner", 0.5);
+  bool ack = false;
+  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &ack);
+  wham_planner *p = NULL;
+  wham_plan_t pm;
+  memset(&pm, 0, sizeof pm);
+  wham_status st = WHAM_OK;
+  if (!hb || !sub) {
+    snprintf(err, err_size, "cannot set up the heartbeat or subscribe");
+    st = WHAM_ERR_IO;
+    goto done;
+  }
+  wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, 0, "planning");
+  if (scene_yaml) {
+    wham_scene_t sm = {wham_node_now_us(), (char *)s->name, (char *)s->path, (char *)scene_yaml};
+    if (wham_node_publish(lcm, WHAM_CHANNEL_SCENE, &wham_msg_scene, &sm) != WHAM_OK)
+      wham_node_log("could not publish the scene on WHAM_SCENE");
+  }
+  st = wham_planner_create(s, &opt->plan, &p);
+  if (st != WHAM_OK) {
+    snprintf(err, err_size, "%s: cannot plan: %s", s->path, wham_status_str(st));
+    goto done;
+  }
+  double t0 = wham_node_monotonic_s();
+  st = wham_planner_run(p, &rep->plan);
+  rep->planning_ms = 1e3 * (wham_node_monotonic_s() - t0);
+  if (st != WHAM_OK) {
+    snprintf(err, err_size, "planning failed: %s", wham_status_str(st));
+    goto done;
+  }
+  st = wham_convert_plan_to_msg(p, s->name, opt->plan.seed, rep->planning_ms, &pm);
+  if (st != WHAM_OK) {
+    snprintf(err, err_size, "the plan does not fit a WHAM_PLAN message: %s", wham_status_str(st));
+    goto done;
+  }
+  wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->plan.iterations,
+                     pm.found ? "publishing the plan" : "publishing a plan without a path");
+  double start = wham_node_monotonic_s(), next = start;
+  while (!ack && wham_node_monotonic_s() - start < opt->ack_timeout_s) {
+    double now = wham_node_monotonic_s();
+    if (now >= next) {
+      pm.utime = wham_node_now_us();
+      if (wham_node_publish(lcm, WHAM_CHANNEL_PLAN, &wham_msg_plan, &pm) == WHAM_OK) rep->published++;
+      next = now + opt->resend_s;
+    }
+    int t = (int)((next - wham_node_monotonic_s()) * 1e3) + 1;
+    wham_node_event ev = wham_node_handle(lcm, t);
+    if (ev == WHAM_NODE_STOP) {
+      snprintf(err, err_size, "stopped by a signal before the plan was acknowledged");
+      break;
+    }
+    if (ev == WHAM_NODE_ERROR) {
+      snprintf(err, err_size, "LCM receive failed");
+      st = WHAM_ERR_IO;
+      goto done;
+    }
+    wham_heartbeat_poll(hb);
+  }
+  rep->acknowledged = ack;
+  if (!ack && !err[0]) snprintf(err, err_size, "no acknowledgement of the plan from wham-trajectory within %.1f s",
+                                opt->ack_timeout_s);
+done:
+  if (hb) {
+    bool ok = st == WHAM_OK && rep->acknowledged && pm.found;
+    wham_heartbeat_set(hb, ok ? WHAM_STATUS_T_STATE_DONE : WHAM_STATUS_T_STATE_FAILED, rep->plan.iterations,
+                       err[0] ? err : NULL);
+  }
+  if (sub) lcm_unsubscribe(lcm, sub);
+  wham_heartbeat_destroy(hb);
+  wham_convert_plan_release(&pm);
+  wham_planner_destroy(p);
+  return st;
+}
+
+static char *read_text(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t got = fread(buf + n, 1, cap - 1 - n, f);
+    n += got;
+    if (n < cap - 1) break;
+    char *nb = cap < WHAM_MSG_MAX_STRING ? realloc(buf, cap * 2) : NULL;
+    if (!nb) {
+      free(buf);
+      buf = NULL;
+      break;
+    }
+    buf = nb;
+    cap *= 2;
+  }
+  fclose(f);
+  if (buf) buf[n] = '\0';
+  return buf;
+}
+
+int planner_node_main(const planner_args *a, const char *url) {
+  wham_node_log_set_name("wham-planner");
+  wham_scene s;
+  wham_error e;
+  if (wham_scene_load(a->scene_path, &s, &e) != WHAM_OK) {
+    if (e.line > 0)
+      wham_node_log("%s:%d: %s", e.file, e.line, e.message);
+    else
+      wham_node_log("%s: %s", e.file[0] ? e.file : a->scene_path, e.message);
+    return 2;
+  }
+  planner_node_options opt = planner_node_options_default(&s);
+  if (a->have_seed) opt.plan.seed = a->seed;
+  if (a->have_max_iterations) opt.plan.max_iterations = a->max_iterations;
+  if (wham_node_signals_install() != WHAM_OK) {
+    wham_node_log("cannot install signal handlers");
+    return 1;
+  }
+  char err[512];
+  lcm_t *lcm = wham_node_lcm_create(wham_node_url(url), err, sizeof err);
+  if (!lcm) {
+    wham_node_log("%s", err);
+    return 2;
+  }
+  char *yaml = read_text(a->scene_path);
+  planner_node_report rep;
+  wham_status st = planner_node_run(lcm, &s, yaml, &opt, &rep, err, sizeof err);
+  free(yaml);
+  lcm_destroy(lcm);
+  if (st != WHAM_OK) {
+    wham_node_log("%s", err);
+    return st == WHAM_ERR_INVALID_SCENE ? 2 : 1;
+  }
+  wham_node_log("%s after %d iterations, %d subgoals, path of %d, %.1f ms; plan published %d times%s%s",
+                wham_plan_outcome_name(rep.plan.outcome), rep.plan.iterations, rep.plan.subgoals,
+                rep.plan.path_length, rep.planning_ms, rep.published, rep.acknowledged ? ", acknowledged" : ": ",
+                rep.acknowledged ? "" : err);
+  if (rep.plan.outcome != WHAM_PLAN_FOUND) {
+    wham_node_log("no path to the goal: %s", wham_plan_outcome_name(rep.plan.outcome));
+    return 1;
+  }
+  return rep.acknowledged ? 0 : 1;
+}
