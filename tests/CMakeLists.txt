@@ -190,3 +190,11 @@ add_test(NAME cli_sim_json_keys
                  "-DKEYS=t;object;object.2;joints;joints.1;contacts.0.body;contacts.0.point;contacts.0.normal;contacts.0.p_n;contacts.0.mode"
                  "-DEQUALS=contacts.0.body=palm;contacts.2.body=left;contacts.3.body=right;contacts.0.mode=rolling"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+
+# The processes of a run, end to end (each case on its own private LCM URL).
+find_program(LCM_LOGPLAYER lcm-logplayer PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(LCM_LOGPLAYER lcm-logplayer)
+wham_add_suite(system test_system.c LIBS wham_node)
+target_compile_definitions(test_system PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
+                           LCM_LOGPLAYER="${LCM_LOGPLAYER}")
+add_dependencies(test_system wham-run)

@@ -8,7 +8,7 @@
 
 static const char usage[] =
     "usage: wham-plant SCENE [--mu MU|random] [--seed N] [--realtime] [--duration S]\n"
-    "                  [--drop-commands FRACTION] [--lcm-url URL]\n"
+    "                  [--drop-commands FRACTION] [--resend S] [--lcm-url URL]\n"
     "\n"
     "Simulate the hand and object of SCENE (YAML): publish WHAM_STATE, step on\n"
     "WHAM_COMMAND. In lock-step (the default) one step per command of the current\n"
@@ -25,6 +25,8 @@ static const char usage[] =
     "  --duration S     stop after S seconds of simulated time (default: none)\n"
     "  --drop-commands FRACTION  ignore that share of received commands, chosen\n"
     "                   by the seeded generator (a test of a lossy link)\n"
+    "  --resend S       lock-step: re-send the state after S seconds without its\n"
+    "                   command (default 0.05)\n"
     "  --lcm-url URL    LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)\n"
     "  --help           show this text\n"
     "\n"
@@ -39,7 +41,7 @@ int main(int argc, char **argv) {
   const char *scene_path = NULL, *url = NULL, *mu = NULL;
   bool realtime = false, have_seed = false;
   long long seed = 0;
-  double duration = 0.0, drop = 0.0;
+  double duration = 0.0, drop = 0.0, resend = 0.05;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -57,6 +59,8 @@ int main(int argc, char **argv) {
         have_seed = true;
       } else if (!strcmp(a, "--duration")) {
         if (!wham_cli_parse_double(v, &duration) || duration <= 0) return bad("--duration wants seconds > 0, not", v);
+      } else if (!strcmp(a, "--resend")) {
+        if (!wham_cli_parse_double(v, &resend) || resend <= 0) return bad("--resend wants seconds > 0, not", v);
       } else if (!strcmp(a, "--drop-commands")) {
         if (!wham_cli_parse_double(v, &drop) || drop < 0 || drop >= 1) return bad("--drop-commands wants a fraction in [0, 1), not", v);
       } else {
@@ -82,6 +86,7 @@ int main(int argc, char **argv) {
   opt.realtime = realtime;
   opt.duration = duration;
   opt.drop_commands = drop;
+  opt.resend_s = resend;
   if (have_seed) opt.sim.seed = opt.drop_seed = (uint64_t)seed;
   if (mu && !strcmp(mu, "random")) {
     opt.sim.friction = WHAM_SIM_MU_RANDOM;

@@ -411,7 +411,10 @@ int run_execute(const run_options *o, const wham_scene *s, run_report *r, FILE *
              r->trajectory_verdict);
   }
 stop:
-  stop_all(lcm, o, r, exited, o->grace_s);
+  /* after the end of the run the children stop by themselves; otherwise they would wait for nothing */
+  stop_all(lcm, o, r, exited,
+           (outcome == RUN_GOAL_REACHED || outcome == RUN_GOAL_MISSED || outcome == RUN_NO_PLAN ||
+            outcome == RUN_NO_TRAJECTORY) ? o->grace_s : 0.0);
   wham_node_drain(lcm);
   /* a child that had to be killed after the end is a failure too, not silence */
   if (outcome == RUN_GOAL_REACHED || outcome == RUN_GOAL_MISSED) {
