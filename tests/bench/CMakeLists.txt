@@ -25,3 +25,8 @@ target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}
 add_executable(bench_traj bench_traj.c)
 target_link_libraries(bench_traj PRIVATE wham)
 target_compile_definitions(bench_traj PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+# The whole run through the processes (wall time of wham-run).
+add_executable(bench_run bench_run.c)
+target_compile_definitions(bench_run PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
+                           WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(bench_run wham-run)
