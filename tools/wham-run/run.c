@@ -360,8 +360,11 @@ int run_execute(const run_options *o, const wham_scene *s, run_report *r, FILE *
       int st = r->exit_status[i];
       bool clean = st >= 0 && WIFEXITED(st) && WEXITSTATUS(st) == 0;
       if (i == C_PLANNER && clean) continue; /* its job is done once the plan is acknowledged */
-      /* a child that ended may have said why on the bus just before: read it first */
-      wham_node_drain(lcm);
+      /* a child that ended may have said why on the bus just before: LCM's receive thread may not
+       * have queued it yet, so listen a little before judging */
+      double listen_until = wham_node_monotonic_s() + 0.5;
+      while (!w.end_of_run && wham_node_monotonic_s() < listen_until)
+        if (wham_node_handle(lcm, 10) == WHAM_NODE_STOP) break;
       if (w.end_of_run) break;
       if (i == C_PLANNER && st >= 0 && WIFEXITED(st) && WEXITSTATUS(st) == 1) {
         outcome = r->have_plan && !r->plan_found ? RUN_NO_PLAN : RUN_CHILD_DIED;
