@@ -205,3 +205,27 @@ wham_add_suite(system test_system.c LIBS wham_node)
 target_compile_definitions(test_system PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
                            LCM_LOGPLAYER="${LCM_LOGPLAYER}")
 add_dependencies(test_system wham-run)
+# Bad input to the processes of a run: exit 2 with one message, nothing on stdout.
+set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_negative_mass.yaml)
+set(_ok ${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml)
+foreach(_tool wham-run wham-plant)
+  add_test(NAME cli_${_tool}_bad_scene
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${_tool}> -DINPUT=${_bad} "-DEXPECT_TEXT=mass"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+  add_test(NAME cli_${_tool}_bad_mu
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${_tool}> -DINPUT=${_ok} "-DARGS=--mu -1"
+                   "-DEXPECT_TEXT=--mu" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+add_test(NAME cli_wham-plant_bad_drop
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-plant> -DINPUT=${_ok} "-DARGS=--drop-commands 1.5"
+                 "-DEXPECT_TEXT=--drop-commands" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_wham-trajectory_node_bad_scene
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${_bad} "-DARGS=--node"
+                 "-DEXPECT_TEXT=mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+add_test(NAME cli_wham-trajectory_node_bad_plan_log
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${_ok}
+                 "-DARGS=--plan-log ${CMAKE_CURRENT_BINARY_DIR}/no-such.lcmlog --lcm-url memq://"
+                 "-DEXPECT_TEXT=cannot open the log" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+if(WHAM_SANITIZE)
+  target_compile_definitions(test_system PRIVATE WHAM_SANITIZED)
+endif()

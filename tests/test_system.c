@@ -32,6 +32,20 @@
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
 
+/* The sanitizer build runs Phase 2 an order of magnitude slower: give the runs time. */
+#ifdef WHAM_SANITIZED
+#define RUN_TIMEOUT "1500"
+#define CASE_TIMEOUT 1800
+#else
+#define RUN_TIMEOUT "120"
+#define CASE_TIMEOUT 240
+#endif
+
+/* One loss-free run of the paper scene, made once in main() and shared by
+ * the cases that only read it: its directory and wham-run's exit code. */
+static char clean_dir[128];
+static int clean_code = -1;
+
 /* ---- helpers that know nothing of the code under test ---- */
 
 static void make_tmpdir(char *buf, size_t n, const char *tag) {
@@ -39,9 +53,10 @@ static void make_tmpdir(char *buf, size_t n, const char *tag) {
   ck_assert_ptr_nonnull(mkdtemp(buf));
 }
 
+/* fork + exec with stdout and stderr into files; -1 when fork fails. (No
+ * Check assertion in these two: main() uses them before the suite runs.) */
 static pid_t start(char *const argv[], const char *out_path, const char *err_path) {
   pid_t pid = fork();
-  ck_assert_int_ge(pid, 0);
   if (pid == 0) {
     int o = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int e = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -54,11 +69,13 @@ static pid_t start(char *const argv[], const char *out_path, const char *err_pat
   return pid;
 }
 
+/* The exit code, or -1 when the process could not be waited for or did not exit normally. */
 static int wait_exit(pid_t pid) {
+  if (pid < 0) return -1;
   int st = 0;
-  while (waitpid(pid, &st, 0) < 0) ck_assert_int_eq(errno, EINTR);
-  ck_assert_msg(WIFEXITED(st), "process %d did not exit normally (status 0x%x)", (int)pid, st);
-  return WEXITSTATUS(st);
+  while (waitpid(pid, &st, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 static char *slurp(const char *path) {
@@ -81,6 +98,8 @@ static int run_wham(const char *dir, const char *const *extra, int n_extra) {
   argv[k++] = "--out";
   argv[k++] = (char *)dir;
   argv[k++] = "--no-replay";
+  argv[k++] = "--timeout";
+  argv[k++] = RUN_TIMEOUT;
   for (int i = 0; i < n_extra; i++) argv[k++] = (char *)extra[i];
   argv[k] = NULL;
   char o[600], e[600];
@@ -196,9 +215,8 @@ static int read_pids(const char *dir, pid_t pids[8], char names[8][32]) {
 /* ---- the full run ---- */
 
 START_TEST(full_run_through_processes) {
-  char dir[128];
-  make_tmpdir(dir, sizeof dir, "full");
-  int code = run_wham(dir, NULL, 0);
+  const char *dir = clean_dir;
+  int code = clean_code;
   char path[600];
   snprintf(path, sizeof path, "%s/stdout", dir);
   char *out = slurp(path);
@@ -254,9 +272,8 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
 }
 
 START_TEST(logplayer_replay_yields_every_state_in_order) {
-  char dir[128];
-  make_tmpdir(dir, sizeof dir, "replay");
-  int code = run_wham(dir, NULL, 0);
+  const char *dir = clean_dir;
+  int code = clean_code;
   ck_assert_msg(code == 0 || code == 1, "wham-run exit %d", code);
   char path[600];
   snprintf(path, sizeof path, "%s/run.lcmlog", dir);
@@ -278,6 +295,7 @@ START_TEST(logplayer_replay_yields_every_state_in_order) {
   snprintf(o, sizeof o, "%s/logplayer.out", dir);
   snprintf(e, sizeof e, "%s/logplayer.err", dir);
   pid_t pid = start(argv, o, e);
+  ck_assert_int_gt(pid, 0);
   int st = 0;
   double t0 = wham_node_monotonic_s();
   while (waitpid(pid, &st, WNOHANG) == 0 && wham_node_monotonic_s() - t0 < 30.0) lcm_handle_timeout(lcm, 10);
@@ -308,11 +326,13 @@ static void run_and_kill(const char *victim, int sig, const char *expect) {
   char dir[128];
   make_tmpdir(dir, sizeof dir, "kill");
   /* in real time the run takes 2.5 s of wall clock, long enough to hit it in the middle */
-  char *argv[] = {WHAM_RUN_BIN, SCENE, "--out", dir, "--no-replay", "--plant-arg", "--realtime", NULL};
+  char *argv[] = {WHAM_RUN_BIN, SCENE, "--out", dir, "--no-replay", "--timeout", RUN_TIMEOUT, "--plant-arg",
+                  "--realtime", NULL};
   char o[600], e[600];
   snprintf(o, sizeof o, "%s/stdout", dir);
   snprintf(e, sizeof e, "%s/stderr", dir);
   pid_t run = start(argv, o, e);
+  ck_assert_int_gt(run, 0);
   pid_t pids[8];
   char names[8][32];
   int n = 0;
@@ -346,10 +366,10 @@ END_TEST
 /* ---- a lossy link ---- */
 
 START_TEST(lossy_link_same_final_state) {
-  char d0[128], d1[128];
-  make_tmpdir(d0, sizeof d0, "clean");
+  char d1[128];
+  const char *d0 = clean_dir;
   make_tmpdir(d1, sizeof d1, "lossy");
-  int c0 = run_wham(d0, NULL, 0);
+  int c0 = clean_code;
   /* a short re-send time keeps the test quick: about 500 commands are lost */
   const char *lossy[] = {"--plant-arg", "--drop-commands", "--plant-arg", "0.2",
                          "--plant-arg", "--resend", "--plant-arg", "0.005"};
@@ -407,10 +427,15 @@ static void library_run(const wham_scene *sc, const wham_sim_options *so, int64_
 }
 
 static void compare_with_library(const char *tag, const char *mu) {
-  char dir[128];
-  make_tmpdir(dir, sizeof dir, tag);
-  const char *extra[] = {"--mu", mu};
-  int code = run_wham(dir, mu ? extra : NULL, mu ? 2 : 0);
+  char own[128];
+  const char *dir = clean_dir;
+  int code = clean_code;
+  if (mu) {
+    make_tmpdir(own, sizeof own, tag);
+    const char *extra[] = {"--mu", mu};
+    code = run_wham(own, extra, 2);
+    dir = own;
+  }
   ck_assert_msg(code == 0 || code == 1, "wham-run exit %d", code);
   char path[600];
   snprintf(path, sizeof path, "%s/run.lcmlog", dir);
@@ -545,6 +570,12 @@ START_TEST(state_and_command_round_trip) {
 END_TEST
 
 int main(void) {
+  snprintf(clean_dir, sizeof clean_dir, "/tmp/wham_test_system_clean_XXXXXX");
+  if (!mkdtemp(clean_dir)) {
+    perror("test_system: mkdtemp");
+    return 1;
+  }
+  clean_code = run_wham(clean_dir, NULL, 0);
   Suite *s = suite_create("system");
   TCase *conv = tcase_create("convert");
   tcase_set_timeout(conv, 60);
@@ -552,7 +583,7 @@ int main(void) {
   tcase_add_test(conv, state_and_command_round_trip);
   suite_add_tcase(s, conv);
   TCase *proc = tcase_create("processes");
-  tcase_set_timeout(proc, 240);
+  tcase_set_timeout(proc, CASE_TIMEOUT);
   tcase_add_test(proc, full_run_through_processes);
   tcase_add_test(proc, logplayer_replay_yields_every_state_in_order);
   tcase_add_test(proc, plant_killed_fails_cleanly);

@@ -33,7 +33,7 @@ static const char usage[] =
     "Exit status: 0 stopped normally, 1 the simulator or LCM failed, 2 bad input.\n";
 
 static int bad(const char *what, const char *arg) {
-  fprintf(stderr, "wham-plant: %s '%s'\n%s", what, arg, usage);
+  fprintf(stderr, "wham-plant: %s '%s' (see --help)\n", what, arg);
   return WHAM_EXIT_BAD_INPUT;
 }
 

@@ -33,7 +33,7 @@ static const char usage[] =
     "missed, a process died: the message says which); 2 bad input.\n";
 
 static int bad(const char *what, const char *arg) {
-  fprintf(stderr, "wham-run: %s '%s'\n%s", what, arg, usage);
+  fprintf(stderr, "wham-run: %s '%s' (see --help)\n", what, arg);
   return WHAM_EXIT_BAD_INPUT;
 }
 

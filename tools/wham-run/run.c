@@ -183,7 +183,8 @@ static void stop_all(lcm_t *lcm, const run_options *o, run_report *r, bool exite
     if (phase > 0)
       for (int i = 0; i < N_CHILD; i++)
         if (r->pids[i] > 0 && !exited[i]) kill(r->pids[i], phase == 1 ? SIGTERM : SIGKILL);
-    double until = wham_node_monotonic_s() + (phase == 2 ? 10.0 : grace_s);
+    /* first wait: as long as the caller says; after SIGTERM: o->grace_s for a clean exit */
+    double until = wham_node_monotonic_s() + (phase == 0 ? grace_s : (phase == 1 ? o->grace_s : 10.0));
     for (;;) {
       reap(r, exited);
       if (all_exited(r, exited)) return;
@@ -193,7 +194,6 @@ static void stop_all(lcm_t *lcm, const run_options *o, run_report *r, bool exite
       usleep(5000);
     }
   }
-  (void)o;
   /* SIGKILL cannot be refused: wait for what is left */
   for (int i = 0; i < N_CHILD; i++)
     if (r->pids[i] > 0 && !exited[i]) {
