@@ -187,13 +187,12 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
   wham_status result = WHAM_OK;
   n.hb = wham_heartbeat_create(lcm, "wham-trajectory", 0.5);
   lcm_subscription_t *sp = lcm_subscribe(lcm, WHAM_CHANNEL_PLAN, on_plan, &n);
-  lcm_subscription_t *ss = lcm_subscribe(lcm, WHAM_CHANNEL_STATE, on_state, &n);
-  if (!n.hb || !sp || !ss) {
+  lcm_subscription_t *ss = NULL;
+  if (!n.hb || !sp) {
     snprintf(err, err_size, "cannot set up the heartbeat or subscribe");
     result = WHAM_ERR_IO;
     goto done;
   }
-  lcm_subscription_set_queue_capacity(ss, 1000);
   wham_heartbeat_set(n.hb, WHAM_STATUS_T_STATE_STARTING, 0, "waiting for the plan");
   if (opt->plan_log) {
     if (!plan_from_log(opt->plan_log, &n.plan, err, err_size)) {
@@ -223,8 +222,16 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
     wham_convert_trajectory_release(&tm);
   }
   rep->end_tick = (int64_t)ceil((wham_traj_duration(n.tr) + opt->settle_s) / n.plant_dt - 1e-9);
+  /* subscribe to the states only now: the plant re-sends its state while it waits, and a backlog
+   * of those re-sends from the time Phase 2 took would each be answered in vain */
+  ss = lcm_subscribe(lcm, WHAM_CHANNEL_STATE, on_state, &n);
+  if (!ss) {
+    snprintf(err, err_size, "cannot subscribe to %s", WHAM_CHANNEL_STATE);
+    result = WHAM_ERR_IO;
+    goto done;
+  }
+  lcm_subscription_set_queue_capacity(ss, 1000);
   n.last_state = wham_node_monotonic_s();
-  /* states that came before the trajectory was ready are answered when the plant re-sends them */
   while (!n.ended) {
     if (wham_node_monotonic_s() - n.last_state > opt->state_timeout_s) {
       snprintf(err, err_size, "no state from the plant for %.1f s (last tick %lld)", opt->state_timeout_s,
