@@ -203,6 +203,8 @@ find_program(LCM_LOGPLAYER lcm-logplayer PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(LCM_LOGPLAYER lcm-logplayer)
 wham_add_suite(system test_system.c LIBS wham_node)
 target_compile_definitions(test_system PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
+                           WHAM_PLANT_BIN="$<TARGET_FILE:wham-plant>"
+                           WHAM_TRAJECTORY_BIN="$<TARGET_FILE:wham-trajectory>"
                            LCM_LOGPLAYER="${LCM_LOGPLAYER}")
 add_dependencies(test_system wham-run)
 # Bad input to the processes of a run: exit 2 with one message, nothing on stdout.

@@ -461,6 +461,78 @@ END_TEST
 START_TEST(processes_equal_library_random_mu) { compare_with_library("lib_random", "random"); }
 END_TEST
 
+
+/* ---- wham-trajectory with the plan from a log ---- */
+
+typedef struct last_heard {
+  int64_t tick;
+  double q[5];
+} last_heard;
+
+static void on_last_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  (void)channel;
+  last_heard *h = user;
+  wham_state_t m;
+  if (wham_msg_decode(&wham_msg_state, rbuf->data, rbuf->data_size, &m) != WHAM_OK) return;
+  if (m.tick >= h->tick) {
+    h->tick = m.tick;
+    double q[5] = {m.q.x, m.q.y, m.q.phi, m.q.theta[0], m.q.theta[1]};
+    memcpy(h->q, q, sizeof q);
+  }
+  wham_msg_release(&wham_msg_state, &m);
+}
+
+START_TEST(plan_from_log_gives_the_same_run) {
+  char path[600];
+  snprintf(path, sizeof path, "%s/run.lcmlog", clean_dir);
+  log_summary L = read_log(path);
+  const log_state *f = last_state(&L);
+  ck_assert_ptr_nonnull(f);
+  char url[160];
+  ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
+  char err[256];
+  lcm_t *lcm = wham_node_lcm_create(url, err, sizeof err);
+  ck_assert_msg(lcm != NULL, "%s", err);
+  last_heard h = {-1, {0}};
+  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATE, on_last_state, &h);
+  lcm_subscription_set_queue_capacity(sub, 100000);
+  char dir[128];
+  make_tmpdir(dir, sizeof dir, "planlog");
+  char po[600], pe[600], to[600], te[600];
+  snprintf(po, sizeof po, "%s/plant.out", dir);
+  snprintf(pe, sizeof pe, "%s/plant.err", dir);
+  snprintf(to, sizeof to, "%s/traj.out", dir);
+  snprintf(te, sizeof te, "%s/traj.err", dir);
+  char *plant[] = {WHAM_PLANT_BIN, SCENE, "--lcm-url", url, NULL};
+  char *traj[] = {WHAM_TRAJECTORY_BIN, SCENE, "--lcm-url", url, "--plan-log", path, NULL};
+  pid_t pp = start(plant, po, pe), tp = start(traj, to, te);
+  ck_assert(pp > 0 && tp > 0);
+  int st = 0;
+  while (waitpid(tp, &st, WNOHANG) == 0) lcm_handle_timeout(lcm, 10);
+  int pcode = -1;
+  double t_end = wham_node_monotonic_s() + 5.0;
+  while (wham_node_monotonic_s() < t_end) {
+    lcm_handle_timeout(lcm, 10);
+    int ps = 0;
+    if (waitpid(pp, &ps, WNOHANG) == pp) {
+      pcode = WIFEXITED(ps) ? WEXITSTATUS(ps) : -1;
+      break;
+    }
+  }
+  if (pcode < 0) {
+    kill(pp, SIGKILL);
+    waitpid(pp, NULL, 0);
+  }
+  lcm_unsubscribe(lcm, sub);
+  lcm_destroy(lcm);
+  ck_assert_msg(pcode == 0, "wham-plant did not stop by itself at the end of the run: %s", slurp(pe));
+  ck_assert_msg(WIFEXITED(st) && WEXITSTATUS(st) == (unsigned)clean_code, "wham-trajectory: %s", slurp(te));
+  ck_assert_int_eq(h.tick, f->tick);
+  for (int i = 0; i < 5; i++) ck_assert_msg(h.q[i] == f->q[i], "q[%d]: %.17g vs %.17g", i, h.q[i], f->q[i]);
+  free(L.states);
+}
+END_TEST
+
 /* ---- conversions ---- */
 
 /* The path rebuilt from an encoded and decoded plan message is the planner's. */
@@ -591,6 +663,7 @@ int main(void) {
   tcase_add_test(proc, lossy_link_same_final_state);
   tcase_add_test(proc, processes_equal_library_nominal_mu);
   tcase_add_test(proc, processes_equal_library_random_mu);
+  tcase_add_test(proc, plan_from_log_gives_the_same_run);
   suite_add_tcase(s, proc);
   SRunner *r = srunner_create(s);
   srunner_run_all(r, CK_NORMAL);
