@@ -19,7 +19,6 @@ wham_add_tool(wham-trajectory wham-trajectory/main.c wham-trajectory/traj_tool.c
 
 add_subdirectory(node)
 wham_add_tool(wham-logger wham-logger/main.c LIBS wham_node)
-install(TARGETS wham-inspect wham-logger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The pictures of a run (scene, subgoals, network, torque, angle, motion),
 # drawn with cairo from plain structs; wham-replay calls it.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
@@ -35,4 +34,16 @@ add_library(wham_replay STATIC replay/replay.c replay/replay_summary.c replay/re
 target_include_directories(wham_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
 target_link_libraries(wham_replay PUBLIC wham_draw wham_node wham_cli)
 wham_add_tool(wham-replay wham-replay/main.c LIBS wham_replay)
-install(TARGETS wham-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+wham_add_tool(wham-plant wham-plant/main.c wham-plant/plant_node.c LIBS wham_node wham_cli)
+# Process mode of wham-trajectory and wham-planner (--lcm-url): publishing and the controller.
+target_sources(wham-trajectory PRIVATE wham-trajectory/traj_node.c)
+target_link_libraries(wham-trajectory PRIVATE wham_node)
+target_sources(wham-planner PRIVATE wham-planner/planner_node.c)
+target_link_libraries(wham-planner PRIVATE wham_node)
+wham_add_tool(wham-run wham-run/main.c wham-run/run.c LIBS wham_node wham_cli)
+add_dependencies(wham-run wham-logger wham-plant wham-trajectory wham-planner wham-replay)
+
+install(TARGETS wham-inspect wham-lcp wham-sim wham-planner wham-trajectory wham-plant wham-run
+                wham-logger wham-replay
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -46,3 +46,8 @@ endif()
 add_executable(bench_replay bench_replay.c)
 target_link_libraries(bench_replay PRIVATE wham_replay)
 target_compile_definitions(bench_replay PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+# The whole run through the processes (wall time of wham-run).
+add_executable(bench_run bench_run.c)
+target_compile_definitions(bench_run PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
+                           WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(bench_run wham-run)
