@@ -246,3 +246,12 @@ add_test(NAME cli_wham-trajectory_node_bad_plan_log
 if(WHAM_SANITIZE)
   target_compile_definitions(test_system PRIVATE WHAM_SANITIZED)
 endif()
+
+# The README's first command leaves the pictures in its out directory, and
+# the log it writes re-simulates exactly.
+add_test(NAME run_leaves_pictures_and_verifies
+         COMMAND ${CMAKE_COMMAND} -DRUN=$<TARGET_FILE:wham-run> -DREPLAY=$<TARGET_FILE:wham-replay>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run_out
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_leaves_pictures.cmake)
+set_tests_properties(run_leaves_pictures_and_verifies PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/data/replay/lsan.supp")

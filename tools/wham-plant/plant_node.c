@@ -50,6 +50,9 @@ typedef struct plant {
   bool failed;
   char *err;
   size_t err_size;
+  /* The plant's friction and step, in every running heartbeat, so that a
+   * log says how to re-simulate it (wham-replay --verify reads it). */
+  char setting[160];
 } plant;
 
 static void publish_state(plant *p) {
@@ -127,7 +130,7 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
   if (!step(p, tau)) return;
   p->last_command_tick = tick;
   publish_state(p);
-  wham_heartbeat_set(p->hb, WHAM_STATUS_T_STATE_RUNNING, p->rep->ticks, NULL);
+  wham_heartbeat_set(p->hb, WHAM_STATUS_T_STATE_RUNNING, p->rep->ticks, p->setting);
 }
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
@@ -180,7 +183,12 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
   }
   /* Commands arrive one per tick; a deep queue only matters when this process stalls. */
   lcm_subscription_set_queue_capacity(sc, 1000);
-  wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, 0, NULL);
+  if (opt->sim.friction == WHAM_SIM_MU_RANDOM)
+    snprintf(p.setting, sizeof p.setting, "stepping friction=random seed=%llu dt=%.17g",
+             (unsigned long long)opt->sim.seed, opt->sim.dt);
+  else
+    snprintf(p.setting, sizeof p.setting, "stepping mu=%.17g dt=%.17g", opt->sim.mu, opt->sim.dt);
+  wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, 0, p.setting);
   publish_state(&p);
   double next_step = wham_node_monotonic_s() + opt->sim.dt;
   for (;;) {
@@ -219,7 +227,7 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
         k++;
       }
       if (now >= next_step) next_step = now + opt->sim.dt;
-      wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, rep->ticks, NULL);
+      wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, rep->ticks, p.setting);
     } else if (now - p.last_publish >= opt->resend_s) {
       publish_state(&p);
     }
