@@ -1,6 +1,8 @@
 /* Process plumbing shared by the wham processes. */
 #include "wham_node.h"
 
+#include "cli.h"
+
 #include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -278,22 +280,12 @@ void wham_node_log(const char *fmt, ...) {
 
 /* ---- argument parsing ---- */
 
-bool wham_node_parse_double(const char *s, double *out) {
-  if (!s || !*s) return false;
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (*end || errno == ERANGE || !isfinite(v)) return false;
-  *out = v;
-  return true;
-}
+/* The tools' one number parser (tools/common/cli.h) serves the processes too. */
+bool wham_node_parse_double(const char *s, double *out) { return wham_cli_parse_double(s, out); }
 
 bool wham_node_parse_int64(const char *s, int64_t *out) {
-  if (!s || !*s) return false;
-  char *end;
-  errno = 0;
-  long long v = strtoll(s, &end, 10);
-  if (*end || errno == ERANGE) return false;
+  long long v;
+  if (!wham_cli_parse_int(s, INT64_MIN, INT64_MAX, &v)) return false;
   *out = (int64_t)v;
   return true;
 }
