@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "replay.h"
+#include "wham_convert.h"
 #include "wham/plan.h"
 #include "wham/sim.h"
 #include "wham/traj.h"
@@ -46,25 +47,6 @@ static void put(const char *channel, const wham_msg_type *type, const void *msg)
   free(buf);
 }
 
-static wham_contact_t contact_msg(const wham_contact *c) {
-  wham_contact_t m;
-  memset(&m, 0, sizeof m);
-  m.body = (int8_t)c->body;
-  m.kind = (int8_t)c->kind;
-  m.point[0] = c->point.x;
-  m.point[1] = c->point.y;
-  m.normal[0] = c->normal.x;
-  m.normal[1] = c->normal.y;
-  m.gap = c->gap;
-  m.mode = WHAM_CONTACT_T_MODE_UNKNOWN;
-  return m;
-}
-
-static wham_config_t config_msg(const wham_config *q) {
-  wham_config_t m = {0, q->x, q->y, q->phi, {q->theta[0], q->theta[1]}};
-  return m;
-}
-
 static char *read_text(const char *path) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
@@ -77,9 +59,6 @@ static char *read_text(const char *path) {
   fclose(f);
   return s;
 }
-
-static double lo_of(wham_torque_range r) { return r.empty ? NAN : r.lo; }
-static double hi_of(wham_torque_range r) { return r.empty ? NAN : r.hi; }
 
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "/tmp/wham_bench_replay";
@@ -114,27 +93,16 @@ int main(int argc, char **argv) {
   }
   double plan_ms = 1e3 * (now_s() - t0);
   int ns = wham_planner_subgoal_count(p), np = 0;
-  const int *path = wham_planner_path(p, &np);
-  wham_subgoal_t *sg = calloc((size_t)ns, sizeof *sg);
-  wham_contact_t *sgc = calloc((size_t)ns * WHAM_PLAN_MAX_CONTACTS, sizeof *sgc);
-  for (int i = 0; i < ns; i++) {
-    const wham_subgoal *g = wham_planner_subgoal(p, i);
-    sg[i].id = g->id;
-    sg[i].parent = g->parent;
-    sg[i].kind = g->kind == WHAM_SUBGOAL_Y ? WHAM_SUBGOAL_T_KIND_Y : WHAM_SUBGOAL_T_KIND_X;
-    sg[i].config = config_msg(&g->q);
-    sg[i].num_contacts = g->n_contacts;
-    sg[i].contacts = sgc + (size_t)i * WHAM_PLAN_MAX_CONTACTS;
-    for (int c = 0; c < g->n_contacts; c++) sg[i].contacts[c] = contact_msg(&g->contacts[c]);
-    sg[i].vel_finger = (int8_t)(g->finger < 0 ? -1 : g->finger);
-    sg[i].direction = (int8_t)g->direction;
-    sg[i].edge_kind = g->parent < 0                 ? WHAM_SUBGOAL_T_EDGE_ROOT
-                      : g->mode == WHAM_EDGE_CAGING ? WHAM_SUBGOAL_T_EDGE_CAGING
-                                                    : WHAM_SUBGOAL_T_EDGE_QUASI_STATIC;
-  }
+  wham_planner_path(p, &np);
   utime += 1000;
-  wham_plan_t pm = {utime, s.name, (int64_t)po.seed, 1, pr.iterations, plan_ms, ns, sg, np, (int32_t *)path};
+  wham_plan_t pm;
+  if (wham_convert_plan_to_msg(p, s.name, po.seed, plan_ms, &pm) != WHAM_OK) {
+    fprintf(stderr, "bench_replay: the plan does not fit a message\n");
+    return 1;
+  }
+  pm.utime = utime;
   put(WHAM_CHANNEL_PLAN, &wham_msg_plan, &pm);
+  wham_convert_plan_release(&pm);
 
   /* Phase 2 */
   wham_traj *tr = NULL;
@@ -144,30 +112,15 @@ int main(int argc, char **argv) {
     return 1;
   }
   int n = wham_traj_sample_count(tr);
-  wham_traj_options to = wham_traj_options_of(tr);
-  double *col[11];
-  for (int k = 0; k < 11; k++) col[k] = malloc((size_t)n * sizeof(double));
-  int8_t *mode = malloc((size_t)n);
-  for (int i = 0; i < n; i++) {
-    const wham_traj_sample *x = wham_traj_sample_at(tr, i);
-    col[0][i] = x->t;
-    col[1][i] = x->theta_v;
-    col[2][i] = x->theta_v_dot;
-    col[3][i] = x->tau_t;
-    mode[i] = (int8_t)x->mode;
-    col[4][i] = lo_of(x->range_mu_min);
-    col[5][i] = hi_of(x->range_mu_min);
-    col[6][i] = lo_of(x->range_mu_max);
-    col[7][i] = hi_of(x->range_mu_max);
-    col[8][i] = lo_of(x->intersection);
-    col[9][i] = hi_of(x->intersection);
-  }
-  int vf = wham_traj_sample_at(tr, 0)->vel_finger;
   utime += 1000;
-  wham_trajectory_t tm = {utime, s.name, (int8_t)vf, to.dt, s.finger[1 - vf].torque_limit, n,
-                          col[0], col[1], col[2], col[3], mode, col[4], col[5], col[6], col[7],
-                          col[8], col[9]};
+  wham_trajectory_t tm;
+  if (wham_convert_trajectory_to_msg(tr, &s, &tm) != WHAM_OK) {
+    fprintf(stderr, "bench_replay: the trajectory does not fit a message\n");
+    return 1;
+  }
+  tm.utime = utime;
   put(WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &tm);
+  wham_convert_trajectory_release(&tm);
 
   /* the plant, stepped by the controller */
   wham_sim_options so = wham_sim_options_default(&s);
@@ -184,20 +137,10 @@ int main(int argc, char **argv) {
     const wham_sim_contact *sc = NULL;
     int nc = wham_sim_contacts(sim, &sc);
     wham_contact_t cm[WHAM_MAX_CONTACTS];
-    for (int i = 0; i < nc; i++) {
-      cm[i] = contact_msg(&sc[i].contact);
-      cm[i].p_n = sc[i].p_n;
-    }
     wham_state_t sm2;
     memset(&sm2, 0, sizeof sm2);
+    wham_convert_state_to_msg(&st, sc, nc, cm, WHAM_MAX_CONTACTS, &sm2);
     sm2.utime = utime;
-    sm2.tick = (int64_t)st.tick;
-    sm2.t = st.t;
-    sm2.q = config_msg(&st.q);
-    memcpy(sm2.qd_object, st.x_dot, sizeof sm2.qd_object);
-    memcpy(sm2.theta_dot, st.theta_dot, sizeof sm2.theta_dot);
-    sm2.num_contacts = nc;
-    sm2.contacts = cm;
     sm2.last_command_tick = k - 1;
     put(WHAM_CHANNEL_STATE, &wham_msg_state, &sm2);
     if (k == ticks) break;
@@ -258,10 +201,6 @@ int main(int argc, char **argv) {
   wham_replay_destroy(r);
   wham_traj_destroy(tr);
   wham_planner_destroy(p);
-  for (int c = 0; c < 11; c++) free(col[c]);
-  free(mode);
-  free(sg);
-  free(sgc);
   free(text);
   return v.outcome == WHAM_REPLAY_VERIFY_MATCH ? 0 : 1;
 }
