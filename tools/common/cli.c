@@ -53,3 +53,17 @@ void wham_cli_print_error(const char *tool, const wham_error *err) {
   else
     fprintf(stderr, "%s: %s: %s\n", tool, err->file, err->message);
 }
+
+int wham_cli_scene_arg(const char *tool, const char *arg, const char **scene, void (*usage)(FILE *)) {
+  if (arg[0] == '-' && arg[1]) {
+    fprintf(stderr, "%s: unknown or incomplete option '%s'\n", tool, arg);
+    if (usage) usage(stderr);
+    return WHAM_EXIT_BAD_INPUT;
+  }
+  if (*scene) {
+    fprintf(stderr, "%s: more than one scene given ('%s')\n", tool, arg);
+    return WHAM_EXIT_BAD_INPUT;
+  }
+  *scene = arg;
+  return 0;
+}

@@ -57,15 +57,9 @@ int main(int argc, char **argv) {
         fprintf(stderr, "wham-inspect: --margin wants a positive number of metres, got '%s'\n", argv[i]);
         return WHAM_EXIT_BAD_INPUT;
       }
-    } else if (arg[0] == '-' && arg[1]) {
-      fprintf(stderr, "wham-inspect: unknown or incomplete option '%s'\n", arg);
-      usage(stderr);
-      return WHAM_EXIT_BAD_INPUT;
-    } else if (!a.scene_path) {
-      a.scene_path = arg;
     } else {
-      fprintf(stderr, "wham-inspect: more than one scene given ('%s')\n", arg);
-      return WHAM_EXIT_BAD_INPUT;
+      int rc = wham_cli_scene_arg("wham-inspect", arg, &a.scene_path, usage);
+      if (rc) return rc;
     }
   }
   if (!a.scene_path) {

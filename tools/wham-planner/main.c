@@ -59,15 +59,9 @@ int main(int argc, char **argv) {
       }
       a.have_max_iterations = true;
       a.max_iterations = (int)v;
-    } else if (arg[0] == '-' && arg[1]) {
-      fprintf(stderr, "wham-planner: unknown or incomplete option '%s'\n", arg);
-      usage(stderr);
-      return WHAM_EXIT_BAD_INPUT;
-    } else if (!a.scene_path) {
-      a.scene_path = arg;
     } else {
-      fprintf(stderr, "wham-planner: more than one scene given ('%s')\n", arg);
-      return WHAM_EXIT_BAD_INPUT;
+      int rc = wham_cli_scene_arg("wham-planner", arg, &a.scene_path, usage);
+      if (rc) return rc;
     }
   }
   if (!a.scene_path) {
