@@ -41,6 +41,7 @@
  * continues from that basis with the covering vector d = B 1 (so that z0's
  * column in the basis' coordinates is -1 on every complementarity row), and
  * if that does not end in a solution the problem is solved again cold. */
+#include "wham/alloc.h"
 #include "wham/lcp.h"
 
 #include <klu.h>
@@ -143,14 +144,14 @@ const char *wham_lcp_outcome_name(wham_lcp_outcome o) {
 
 wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   if (n_max < 0) return NULL;
-  wham_lcp_workspace *ws = calloc(1, sizeof *ws);
+  wham_lcp_workspace *ws = wham_calloc(1, sizeof *ws);
   if (!ws) return NULL;
   ws->n_max = n_max;
   ws->dense_cap = n_max < DENSE_CAP ? n_max : DENSE_CAP;
   size_t nv = (size_t)(n_max > 0 ? n_max : 1);
   size_t nd = (size_t)(ws->dense_cap > 0 ? ws->dense_cap : 1);
   int ok = 1;
-#define ALLOC(p, cnt) do { (p) = calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
+#define ALLOC(p, cnt) do { (p) = wham_calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
   ALLOC(ws->LU, nd * nd);
@@ -190,14 +191,14 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  free(ws->Mc); free(ws->Binv); free(ws->Dp); free(ws->Di); free(ws->LU); free(ws->perm);
-  free(ws->xB); free(ws->col); free(ws->tmp); free(ws->row1); free(ws->row2);
-  free(ws->dvec); free(ws->zf); free(ws->wf); free(ws->qf); free(ws->ray); free(ws->absrow);
-  free(ws->head); free(ws->pos); free(ws->cand);
-  free(ws->Bp); free(ws->Bi); free(ws->Bx);
-  free(ws->eta.r); free(ws->eta.piv); free(ws->eta.start); free(ws->eta.idx); free(ws->eta.val);
-  free(ws->Sp); free(ws->Si); free(ws->Sx);
-  free(ws);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->Dp); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
+  wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow);
+  wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
+  wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
+  wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.idx); wham_free(ws->eta.val);
+  wham_free(ws->Sp); wham_free(ws->Si); wham_free(ws->Sx);
+  wham_free(ws);
 }
 
 const double *wham_lcp_workspace_ray(const wham_lcp_workspace *ws, double *z0) {
@@ -345,10 +346,10 @@ static void dense_invert(wham_lcp_workspace *ws) {
 static int grow_pair(int **ip, double **dp, int *cap, int need) {
   if (need <= *cap) return 0;
   int nc = need + need / 2 + 16;
-  int *ni = realloc(*ip, sizeof *ni * (size_t)nc);
+  int *ni = wham_realloc(*ip, sizeof *ni * (size_t)nc);
   if (!ni) return -1;
   *ip = ni;
-  double *nd = realloc(*dp, sizeof *nd * (size_t)nc);
+  double *nd = wham_realloc(*dp, sizeof *nd * (size_t)nc);
   if (!nd) return -1;
   *dp = nd;
   *cap = nc;
@@ -369,7 +370,7 @@ static int sparse_factor(wham_lcp_workspace *ws) {
     else nnz += 1;
   }
   if (grow_pair(&ws->Bi, &ws->Bx, &ws->B_cap, nnz + 1)) return WHAM_ERR_NO_MEMORY;
-  int *np = realloc(ws->Bp, sizeof *np * (size_t)(N + 1));
+  int *np = wham_realloc(ws->Bp, sizeof *np * (size_t)(N + 1));
   if (!np) return WHAM_ERR_NO_MEMORY;
   ws->Bp = np;
   int k = 0;
@@ -440,13 +441,13 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
   eta_file *E = &ws->eta;
   if (E->count + 2 > E->cap) {
     int nc = 2 * E->cap + 16;
-    int *nr = realloc(E->r, sizeof *nr * (size_t)nc);
+    int *nr = wham_realloc(E->r, sizeof *nr * (size_t)nc);
     if (!nr) return WHAM_ERR_NO_MEMORY;
     E->r = nr;
-    double *npv = realloc(E->piv, sizeof *npv * (size_t)nc);
+    double *npv = wham_realloc(E->piv, sizeof *npv * (size_t)nc);
     if (!npv) return WHAM_ERR_NO_MEMORY;
     E->piv = npv;
-    int *ns = realloc(E->start, sizeof *ns * (size_t)(nc + 1));
+    int *ns = wham_realloc(E->start, sizeof *ns * (size_t)(nc + 1));
     if (!ns) return WHAM_ERR_NO_MEMORY;
     E->start = ns;
     E->cap = nc;
@@ -1245,7 +1246,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     /* a dense input on the sparse back end: compress it */
     int need = (int)nnz + 1;
     if (grow_pair(&ws->Si, &ws->Sx, &ws->S_cap, need)) return WHAM_ERR_NO_MEMORY;
-    int *sp = realloc(ws->Sp, sizeof *sp * (size_t)(N + 1));
+    int *sp = wham_realloc(ws->Sp, sizeof *sp * (size_t)(N + 1));
     if (!sp) return WHAM_ERR_NO_MEMORY;
     ws->Sp = sp;
     int k = 0;
@@ -1320,7 +1321,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
 double wham_lcp_residual(const wham_lcp *p, const double *z) {
   if (!p || !z || !p->q || p->n < 0 || p->nfree < 0 || (!p->M && !(p->Mp && p->Mi && p->Mx))) return NAN;
   int N = p->n + p->nfree;
-  double *w = malloc(sizeof *w * (size_t)(N > 0 ? N : 1));
+  double *w = wham_malloc(sizeof *w * (size_t)(N > 0 ? N : 1));
   if (!w) return NAN;
   for (int i = 0; i < N; i++) w[i] = p->q[i];
   for (int j = 0; j < N; j++) {
@@ -1335,6 +1336,6 @@ double wham_lcp_residual(const wham_lcp *p, const double *z) {
     double r = i < p->nfree ? fabs(w[i]) : fabs(dmin(z[i], w[i]));
     if (!(r <= res)) res = r;
   }
-  free(w);
+  wham_free(w);
   return res;
 }

@@ -1,5 +1,6 @@
 /* lcp_io.c: reading LCPs from wham's text format and Siconos numerics' .dat
  * files into a wham_lcp_set. */
+#include "wham/alloc.h"
 #include "wham/lcp.h"
 
 #include <errno.h>
@@ -111,18 +112,18 @@ static int read_int(cursor *c, int comments, int *v, const char *what, int lo, i
 }
 
 static void entry_free(entry *e) {
-  free(e->M);
-  free(e->Mx);
-  free(e->q);
-  free(e->Mp);
-  free(e->Mi);
+  wham_free(e->M);
+  wham_free(e->Mx);
+  wham_free(e->q);
+  wham_free(e->Mp);
+  wham_free(e->Mi);
 }
 
 void wham_lcp_set_destroy(wham_lcp_set *s) {
   if (!s) return;
   for (int i = 0; i < s->count; i++) entry_free(&s->e[i]);
-  free(s->e);
-  free(s);
+  wham_free(s->e);
+  wham_free(s);
 }
 
 int wham_lcp_set_count(const wham_lcp_set *s) { return s ? s->count : 0; }
@@ -140,7 +141,7 @@ const char *wham_lcp_set_name(const wham_lcp_set *s, int i) {
 static entry *push(wham_lcp_set *s) {
   if (s->count == s->cap) {
     int nc = 2 * s->cap + 4;
-    entry *ne = realloc(s->e, sizeof *ne * (size_t)nc);
+    entry *ne = wham_realloc(s->e, sizeof *ne * (size_t)nc);
     if (!ne) return NULL;
     s->e = ne;
     s->cap = nc;
@@ -152,14 +153,14 @@ static entry *push(wham_lcp_set *s) {
 
 /* Triplets (possibly repeated) to CSC with duplicates summed. */
 static int triplets_to_csc(entry *e, int n, int nnz, const int *ti, const int *tj, const double *tv) {
-  e->Mp = calloc((size_t)n + 1, sizeof *e->Mp);
-  e->Mi = malloc(sizeof *e->Mi * (size_t)(nnz > 0 ? nnz : 1));
-  e->Mx = malloc(sizeof *e->Mx * (size_t)(nnz > 0 ? nnz : 1));
-  int *next = malloc(sizeof *next * (size_t)(n > 0 ? n : 1));
-  int *mark = malloc(sizeof *mark * (size_t)(n > 0 ? n : 1));
+  e->Mp = wham_calloc((size_t)n + 1, sizeof *e->Mp);
+  e->Mi = wham_malloc(sizeof *e->Mi * (size_t)(nnz > 0 ? nnz : 1));
+  e->Mx = wham_malloc(sizeof *e->Mx * (size_t)(nnz > 0 ? nnz : 1));
+  int *next = wham_malloc(sizeof *next * (size_t)(n > 0 ? n : 1));
+  int *mark = wham_malloc(sizeof *mark * (size_t)(n > 0 ? n : 1));
   if (!e->Mp || !e->Mi || !e->Mx || !next || !mark) {
-    free(next);
-    free(mark);
+    wham_free(next);
+    wham_free(mark);
     return -1;
   }
   for (int k = 0; k < nnz; k++) e->Mp[tj[k] + 1]++;
@@ -188,8 +189,8 @@ static int triplets_to_csc(entry *e, int n, int nnz, const int *ti, const int *t
     e->Mp[j] = start;
   }
   e->Mp[n] = out;
-  free(next);
-  free(mark);
+  wham_free(next);
+  wham_free(mark);
   return 0;
 }
 
@@ -209,17 +210,17 @@ static int read_text(cursor *c, wham_lcp_set *s) {
     entry *e = push(s);
     if (!e) { fail(c, "out of memory"); return -1; }
     snprintf(e->name, sizeof e->name, "%s", name);
-    e->q = malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
+    e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
     if (!e->q) { fail(c, "out of memory"); return -1; }
     if (nnz < 0) {
-      e->M = malloc(sizeof *e->M * ((size_t)n * (size_t)n > 0 ? (size_t)n * (size_t)n : 1));
+      e->M = wham_malloc(sizeof *e->M * ((size_t)n * (size_t)n > 0 ? (size_t)n * (size_t)n : 1));
       if (!e->M) { fail(c, "out of memory"); return -1; }
       for (size_t k = 0; k < (size_t)n * (size_t)n; k++)
         if (read_num(c, 1, &e->M[k], "an entry of M")) return -1;
     } else {
-      int *ti = malloc(sizeof *ti * (size_t)(nnz > 0 ? nnz : 1));
-      int *tj = malloc(sizeof *tj * (size_t)(nnz > 0 ? nnz : 1));
-      double *tv = malloc(sizeof *tv * (size_t)(nnz > 0 ? nnz : 1));
+      int *ti = wham_malloc(sizeof *ti * (size_t)(nnz > 0 ? nnz : 1));
+      int *tj = wham_malloc(sizeof *tj * (size_t)(nnz > 0 ? nnz : 1));
+      double *tv = wham_malloc(sizeof *tv * (size_t)(nnz > 0 ? nnz : 1));
       int bad = !ti || !tj || !tv;
       if (bad) fail(c, "out of memory");
       for (int k = 0; k < nnz && !bad; k++) {
@@ -231,9 +232,9 @@ static int read_text(cursor *c, wham_lcp_set *s) {
         fail(c, "out of memory");
         bad = 1;
       }
-      free(ti);
-      free(tj);
-      free(tv);
+      wham_free(ti);
+      wham_free(tj);
+      wham_free(tv);
       if (bad) return -1;
     }
     for (int k = 0; k < n; k++)
@@ -262,8 +263,8 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   const char *base = strrchr(c->path, '/');
   snprintf(e->name, sizeof e->name, "%s", base ? base + 1 : c->path);
   size_t nn = (size_t)n * (size_t)n;
-  e->M = calloc(nn > 0 ? nn : 1, sizeof *e->M);
-  e->q = malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
+  e->M = wham_calloc(nn > 0 ? nn : 1, sizeof *e->M);
+  e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
   if (!e->M || !e->q) { fail(c, "out of memory"); return -1; }
   if (storage == 0) {
     int r, k;
@@ -279,7 +280,7 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
         read_int(c, 0, &bn0, "the number of block rows", 1, n) ||
         read_int(c, 0, &bn1, "the number of block columns", 1, n))
       return -1;
-    int *bs0 = malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = malloc(sizeof *bs1 * (size_t)(bn1 + 1));
+    int *bs0 = wham_malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = wham_malloc(sizeof *bs1 * (size_t)(bn1 + 1));
     int *i1 = NULL, *i2 = NULL;
     int bad = !bs0 || !bs1;
     if (bad) fail(c, "out of memory");
@@ -293,8 +294,8 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
     int f1 = 0, f2 = 0;
     if (!bad) bad = read_int(c, 0, &f1, "filled1", bn0 + 1, bn0 + 1) || read_int(c, 0, &f2, "filled2", nb, nb);
     if (!bad) {
-      i1 = malloc(sizeof *i1 * (size_t)f1);
-      i2 = malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
+      i1 = wham_malloc(sizeof *i1 * (size_t)f1);
+      i2 = wham_malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
       if (!i1 || !i2) { fail(c, "out of memory"); bad = 1; }
     }
     for (int i = 0; i < f1 && !bad; i++) bad = read_int(c, 0, &i1[i], "a block row pointer", 0, nb);
@@ -310,10 +311,10 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
           for (int i = r0; i < r1 && !bad; i++) bad = read_num(c, 0, &e->M[(size_t)i * n + j], "a block entry");
       }
     }
-    free(bs0);
-    free(bs1);
-    free(i1);
-    free(i2);
+    wham_free(bs0);
+    wham_free(bs1);
+    wham_free(i1);
+    wham_free(i2);
     if (bad) return -1;
   }
   for (int k = 0; k < n; k++)
@@ -335,33 +336,33 @@ wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, i
     return WHAM_ERR_IO;
   }
   size_t cap = 1 << 16, len = 0;
-  char *buf = malloc(cap);
+  char *buf = wham_malloc(cap);
   while (buf) {
     size_t k = fread(buf + len, 1, cap - len, f);
     len += k;
     if (len < cap) break;
     cap *= 2;
-    char *nb = realloc(buf, cap);
-    if (!nb) { free(buf); buf = NULL; }
+    char *nb = wham_realloc(buf, cap);
+    if (!nb) { wham_free(buf); buf = NULL; }
     else buf = nb;
   }
   int rerr = ferror(f);
   fclose(f);
   if (!buf || rerr) {
-    free(buf);
+    wham_free(buf);
     if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: cannot read", path);
     return buf ? WHAM_ERR_IO : WHAM_ERR_NO_MEMORY;
   }
-  wham_lcp_set *s = calloc(1, sizeof *s);
+  wham_lcp_set *s = wham_calloc(1, sizeof *s);
   if (!s) {
-    free(buf);
+    wham_free(buf);
     return WHAM_ERR_NO_MEMORY;
   }
   cursor c = {buf, 0, len, 1, "", path, err, errlen};
   size_t pl = strlen(path);
   int siconos = pl >= 4 && strcmp(path + pl - 4, ".dat") == 0;
   int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
-  free(buf);
+  wham_free(buf);
   if (r) {
     wham_lcp_set_destroy(s);
     return WHAM_ERR_PARSE;

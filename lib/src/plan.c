@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wham/alloc.h"
 #include "wham/rng.h"
 
 /* Most choices a Y offers: 5 subsets x 2 fingers x 2 directions. */
@@ -109,16 +110,16 @@ static wham_status add_subgoal(wham_planner *p, const wham_subgoal *g, int *id) 
   if (p->n == p->cap) {
     int cap = p->cap ? 2 * p->cap : 64;
     if (cap > p->opt.max_subgoals) cap = p->opt.max_subgoals;
-    wham_subgoal *sg = realloc(p->sg, (size_t)cap * sizeof *sg);
+    wham_subgoal *sg = wham_realloc(p->sg, (size_t)cap * sizeof *sg);
     if (!sg) return WHAM_ERR_NO_MEMORY;
     p->sg = sg;
-    uint32_t *used = realloc(p->used, (size_t)cap * sizeof *used);
+    uint32_t *used = wham_realloc(p->used, (size_t)cap * sizeof *used);
     if (!used) return WHAM_ERR_NO_MEMORY;
     p->used = used;
-    int *ys = realloc(p->ys, (size_t)cap * sizeof *ys);
+    int *ys = wham_realloc(p->ys, (size_t)cap * sizeof *ys);
     if (!ys) return WHAM_ERR_NO_MEMORY;
     p->ys = ys;
-    int *path = realloc(p->path, (size_t)cap * sizeof *path);
+    int *path = wham_realloc(p->path, (size_t)cap * sizeof *path);
     if (!path) return WHAM_ERR_NO_MEMORY;
     p->path = path;
     p->cap = cap;
@@ -202,7 +203,7 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
       !(o.step > 0.0) || !(o.angle_tol > 0.0) || !(o.gap_tol > 0.0) || !(o.rcond_min >= 0.0) ||
       !(o.max_travel > 0.0))
     return WHAM_ERR_INVALID_ARG;
-  wham_planner *p = calloc(1, sizeof *p);
+  wham_planner *p = wham_calloc(1, sizeof *p);
   if (!p) return WHAM_ERR_NO_MEMORY;
   p->scene = *s;
   p->opt = o;
@@ -218,11 +219,11 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
 
 void wham_planner_destroy(wham_planner *p) {
   if (!p) return;
-  free(p->sg);
-  free(p->used);
-  free(p->ys);
-  free(p->path);
-  free(p);
+  wham_free(p->sg);
+  wham_free(p->used);
+  wham_free(p->ys);
+  wham_free(p->path);
+  wham_free(p);
 }
 
 static int popcount_free(uint32_t used) {
