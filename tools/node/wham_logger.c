@@ -37,7 +37,25 @@ typedef struct logger {
   bool end_of_run;
   int write_errno; /* set when a write failed */
   int32_t pid;
+  /* The messages a run publishes once (scene, plan, trajectory): whether the
+   * pattern takes each, and whether one was recorded. Until each taken one
+   * is, the heartbeat says which are missing, so that a logger started late
+   * gets them re-published (wham-trajectory answers). */
+  bool wants[3], got[3];
 } logger;
+
+static const char *const latched[3] = {WHAM_CHANNEL_SCENE, WHAM_CHANNEL_PLAN, WHAM_CHANNEL_TRAJECTORY};
+
+/* "recording", or "recording; missing WHAM_SCENE WHAM_PLAN ..." */
+static void heartbeat_message(const logger *lg, char *buf, size_t n) {
+  size_t k = (size_t)snprintf(buf, n, "recording");
+  bool first = true;
+  for (int i = 0; i < 3 && k < n; i++)
+    if (lg->wants[i] && !lg->got[i]) {
+      k += (size_t)snprintf(buf + k, n - k, "%s%s", first ? "; missing " : " ", latched[i]);
+      first = false;
+    }
+}
 
 static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
   logger *lg = user;
@@ -57,6 +75,8 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
   }
   lg->rep->events++;
   lg->rep->bytes += rbuf->data_size;
+  for (int i = 0; i < 3; i++)
+    if (!strcmp(channel, latched[i])) lg->got[i] = true;
   if (strcmp(channel, WHAM_CHANNEL_STATUS) != 0) return;
   wham_status_t st;
   if (wham_msg_decode(&wham_msg_status, rbuf->data, rbuf->data_size, &st) != WHAM_OK) {
@@ -98,15 +118,17 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
     if (rerr) g_error_free(rerr);
     return WHAM_ERR_INVALID_ARG;
   }
-  g_regex_unref(re);
 
   double t0 = wham_node_monotonic_s();
   lcm_eventlog_t *log = lcm_eventlog_create(opt->out_path, "w");
   if (!log) {
     set_err(err, err_size, "cannot create %s: %s", opt->out_path, strerror(errno));
+    g_regex_unref(re);
     return WHAM_ERR_IO;
   }
   logger lg = {.log = log, .opt = opt, .rep = rep, .pid = (int32_t)getpid()};
+  for (int i = 0; i < 3; i++) lg.wants[i] = g_regex_match(re, latched[i], (GRegexMatchFlags)0, NULL);
+  g_regex_unref(re);
   lcm_subscription_t *sub = lcm_subscribe(lcm, opt->channels, on_message, &lg);
   if (!sub) {
     lcm_eventlog_destroy(log);
@@ -124,7 +146,9 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
       set_err(err, err_size, "%s%s", "out of memory", "");
       return WHAM_ERR_NO_MEMORY;
     }
-    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, 0, "recording");
+    char hm[128];
+    heartbeat_message(&lg, hm, sizeof hm);
+    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, 0, hm);
   }
 
   if (opt->ready) opt->ready(lcm, opt->ready_user);
@@ -143,7 +167,9 @@ wham_status wham_logger_run(lcm_t *lcm, const wham_logger_options *opt, wham_log
     }
     int wait_ms = 200;
     if (hb) {
-      wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->events - rep->own_events, "recording");
+      char hm[128];
+      heartbeat_message(&lg, hm, sizeof hm);
+      wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->events - rep->own_events, hm);
       if (wham_heartbeat_poll(hb) != WHAM_OK) wham_node_log("cannot publish a heartbeat");
       int due = wham_heartbeat_due_ms(hb);
       if (due < wait_ms) wait_ms = due;

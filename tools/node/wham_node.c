@@ -278,6 +278,36 @@ void wham_node_log(const char *fmt, ...) {
   fprintf(stderr, "%s\n", line);
 }
 
+/* ---- files ---- */
+
+char *wham_node_read_text(const char *path) {
+  if (!path) return NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t got = fread(buf + n, 1, cap - 1 - n, f);
+    n += got;
+    if (n < cap - 1) break;
+    char *nb = cap < WHAM_MSG_MAX_STRING ? realloc(buf, cap * 2) : NULL;
+    if (!nb) {
+      free(buf);
+      buf = NULL;
+      break;
+    }
+    buf = nb;
+    cap *= 2;
+  }
+  if (buf && ferror(f)) {
+    free(buf);
+    buf = NULL;
+  }
+  fclose(f);
+  if (buf) buf[n] = '\0';
+  return buf;
+}
+
 /* ---- argument parsing ---- */
 
 /* The tools' one number parser (tools/common/cli.h) serves the processes too. */

@@ -132,6 +132,13 @@ void wham_node_log_set_name(const char *name);
 /// Write "NAME[PID]: message" and a newline to stderr.
 void wham_node_log(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* ---- files ---- */
+
+/// The whole text of the file at path, NUL-terminated, in memory from
+/// malloc() (free() it); NULL when it cannot be read, is larger than
+/// WHAM_MSG_MAX_STRING bytes, or memory runs out.
+char *wham_node_read_text(const char *path);
+
 /* ---- argument parsing ---- */
 
 /// Parse a whole string as a finite double. Returns false (and leaves *out) otherwise.

@@ -22,6 +22,10 @@ static const char usage[] =
     "\n"
     "While recording it publishes a WHAM_STATUS heartbeat (process wham-logger,\n"
     "state running, tick = events recorded from other processes) every 0.5 s.\n"
+    "Until it has recorded a WHAM_SCENE, a WHAM_PLAN and a WHAM_TRAJECTORY (those\n"
+    "its pattern takes), the heartbeat's message says which are missing\n"
+    "(\"recording; missing WHAM_PLAN ...\"): a logger started late asks for them so,\n"
+    "and wham-trajectory publishes them again.\n"
     "\n"
     "Exit status: 0 when the run ended or a signal stopped it, 1 on a timeout or\n"
     "when the file cannot be written, 2 on bad usage, URL or channel pattern.\n";

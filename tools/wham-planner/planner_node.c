@@ -109,29 +109,6 @@ done:
   return st;
 }
 
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  while (buf) {
-    size_t got = fread(buf + n, 1, cap - 1 - n, f);
-    n += got;
-    if (n < cap - 1) break;
-    char *nb = cap < WHAM_MSG_MAX_STRING ? realloc(buf, cap * 2) : NULL;
-    if (!nb) {
-      free(buf);
-      buf = NULL;
-      break;
-    }
-    buf = nb;
-    cap *= 2;
-  }
-  fclose(f);
-  if (buf) buf[n] = '\0';
-  return buf;
-}
-
 int planner_node_main(const planner_args *a, const char *url) {
   wham_node_log_set_name("wham-planner");
   wham_scene s;
@@ -156,7 +133,7 @@ int planner_node_main(const planner_args *a, const char *url) {
     wham_node_log("%s", err);
     return 2;
   }
-  char *yaml = read_text(a->scene_path);
+  char *yaml = wham_node_read_text(a->scene_path);
   planner_node_report rep;
   wham_status st = planner_node_run(lcm, &s, yaml, &opt, &rep, err, sizeof err);
   free(yaml);

@@ -8,14 +8,17 @@
 
 static const char usage[] =
     "usage: wham-plant SCENE [--mu MU|random] [--seed N] [--realtime] [--duration S]\n"
-    "                  [--drop-commands FRACTION] [--resend S] [--lcm-url URL]\n"
+    "                  [--drop-commands FRACTION] [--resend S] [--pace S] [--idle-timeout S]\n"
+    "                  [--lcm-url URL]\n"
     "\n"
     "Simulate the hand and object of SCENE (YAML): publish WHAM_STATE, step on\n"
     "WHAM_COMMAND. In lock-step (the default) one step per command of the current\n"
     "tick, the state re-sent every 50 ms while the command is late; commands for\n"
     "another tick, stale or duplicate ones and undecodable ones are counted (in\n"
     "every state) and ignored. Stops at a WHAM_STATUS with end_of_run from another\n"
-    "process, on SIGINT/SIGTERM, or after --duration.\n"
+    "process, on SIGINT/SIGTERM, after --duration, or (failed) after --idle-timeout\n"
+    "without a command. A command carries its tick: a copy of one already applied\n"
+    "(a duplicate, or one overtaken by a newer one) is stale and never applied.\n"
     "\n"
     "  --mu MU|random   friction of every contact, or per contact drawn uniformly\n"
     "                   within the scene's bounds (default: friction.nominal)\n"
@@ -27,6 +30,11 @@ static const char usage[] =
     "                   by the seeded generator (a test of a lossy link)\n"
     "  --resend S       lock-step: re-send the state after S seconds without its\n"
     "                   command (default 0.05)\n"
+    "  --pace S         lock-step, but at most one step per S seconds of wall clock\n"
+    "                   (a slow plant: the command is held until its time; the run\n"
+    "                   is the same, only slower; a test of runs that last)\n"
+    "  --idle-timeout S stop, exit 1, when no command was applied for S seconds\n"
+    "                   (default 600; 0 waits forever)\n"
     "  --lcm-url URL    LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)\n"
     "  --help           show this text\n"
     "\n"
@@ -41,7 +49,7 @@ int main(int argc, char **argv) {
   const char *scene_path = NULL, *url = NULL, *mu = NULL;
   bool realtime = false, have_seed = false;
   long long seed = 0;
-  double duration = 0.0, drop = 0.0, resend = 0.05;
+  double duration = 0.0, drop = 0.0, resend = 0.05, pace = 0.0, idle = 600.0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -61,6 +69,10 @@ int main(int argc, char **argv) {
         if (!wham_cli_parse_double(v, &duration) || duration <= 0) return bad("--duration wants seconds > 0, not", v);
       } else if (!strcmp(a, "--resend")) {
         if (!wham_cli_parse_double(v, &resend) || resend <= 0) return bad("--resend wants seconds > 0, not", v);
+      } else if (!strcmp(a, "--pace")) {
+        if (!wham_cli_parse_double(v, &pace) || pace < 0 || pace > 10) return bad("--pace wants seconds in [0, 10], not", v);
+      } else if (!strcmp(a, "--idle-timeout")) {
+        if (!wham_cli_parse_double(v, &idle) || idle < 0) return bad("--idle-timeout wants seconds >= 0, not", v);
       } else if (!strcmp(a, "--drop-commands")) {
         if (!wham_cli_parse_double(v, &drop) || drop < 0 || drop >= 1) return bad("--drop-commands wants a fraction in [0, 1), not", v);
       } else {
@@ -87,6 +99,8 @@ int main(int argc, char **argv) {
   opt.duration = duration;
   opt.drop_commands = drop;
   opt.resend_s = resend;
+  opt.pace_s = pace;
+  opt.idle_timeout_s = idle;
   if (have_seed) opt.sim.seed = opt.drop_seed = (uint64_t)seed;
   if (mu && !strcmp(mu, "random")) {
     opt.sim.friction = WHAM_SIM_MU_RANDOM;
@@ -113,11 +127,11 @@ int main(int argc, char **argv) {
     wham_node_log("%s", err);
     return WHAM_EXIT_FAILED;
   }
-  static const char *const why[] = {"end of run", "signal", "duration reached", "failed"};
+  bool failed = rep.outcome == PLANT_NODE_FAILED || rep.outcome == PLANT_NODE_IDLE;
+  static const char *const why[] = {"end of run", "signal", "duration reached", "failed", "idle"};
   wham_node_log("%s after %lld ticks (t = %.3f s); ignored commands: %d wrong tick, %d stale, %d undecodable; "
                 "%lld dropped on purpose%s%s",
                 why[rep.outcome], (long long)rep.ticks, rep.final.t, rep.ignored_wrong_tick, rep.ignored_stale,
-                rep.ignored_undecodable, (long long)rep.dropped, rep.outcome == PLANT_NODE_FAILED ? ": " : "",
-                rep.outcome == PLANT_NODE_FAILED ? err : "");
-  return rep.outcome == PLANT_NODE_FAILED ? WHAM_EXIT_FAILED : WHAM_EXIT_OK;
+                rep.ignored_undecodable, (long long)rep.dropped, failed ? ": " : "", failed ? err : "");
+  return failed ? WHAM_EXIT_FAILED : WHAM_EXIT_OK;
 }

@@ -9,6 +9,11 @@
  * state costs a delay, never a divergence: the run is the same as over a
  * perfect link.
  *
+ * With a pace (--pace S) the plant takes at most one step per S of wall
+ * clock: the command of the current tick is held until its time comes (and
+ * a copy arriving meanwhile is a duplicate); the run is the same, only
+ * slower, as with a plant that computes slowly.
+ *
  * Real time (--realtime): every dt of wall clock one step is taken with the
  * latest command received (zero torques before the first), as a real hand
  * holds its last set point. Commands for ticks already passed are stale. */
@@ -33,6 +38,8 @@ plant_node_options plant_node_options_default(const wham_scene *s) {
   o.drop_commands = 0.0;
   o.drop_seed = 1;
   o.duration = 0.0;
+  o.pace_s = 0.0;
+  o.idle_timeout_s = 0.0;
   return o;
 }
 
@@ -46,6 +53,9 @@ typedef struct plant {
   int64_t last_command_tick;
   double tau[2];        /* realtime: latest command */
   double last_publish;  /* monotonic s */
+  double last_step;     /* monotonic s of the last step taken (of the start before the first) */
+  bool held;            /* lock-step with a pace: the command of the current tick, waiting for its time */
+  double held_tau[2];
   bool stop_end_of_run;
   bool failed;
   char *err;
@@ -81,7 +91,16 @@ static bool step(plant *p, const double tau[2]) {
     return false;
   }
   p->rep->ticks++;
+  p->last_step = wham_node_monotonic_s();
   return true;
+}
+
+/* Lock-step: apply the command of the current tick and say so. */
+static void apply(plant *p, const double tau[2], int64_t tick) {
+  if (!step(p, tau)) return;
+  p->last_command_tick = tick;
+  publish_state(p);
+  wham_heartbeat_set(p->hb, WHAM_STATUS_T_STATE_RUNNING, p->rep->ticks, p->setting);
 }
 
 static bool duration_reached(const plant *p) {
@@ -127,10 +146,15 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     p->rep->ignored_wrong_tick++;
     return;
   }
-  if (!step(p, tau)) return;
-  p->last_command_tick = tick;
-  publish_state(p);
-  wham_heartbeat_set(p->hb, WHAM_STATUS_T_STATE_RUNNING, p->rep->ticks, p->setting);
+  if (p->opt->pace_s > 0.0 && wham_node_monotonic_s() < p->last_step + p->opt->pace_s) {
+    /* too early: hold it (a later copy of this tick is then stale) */
+    p->held = true;
+    p->held_tau[0] = tau[0];
+    p->held_tau[1] = tau[1];
+    p->last_command_tick = tick;
+    return;
+  }
+  apply(p, tau, tick);
 }
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
@@ -154,7 +178,8 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
   memset(rep, 0, sizeof *rep);
   err[0] = '\0';
   if (!(opt->resend_s > 0.0) || !(opt->drop_commands >= 0.0 && opt->drop_commands < 1.0) ||
-      !(opt->duration >= 0.0) || !isfinite(opt->duration)) {
+      !(opt->duration >= 0.0) || !isfinite(opt->duration) || !(opt->pace_s >= 0.0) || !isfinite(opt->pace_s) ||
+      !(opt->idle_timeout_s >= 0.0) || !isfinite(opt->idle_timeout_s)) {
     snprintf(err, err_size, "invalid plant options");
     return WHAM_ERR_INVALID_ARG;
   }
@@ -190,10 +215,16 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
     snprintf(p.setting, sizeof p.setting, "stepping mu=%.17g dt=%.17g", opt->sim.mu, opt->sim.dt);
   wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, 0, p.setting);
   publish_state(&p);
-  double next_step = wham_node_monotonic_s() + opt->sim.dt;
+  p.last_step = wham_node_monotonic_s();
+  double next_step = p.last_step + opt->sim.dt;
   for (;;) {
     if (p.failed) {
       rep->outcome = PLANT_NODE_FAILED;
+      break;
+    }
+    if (opt->idle_timeout_s > 0.0 && !p.held && wham_node_monotonic_s() - p.last_step >= opt->idle_timeout_s) {
+      snprintf(err, err_size, "no command for %.1f s at tick %lld", opt->idle_timeout_s, (long long)rep->ticks);
+      rep->outcome = PLANT_NODE_IDLE;
       break;
     }
     if (p.stop_end_of_run) {
@@ -205,8 +236,14 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
       break;
     }
     int timeout = wham_heartbeat_due_ms(p.hb);
-    int t2 = opt->realtime ? ms_until(next_step) : ms_until(p.last_publish + opt->resend_s);
+    int t2 = opt->realtime ? ms_until(next_step)
+             : p.held     ? ms_until(p.last_step + opt->pace_s)
+                          : ms_until(p.last_publish + opt->resend_s);
     if (t2 < timeout) timeout = t2;
+    if (opt->idle_timeout_s > 0.0) {
+      int t3 = ms_until(p.last_step + opt->idle_timeout_s);
+      if (t3 < timeout) timeout = t3;
+    }
     wham_node_event ev = wham_node_handle(lcm, timeout);
     if (ev == WHAM_NODE_STOP) {
       rep->outcome = PLANT_NODE_SIGNAL;
@@ -228,6 +265,11 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
       }
       if (now >= next_step) next_step = now + opt->sim.dt;
       wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_RUNNING, rep->ticks, p.setting);
+    } else if (p.held) {
+      if (now >= p.last_step + opt->pace_s && !duration_reached(&p)) {
+        p.held = false;
+        apply(&p, p.held_tau, p.last_command_tick);
+      }
     } else if (now - p.last_publish >= opt->resend_s) {
       publish_state(&p);
     }
@@ -235,7 +277,7 @@ wham_status plant_node_run(lcm_t *lcm, const wham_scene *s, const plant_node_opt
   }
   rep->final = wham_sim_get_state(p.sim);
   if (st == WHAM_OK) {
-    if (rep->outcome == PLANT_NODE_FAILED) {
+    if (rep->outcome == PLANT_NODE_FAILED || rep->outcome == PLANT_NODE_IDLE) {
       wham_heartbeat_set(p.hb, WHAM_STATUS_T_STATE_FAILED, rep->ticks, err);
     } else {
       publish_state(&p); /* the final state, once more for late listeners */

@@ -19,6 +19,9 @@ typedef struct plant_node_options {
   double drop_commands;  /* share of received commands ignored on purpose (a lossy link), in [0, 1); default 0 */
   uint64_t drop_seed;    /* seed of that choice; default 1 */
   double duration;       /* stop after this much simulated time [s]; 0: no limit; default 0 */
+  double pace_s;         /* lock-step: at least this much wall clock between two steps [s] (a slow plant; the
+                          * command of the tick is held until then); 0: step at once; default 0 */
+  double idle_timeout_s; /* stop (failed) when no command was applied for this long [s]; 0: wait forever; default 0 */
 } plant_node_options;
 
 plant_node_options plant_node_options_default(const wham_scene *s);
@@ -28,7 +31,8 @@ typedef enum plant_node_outcome {
   PLANT_NODE_END_OF_RUN = 0, /* another process published a status with end_of_run */
   PLANT_NODE_SIGNAL = 1,     /* SIGINT or SIGTERM */
   PLANT_NODE_DURATION = 2,   /* the simulated duration was reached */
-  PLANT_NODE_FAILED = 3      /* a simulator step failed (message in err) */
+  PLANT_NODE_FAILED = 3,     /* a simulator step failed (message in err) */
+  PLANT_NODE_IDLE = 4        /* no command applied within idle_timeout_s (message in err) */
 } plant_node_outcome;
 
 typedef struct plant_node_report {

@@ -29,8 +29,13 @@ static const char usage[] =
     "  --no-replay     do not run wham-replay\n"
     "  --help          show this text\n"
     "\n"
+    "wham-plant gets --idle-timeout with the run's timeout. wham-trajectory aborts\n"
+    "the run when a second, different plan appears or the plant restarts mid-run\n"
+    "(outcome 'aborted'); repeated identical plans, duplicate and stale commands\n"
+    "are ignored (see the README, \"Faults on the bus\").\n"
+    "\n"
     "Exit status: 0 goal reached; 1 the run failed (no plan, no trajectory, goal\n"
-    "missed, a process died: the message says which); 2 bad input.\n";
+    "missed, a process died, the run was aborted: the message says which); 2 bad input.\n";
 
 static int bad(const char *what, const char *arg) {
   fprintf(stderr, "wham-run: %s '%s' (see --help)\n", what, arg);

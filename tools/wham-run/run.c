@@ -45,8 +45,8 @@ run_options run_options_default(void) {
 
 const char *run_outcome_name(run_outcome o) {
   static const char *const n[] = {"goal_reached", "goal_missed", "no_plan", "no_trajectory", "child_died",
-                                  "timeout", "interrupted", "start_failed", "bad_input"};
-  return (unsigned)o <= RUN_BAD_INPUT ? n[o] : "?";
+                                  "timeout", "interrupted", "start_failed", "bad_input", "aborted"};
+  return (unsigned)o <= RUN_ABORTED ? n[o] : "?";
 }
 
 typedef struct watch {
@@ -281,12 +281,16 @@ int run_execute(const run_options *o, const wham_scene *s, run_report *r, FILE *
   char *url = r->url;
   char *scene = (char *)o->scene_path;
   char *argv_logger[] = {"wham-logger", "--lcm-url", url, "--out", r->log_path, "--timeout", "600", NULL};
-  char *argv_plant[8 + RUN_MAX_EXTRA_ARGS + 1];
+  char idle_s[32];
+  snprintf(idle_s, sizeof idle_s, "%.17g", o->timeout_s);
+  char *argv_plant[10 + RUN_MAX_EXTRA_ARGS + 1];
   int k = 0;
   argv_plant[k++] = "wham-plant";
   argv_plant[k++] = scene;
   argv_plant[k++] = "--lcm-url";
   argv_plant[k++] = url;
+  argv_plant[k++] = "--idle-timeout"; /* the plant waits no longer than the run may last */
+  argv_plant[k++] = idle_s;
   if (o->mu) {
     argv_plant[k++] = "--mu";
     argv_plant[k++] = (char *)o->mu;
@@ -389,7 +393,10 @@ int run_execute(const run_options *o, const wham_scene *s, run_report *r, FILE *
   }
   /* the end of the run: the verdict of wham-trajectory, checked against the last state */
   wham_node_drain(lcm);
-  if (w.traj_failed && !r->have_trajectory) {
+  if (w.traj_failed && !strncmp(r->trajectory_verdict, "run aborted: ", 13)) {
+    outcome = RUN_ABORTED;
+    snprintf(r->message, sizeof r->message, "wham-trajectory: %s", r->trajectory_verdict);
+  } else if (w.traj_failed && !r->have_trajectory) {
     outcome = r->have_plan && !r->plan_found ? RUN_NO_PLAN : RUN_NO_TRAJECTORY;
     snprintf(r->message, sizeof r->message, "%s: %s", outcome == RUN_NO_PLAN ? "no plan" : "no trajectory",
              r->trajectory_verdict);
@@ -417,7 +424,7 @@ stop:
   /* after the end of the run the children stop by themselves; otherwise they would wait for nothing */
   stop_all(lcm, o, r, exited,
            (outcome == RUN_GOAL_REACHED || outcome == RUN_GOAL_MISSED || outcome == RUN_NO_PLAN ||
-            outcome == RUN_NO_TRAJECTORY) ? o->grace_s : 0.0);
+            outcome == RUN_NO_TRAJECTORY || outcome == RUN_ABORTED) ? o->grace_s : 0.0);
   wham_node_drain(lcm);
   /* a child that had to be killed after the end is a failure too, not silence */
   if (outcome == RUN_GOAL_REACHED || outcome == RUN_GOAL_MISSED) {

@@ -38,7 +38,8 @@ typedef enum run_outcome {
   RUN_TIMEOUT = 5,
   RUN_INTERRUPTED = 6,  /* SIGINT or SIGTERM to wham-run */
   RUN_START_FAILED = 7, /* a process could not be started, or the LCM URL could not be made */
-  RUN_BAD_INPUT = 8     /* the scene or an option is wrong */
+  RUN_BAD_INPUT = 8,    /* the scene or an option is wrong */
+  RUN_ABORTED = 9       /* wham-trajectory aborted the run: a second, different plan, or the plant restarted */
 } run_outcome;
 
 const char *run_outcome_name(run_outcome o);

@@ -3,7 +3,10 @@
  * The controller answers each state with the command of that state's tick,
  * computed from the state alone (time, joint angles and velocities), so a
  * state that arrives twice (the plant re-sends it when a command is lost)
- * gets the same command twice and the run does not depend on the link. */
+ * gets the same command twice and the run does not depend on the link.
+ *
+ * What the bus may do wrong is described in traj_node.h (plans twice, a
+ * plant restarted, a logger started late). */
 #include "traj_node.h"
 
 #include <lcm/eventlog.h>
@@ -24,6 +27,8 @@ traj_node_options traj_node_options_default(const wham_scene *s) {
   o.settle_s = 0.5;
   o.traj = wham_traj_options_from_scene(s);
   o.plan = wham_plan_options_from_scene(s);
+  o.scene_yaml = NULL;
+  o.republish_s = 1.0;
   return o;
 }
 
@@ -39,17 +44,97 @@ typedef struct node {
   double plant_dt;
   bool ended;
   double last_state;     /* monotonic s */
+  int64_t max_tick;      /* the newest state tick handled, -1 before the first */
+  bool plan_conflict;    /* a different plan arrived after the first; why in abort_msg */
+  bool plant_restarted;  /* another wham-plant appeared once commands were sent; why in abort_msg */
+  char abort_msg[400];
+  /* the messages re-published for a logger started late */
+  bool have_traj_msg;
+  wham_trajectory_t traj_msg;
+  int64_t latched_utime; /* wall clock [us] of their last publication, 0 before the first */
+  double last_republish; /* monotonic s of the same */
+  bool republish_asked;  /* a wham-logger said it misses one of them */
 } node;
+
+/* Two plans are the same when they encode to the same bytes once the time
+ * they were made and published is set aside. */
+static bool plan_same(const wham_plan_t *a, const wham_plan_t *b) {
+  wham_plan_t x = *a, y = *b;
+  x.utime = y.utime = 0;
+  x.planning_time_ms = y.planning_time_ms = 0.0;
+  void *bx = NULL, *by = NULL;
+  size_t nx = 0, ny = 0;
+  bool same = wham_msg_encode(&wham_msg_plan, &x, &bx, &nx) == WHAM_OK &&
+              wham_msg_encode(&wham_msg_plan, &y, &by, &ny) == WHAM_OK && nx == ny && memcmp(bx, by, nx) == 0;
+  free(bx);
+  free(by);
+  return same;
+}
 
 static void on_plan(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
   (void)channel;
   node *n = user;
-  if (n->have_plan) return;
-  if (wham_msg_decode(&wham_msg_plan, rbuf->data, rbuf->data_size, &n->plan) != WHAM_OK) {
+  if (!n->have_plan) {
+    if (wham_msg_decode(&wham_msg_plan, rbuf->data, rbuf->data_size, &n->plan) != WHAM_OK) {
+      wham_node_log("ignored a WHAM_PLAN message that does not decode");
+      return;
+    }
+    n->have_plan = true;
+    return;
+  }
+  if (n->plan_conflict) return;
+  wham_plan_t m;
+  if (wham_msg_decode(&wham_msg_plan, rbuf->data, rbuf->data_size, &m) != WHAM_OK) {
     wham_node_log("ignored a WHAM_PLAN message that does not decode");
     return;
   }
-  n->have_plan = true;
+  if (plan_same(&m, &n->plan)) {
+    if (m.utime != n->plan.utime) n->rep->plans_repeated++; /* not this process's own re-publication */
+  } else {
+    n->plan_conflict = true;
+    snprintf(n->abort_msg, sizeof n->abort_msg,
+             "run aborted: a second, different plan on WHAM_PLAN (scene '%s', seed %lld, %d subgoals, path of %d) "
+             "while running the plan of scene '%s', seed %lld (%d subgoals, path of %d); two plans are never mixed",
+             m.scene, (long long)m.seed, m.num_subgoals, m.path_length, n->plan.scene, (long long)n->plan.seed,
+             n->plan.num_subgoals, n->plan.path_length);
+  }
+  wham_msg_release(&wham_msg_plan, &m);
+}
+
+static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  (void)channel;
+  node *n = user;
+  wham_status_t m;
+  if (wham_msg_decode(&wham_msg_status, rbuf->data, rbuf->data_size, &m) != WHAM_OK) return;
+  if (!strcmp(m.process, "wham-plant") && m.pid > 0 && m.pid != n->rep->plant_pid) {
+    if (n->rep->plant_pid == 0 || n->rep->commands == 0) {
+      n->rep->plant_pid = m.pid; /* before the first command, the newest plant is the plant of the run */
+    } else if (!n->plant_restarted) {
+      n->plant_restarted = true;
+      snprintf(n->abort_msg, sizeof n->abort_msg,
+               "run aborted: the plant restarted mid-run: wham-plant pid %d drove the run up to tick %lld, now "
+               "wham-plant pid %d is on the bus (a new plant starts again from tick 0 and cannot resume the run)",
+               (int)n->rep->plant_pid, (long long)n->max_tick, (int)m.pid);
+    }
+  } else if (!strcmp(m.process, "wham-logger") && !m.end_of_run && m.state == WHAM_STATUS_T_STATE_RUNNING &&
+             strstr(m.message, "missing") && n->latched_utime > 0 && m.utime > n->latched_utime + 100000) {
+    /* a logger that says what it misses, long enough after the last publication to have heard it */
+    n->republish_asked = true;
+  }
+  wham_msg_release(&wham_msg_status, &m);
+}
+
+/* Publish scene, plan and trajectory again (as first published: same utime). */
+static void republish(node *n) {
+  if (n->opt->scene_yaml) {
+    wham_scene_t sm = {wham_node_now_us(), (char *)n->s->name, (char *)n->s->path, (char *)n->opt->scene_yaml};
+    wham_node_publish(n->lcm, WHAM_CHANNEL_SCENE, &wham_msg_scene, &sm);
+  }
+  wham_node_publish(n->lcm, WHAM_CHANNEL_PLAN, &wham_msg_plan, &n->plan);
+  if (n->have_traj_msg) wham_node_publish(n->lcm, WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &n->traj_msg);
+  n->latched_utime = wham_node_now_us();
+  n->last_republish = wham_node_monotonic_s();
+  n->republish_asked = false;
 }
 
 static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
@@ -62,6 +147,11 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
   wham_status cs = wham_convert_state_from_msg(&m, &st);
   wham_msg_release(&wham_msg_state, &m);
   if (cs != WHAM_OK) return;
+  if ((int64_t)st.tick < n->max_tick) {
+    n->rep->stale_states++; /* a late copy: its command would be stale at the plant */
+    return;
+  }
+  n->max_tick = (int64_t)st.tick;
   n->last_state = wham_node_monotonic_s();
   n->rep->final_tick = (int64_t)st.tick;
   n->rep->final = st.q;
@@ -183,12 +273,14 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
   n.opt = opt;
   n.rep = rep;
   n.plant_dt = s->plant.dt;
+  n.max_tick = -1;
   rep->final_tick = -1;
   wham_status result = WHAM_OK;
   n.hb = wham_heartbeat_create(lcm, "wham-trajectory", 0.5);
   lcm_subscription_t *sp = lcm_subscribe(lcm, WHAM_CHANNEL_PLAN, on_plan, &n);
   lcm_subscription_t *ss = NULL;
-  if (!n.hb || !sp) {
+  lcm_subscription_t *sst = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &n);
+  if (!n.hb || !sp || !sst) {
     snprintf(err, err_size, "cannot set up the heartbeat or subscribe");
     result = WHAM_ERR_IO;
     goto done;
@@ -210,17 +302,19 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
     end_run(&n, WHAM_STATUS_T_STATE_FAILED, err);
     goto done;
   }
+  wham_node_drain(lcm); /* what came during Phase 2: a second plan, another plant */
   if (rep->traj.outcome == WHAM_TRAJ_UNVERIFIED)
     wham_node_log("the trajectory is unverified (%d quasi-static steps failed Check_Static, %d dynamic "
                   "intervals have no verified torque); executing it anyway",
                   rep->traj.static_failures, rep->traj.dyn_unverified);
-  wham_trajectory_t tm;
-  if (wham_convert_trajectory_to_msg(n.tr, s, &tm) == WHAM_OK) {
-    tm.utime = wham_node_now_us();
-    if (wham_node_publish(lcm, WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &tm) != WHAM_OK)
+  if (wham_convert_trajectory_to_msg(n.tr, s, &n.traj_msg) == WHAM_OK) {
+    n.have_traj_msg = true;
+    n.traj_msg.utime = wham_node_now_us();
+    if (wham_node_publish(lcm, WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &n.traj_msg) != WHAM_OK)
       wham_node_log("could not publish the trajectory on WHAM_TRAJECTORY");
-    wham_convert_trajectory_release(&tm);
   }
+  n.latched_utime = wham_node_now_us();
+  n.last_republish = wham_node_monotonic_s();
   rep->end_tick = (int64_t)ceil((wham_traj_duration(n.tr) + opt->settle_s) / n.plant_dt - 1e-9);
   /* subscribe to the states only now: the plant re-sends its state while it waits, and a backlog
    * of those re-sends from the time Phase 2 took would each be answered in vain */
@@ -233,6 +327,16 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
   lcm_subscription_set_queue_capacity(ss, 1000);
   n.last_state = wham_node_monotonic_s();
   while (!n.ended) {
+    if (n.plan_conflict || n.plant_restarted) {
+      snprintf(err, err_size, "%s", n.abort_msg);
+      rep->outcome = TRAJ_NODE_ABORTED;
+      end_run(&n, WHAM_STATUS_T_STATE_FAILED, err);
+      goto done;
+    }
+    if (n.republish_asked || (opt->republish_s > 0 && wham_node_monotonic_s() - n.last_republish >= opt->republish_s)) {
+      republish(&n);
+      rep->republished++;
+    }
     if (wham_node_monotonic_s() - n.last_state > opt->state_timeout_s) {
       snprintf(err, err_size, "no state from the plant for %.1f s (last tick %lld)", opt->state_timeout_s,
                (long long)rep->final_tick);
@@ -240,7 +344,12 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
       end_run(&n, WHAM_STATUS_T_STATE_FAILED, err);
       goto done;
     }
-    wham_node_event ev = wham_node_handle(lcm, wham_heartbeat_due_ms(n.hb));
+    int wait_ms = wham_heartbeat_due_ms(n.hb);
+    if (opt->republish_s > 0) {
+      int r = (int)ceil((n.last_republish + opt->republish_s - wham_node_monotonic_s()) * 1e3);
+      if (r < wait_ms) wait_ms = r < 0 ? 0 : r;
+    }
+    wham_node_event ev = wham_node_handle(lcm, wait_ms);
     if (ev == WHAM_NODE_STOP) {
       rep->outcome = TRAJ_NODE_SIGNAL;
       snprintf(err, err_size, "stopped by a signal at tick %lld", (long long)rep->final_tick);
@@ -266,6 +375,8 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
 done:
   if (sp) lcm_unsubscribe(lcm, sp);
   if (ss) lcm_unsubscribe(lcm, ss);
+  if (sst) lcm_unsubscribe(lcm, sst);
+  if (n.have_traj_msg) wham_convert_trajectory_release(&n.traj_msg);
   wham_heartbeat_destroy(n.hb);
   wham_traj_destroy(n.tr);
   if (n.have_plan) wham_msg_release(&wham_msg_plan, &n.plan);
@@ -299,14 +410,20 @@ int traj_node_main(const traj_args *a, const char *url, const char *plan_log) {
     wham_node_log("%s", err);
     return 2;
   }
+  char *yaml = wham_node_read_text(a->scene_path);
+  opt.scene_yaml = yaml;
   traj_node_report rep;
   wham_status st = traj_node_run(lcm, &s, &opt, &rep, err, sizeof err);
   lcm_destroy(lcm);
+  free(yaml);
   if (st != WHAM_OK) {
     wham_node_log("%s", err[0] ? err : wham_status_str(st));
     return 1;
   }
-  wham_node_log("%s (%lld commands sent)", err, (long long)rep.commands);
+  wham_node_log("%s (%lld commands sent; %lld repeated plans ignored, %lld stale states not answered, "
+                "scene, plan and trajectory re-published %lld times)",
+                err, (long long)rep.commands, (long long)rep.plans_repeated, (long long)rep.stale_states,
+                (long long)rep.republished);
   switch (rep.outcome) {
   case TRAJ_NODE_GOAL_REACHED: return 0;
   case TRAJ_NODE_BAD_PLAN: return 2;

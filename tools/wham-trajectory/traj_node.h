@@ -20,6 +20,9 @@ typedef struct traj_node_options {
   double settle_s;        /* hold the last sample's commands this long after the trajectory's end [s]; default 0.5 */
   wham_traj_options traj; /* Phase 2 settings; default wham_traj_options_from_scene() */
   wham_plan_options plan; /* the planner's settings, to rebuild the path's edges; default wham_plan_options_from_scene() */
+  const char *scene_yaml; /* the scene file's text, re-published on WHAM_SCENE with the plan and trajectory; NULL: none; default NULL */
+  double republish_s;     /* during the run, re-publish scene, plan and trajectory every this many seconds, for a
+                           * logger started late [s]; 0: only when a wham-logger asks; default 1 */
 } traj_node_options;
 
 traj_node_options traj_node_options_default(const wham_scene *s);
@@ -31,7 +34,8 @@ typedef enum traj_node_outcome {
   TRAJ_NODE_NO_TRAJECTORY = 3,/* Phase 2 found no trajectory for the path */
   TRAJ_NODE_BAD_PLAN = 4,     /* the plan message or log could not be used (bad input) */
   TRAJ_NODE_NO_STATE = 5,     /* the plant went silent */
-  TRAJ_NODE_SIGNAL = 6        /* SIGINT or SIGTERM */
+  TRAJ_NODE_SIGNAL = 6,       /* SIGINT or SIGTERM */
+  TRAJ_NODE_ABORTED = 7       /* the run cannot go on: a second, different plan, or the plant restarted mid-run */
 } traj_node_outcome;
 
 typedef struct traj_node_report {
@@ -42,9 +46,24 @@ typedef struct traj_node_report {
   wham_config final;          /* its configuration */
   double goal_error[3];       /* |dx|, |dy| [m], |dphi| [rad] from the goal at the end */
   int64_t end_tick;           /* the tick at which the run ends: ceil((duration + settle) / plant dt) */
+  int64_t plans_repeated;     /* WHAM_PLAN messages after the first that equal it (utime and planning time aside), ignored */
+  int64_t stale_states;       /* states older than the newest one handled (a late copy), not answered */
+  int64_t republished;        /* times scene, plan and trajectory were published again (periodically or asked) */
+  int32_t plant_pid;          /* pid of the wham-plant that drove the run (from its heartbeat), 0 when unheard */
 } traj_node_report;
 
-/* Wait for the plan, generate the trajectory, publish WHAM_TRAJECTORY, then
+/* Faults on the bus. A later WHAM_PLAN equal to the first is ignored; a
+ * different one aborts the run (the two are never mixed). A state older than
+ * the newest one handled is not answered. A WHAM_STATUS of a wham-plant with
+ * another pid than the plant of the run, once a command was sent, aborts the
+ * run (a plant restarted mid-run starts again from tick 0 and cannot resume
+ * the run; before the first command the newest plant is taken). During the
+ * run scene, plan and trajectory are re-published every republish_s and when a
+ * wham-logger's heartbeat says it misses one of them, so that a logger
+ * started late still records them. An aborted run ends with a FAILED
+ * end-of-run status whose message starts with "run aborted: ".
+ *
+ * Wait for the plan, generate the trajectory, publish WHAM_TRAJECTORY, then
  * answer every WHAM_STATE of tick k < end_tick with the WHAM_COMMAND of tick
  * k (wham_traj_control); at end_tick publish a WHAM_STATUS of process
  * "wham-trajectory" with end_of_run, state DONE when the goal is reached and
