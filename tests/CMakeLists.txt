@@ -255,3 +255,28 @@ add_test(NAME run_leaves_pictures_and_verifies
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_leaves_pictures.cmake)
 set_tests_properties(run_leaves_pictures_and_verifies PROPERTIES TIMEOUT 600
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/data/replay/lsan.supp")
+
+# Faults on the bus (test_faults.c): one ctest per case, each on its own
+# private URLs; wham_fault_relay reorders and duplicates commands between the
+# controller's URL and the plant's.
+add_executable(wham_fault_relay fault_relay.c)
+target_link_libraries(wham_fault_relay PRIVATE wham_node wham_cli)
+add_executable(test_faults test_faults.c)
+target_link_libraries(test_faults PRIVATE wham wham_node PkgConfig::CHECK)
+target_compile_definitions(test_faults PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+                           WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
+                           WHAM_PLANT_BIN="$<TARGET_FILE:wham-plant>"
+                           WHAM_TRAJECTORY_BIN="$<TARGET_FILE:wham-trajectory>"
+                           WHAM_PLANNER_BIN="$<TARGET_FILE:wham-planner>"
+                           WHAM_LOGGER_BIN="$<TARGET_FILE:wham-logger>"
+                           WHAM_REPLAY_BIN="$<TARGET_FILE:wham-replay>"
+                           WHAM_FAULT_RELAY_BIN="$<TARGET_FILE:wham_fault_relay>")
+if(WHAM_SANITIZE)
+  target_compile_definitions(test_faults PRIVATE WHAM_SANITIZED)
+endif()
+add_dependencies(test_faults wham-run wham-plant wham-trajectory wham-planner wham-logger wham-replay wham_fault_relay)
+foreach(_case reorder_duplicate plant_restart run_second_plant plan_twice_same plan_twice_different logger_late)
+  add_test(NAME faults_${_case} COMMAND test_faults)
+  set_tests_properties(faults_${_case} PROPERTIES ENVIRONMENT "CK_RUN_CASE=${_case}"
+                       TIMEOUT 900)
+endforeach()

@@ -117,6 +117,27 @@ int wham_replay_run(const wham_replay_run_options *opt, FILE *out, FILE *err) {
             (long long)sum.undecodable_total);
     rc = 1;
   }
+  /* A log begun late (a logger started mid-run): say what it lacks. */
+  static const char *const once[3] = {"WHAM_SCENE (no re-simulation, no scene pictures)",
+                                      "WHAM_PLAN (no subgoal pictures)", "WHAM_TRAJECTORY (no torque range pictures)"};
+  bool has[3] = {sum.has_scene, sum.has_plan, sum.has_trajectory};
+  for (int i = 0; i < 3; i++)
+    if (!has[i])
+      fprintf(err, "wham-replay: warning: %s: no %s; a logger started after it was published records it only "
+                   "when a process publishes it again\n", source, once[i]);
+  int n_states = 0;
+  const wham_replay_state *states = wham_replay_states(r, &n_states);
+  int64_t first_tick = -1, last_tick = -1;
+  for (int i = 0; i < n_states; i++) {
+    if (first_tick < 0 || states[i].tick < first_tick) first_tick = states[i].tick;
+    if (states[i].tick > last_tick) last_tick = states[i].tick;
+  }
+  if (first_tick > 0)
+    fprintf(err, "wham-replay: warning: the log starts at tick %lld: ticks 0..%lld were not recorded (a logger "
+                 "started late?); the summary covers ticks %lld..%lld, and --verify re-simulates from tick %lld "
+                 "without the plant's memory of the steps before (warm start, contacts), exact only from tick 0\n",
+            (long long)first_tick, (long long)first_tick - 1, (long long)first_tick, (long long)last_tick,
+            (long long)first_tick);
   if (sum.has_scene && !sum.scene_loaded) {
     fprintf(err, "wham-replay: warning: the logged scene does not load: %s\n", sum.scene_error);
     rc = 1;

@@ -32,6 +32,8 @@ traj_node_options traj_node_options_default(const wham_scene *s) {
   return o;
 }
 
+enum { TRAJ_NODE_MAX_LOGGERS = 16 };
+
 typedef struct node {
   lcm_t *lcm;
   const wham_scene *s;
@@ -54,6 +56,8 @@ typedef struct node {
   int64_t latched_utime; /* wall clock [us] of their last publication, 0 before the first */
   double last_republish; /* monotonic s of the same */
   bool republish_asked;  /* a wham-logger said it misses one of them */
+  int32_t loggers[TRAJ_NODE_MAX_LOGGERS]; /* pids of the wham-loggers heard */
+  int n_loggers;
 } node;
 
 /* Two plans are the same when they encode to the same bytes once the time
@@ -116,9 +120,18 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *use
                "wham-plant pid %d is on the bus (a new plant starts again from tick 0 and cannot resume the run)",
                (int)n->rep->plant_pid, (long long)n->max_tick, (int)m.pid);
     }
-  } else if (!strcmp(m.process, "wham-logger") && !m.end_of_run && m.state == WHAM_STATUS_T_STATE_RUNNING &&
-             strstr(m.message, "missing") && n->latched_utime > 0 && m.utime > n->latched_utime + 100000) {
-    /* a logger that says what it misses, long enough after the last publication to have heard it */
+  } else if (!strcmp(m.process, "wham-logger")) {
+    bool known = false;
+    for (int i = 0; i < n->n_loggers && !known; i++) known = n->loggers[i] == m.pid;
+    if (!known && n->n_loggers < TRAJ_NODE_MAX_LOGGERS) n->loggers[n->n_loggers++] = m.pid;
+    /* a logger that says what it misses: new (started after the last publication, or not), or
+     * heard long enough after the last publication to have had it */
+    if (m.end_of_run || m.state != WHAM_STATUS_T_STATE_RUNNING || !strstr(m.message, "missing") ||
+        n->latched_utime == 0 || (known && m.utime <= n->latched_utime + 100000)) {
+      wham_msg_release(&wham_msg_status, &m);
+      return;
+    }
+    if (!n->republish_asked) wham_node_log("wham-logger pid %d says '%s': publishing them again", (int)m.pid, m.message);
     n->republish_asked = true;
   }
   wham_msg_release(&wham_msg_status, &m);
