@@ -120,6 +120,7 @@ typedef struct log_summary {
   int n_states;
   log_state *states;
   int n_plans, n_trajectories, n_commands, n_end_of_run, n_scenes;
+  int n_trajectories_differing; /* trajectory messages that differ from the first (a re-publication is identical) */
   int n_undecodable;
 } log_summary;
 
@@ -131,6 +132,8 @@ static log_summary read_log(const char *path) {
   int cap = 8192;
   s.states = malloc((size_t)cap * sizeof *s.states);
   lcm_eventlog_event_t *ev;
+  void *first_traj = NULL;
+  int32_t first_traj_len = 0;
   while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
     const wham_msg_type *ty = wham_msg_type_of(ev->data, (size_t)ev->datalen);
     if (!strcmp(ev->channel, WHAM_CHANNEL_STATE)) {
@@ -156,6 +159,13 @@ static log_summary read_log(const char *path) {
       s.n_plans += ty == &wham_msg_plan;
     } else if (!strcmp(ev->channel, WHAM_CHANNEL_TRAJECTORY)) {
       s.n_trajectories += ty == &wham_msg_trajectory;
+      if (!first_traj) {
+        first_traj = malloc((size_t)ev->datalen);
+        memcpy(first_traj, ev->data, (size_t)ev->datalen);
+        first_traj_len = ev->datalen;
+      } else if (ev->datalen != first_traj_len || memcmp(ev->data, first_traj, (size_t)ev->datalen) != 0) {
+        s.n_trajectories_differing++;
+      }
     } else if (!strcmp(ev->channel, WHAM_CHANNEL_COMMAND)) {
       s.n_commands += ty == &wham_msg_command;
     } else if (!strcmp(ev->channel, WHAM_CHANNEL_SCENE)) {
@@ -170,6 +180,7 @@ static log_summary read_log(const char *path) {
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(log);
+  free(first_traj);
   return s;
 }
 
@@ -227,7 +238,9 @@ START_TEST(full_run_through_processes) {
   /* the log holds the whole run: scene, plan, trajectory, every tick's state and command, the end */
   ck_assert_int_ge(L.n_scenes, 1);
   ck_assert_int_ge(L.n_plans, 1);
-  ck_assert_int_eq(L.n_trajectories, 1);
+  /* one trajectory, generated once: a copy re-published for a late logger is the same bytes */
+  ck_assert_int_ge(L.n_trajectories, 1);
+  ck_assert_int_eq(L.n_trajectories_differing, 0);
   ck_assert_int_ge(L.n_end_of_run, 1);
   ck_assert_int_eq(L.n_undecodable, 0);
   const log_state *f = last_state(&L);

@@ -30,6 +30,11 @@ static void usage(FILE *f) {
         "               $LCM_DEFAULT_URL. Exit 0 goal reached, 1 no plan, no trajectory\n"
         "               or goal missed, 2 bad input\n"
         "  --plan-log FILE  with --node/--lcm-url: the plan from an LCM log instead\n"
+        "  As a process it ignores a repeated identical plan; aborts the run (exit 1,\n"
+        "  \"run aborted: ...\") on a second, different plan or when another wham-plant\n"
+        "  appears mid-run (a restarted plant); does not answer a state older than the\n"
+        "  newest; publishes scene, plan and trajectory again every 1 s and when a\n"
+        "  wham-logger's heartbeat says it misses them (a logger started late).\n"
         "  Exit 0 a trajectory exists (with --execute: every run reached the goal),\n"
         "  1 no path or no trajectory or a run missed the goal, 2 bad input.\n", f);
 }
