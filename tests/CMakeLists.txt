@@ -236,6 +236,12 @@ endforeach()
 add_test(NAME cli_wham-plant_bad_drop
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-plant> -DINPUT=${_ok} "-DARGS=--drop-commands 1.5"
                  "-DEXPECT_TEXT=--drop-commands" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+foreach(_case "pace=--pace -1" "idle-timeout=--idle-timeout x")
+  string(REGEX MATCH "^([a-z-]+)=(.*)$" _m "${_case}")
+  add_test(NAME cli_wham-plant_bad_${CMAKE_MATCH_1}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-plant> -DINPUT=${_ok} "-DARGS=${CMAKE_MATCH_2}"
+                   "-DEXPECT_TEXT=--${CMAKE_MATCH_1}" -DNO_NAME=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
 add_test(NAME cli_wham-trajectory_node_bad_scene
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${_bad} "-DARGS=--node"
                  "-DEXPECT_TEXT=mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
