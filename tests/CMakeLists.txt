@@ -284,5 +284,5 @@ add_dependencies(test_faults wham-run wham-plant wham-trajectory wham-planner wh
 foreach(_case reorder_duplicate plant_restart run_second_plant plan_twice_same plan_twice_different logger_late)
   add_test(NAME faults_${_case} COMMAND test_faults)
   set_tests_properties(faults_${_case} PROPERTIES ENVIRONMENT "CK_RUN_CASE=${_case}"
-                       TIMEOUT 900)
+                       TIMEOUT $<IF:$<BOOL:${WHAM_SANITIZE}>,2400,300>)
 endforeach()

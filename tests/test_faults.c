@@ -7,10 +7,10 @@
  *                        run is aborted with a clear message, the new plant is
  *                        never driven;
  *  run_second_plant      the same through wham-run: exit 1, outcome aborted;
- *  plan_twice_same       a second planner publishes the same plan mid-run: it
- *                        is ignored, the same final state;
- *  plan_twice_different  a second planner publishes another plan mid-run: the
- *                        run is aborted, never mixing the two;
+ *  plan_twice_same       the same plan published again mid-run (as a planner
+ *                        started again would): ignored, the same final state;
+ *  plan_twice_different  another plan (seed 2) published mid-run: the run is
+ *                        aborted, never mixing the two;
  *  logger_late           a logger started mid-run: its log still holds scene,
  *                        plan and trajectory, ends in the run's final state and
  *                        wham-replay reads and checks it.
@@ -39,6 +39,7 @@
 #include "wham/sim.h"
 #include "wham/traj.h"
 #include "wham_channels.h"
+#include "wham_convert.h"
 #include "wham_msg.h"
 #include "wham_node.h"
 
@@ -416,40 +417,57 @@ START_TEST(run_second_plant) {
 }
 END_TEST
 
-/* ---- a planner that publishes twice ---- */
+/* ---- a plan published twice ---- */
 
-static void plan_twice(const char *seed2, bool same) {
+/* The plan message wham-planner publishes for the scene and seed, made here by the library. */
+static wham_plan_t plan_message(uint64_t seed) {
+  wham_scene sc = load_scene();
+  wham_plan_options po = wham_plan_options_from_scene(&sc);
+  po.seed = seed;
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(&sc, &po, &p), WHAM_OK);
+  wham_plan_report pr;
+  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
+  wham_plan_t m;
+  ck_assert_int_eq(wham_convert_plan_to_msg(p, sc.name, po.seed, 12.5, &m), WHAM_OK);
+  wham_planner_destroy(p);
+  return m;
+}
+
+/* Mid-run, the plan of seed2 is published three times more on WHAM_PLAN, with new times, as a
+ * planner started again (or one that repeats itself) would: the same plan (seed 1) is ignored,
+ * another one aborts the run. */
+static void plan_twice(uint64_t seed2, bool same) {
   char dir[128];
   make_tmpdir(dir, sizeof dir, same ? "plan_same" : "plan_diff");
   bus b;
   bus_open(&b);
   char *plant[] = {WHAM_PLANT_BIN, SCENE, "--lcm-url", b.url, "--pace", "0.001", NULL};
   char *traj[] = {WHAM_TRAJECTORY_BIN, SCENE, "--lcm-url", b.url, NULL};
-  char *planner1[] = {WHAM_PLANNER_BIN, SCENE, "--lcm-url", b.url, NULL};
-  char *planner2[] = {WHAM_PLANNER_BIN, SCENE, "--lcm-url", b.url, "--seed", (char *)seed2, NULL};
-  proc ps[4];
+  char *planner[] = {WHAM_PLANNER_BIN, SCENE, "--lcm-url", b.url, NULL};
+  proc ps[3];
   start(&ps[0], dir, "plant", plant);
   start(&ps[1], dir, "trajectory", traj);
-  start(&ps[2], dir, "planner1", planner1);
+  start(&ps[2], dir, "planner", planner);
   double want[5];
   library_run(2500, want);
-  ck_assert_msg(wait_tick(&b, 300, 30), "the run did not reach tick 300 (last %lld)", (long long)b.h.tick);
+  wham_plan_t again = plan_message(seed2);
+  ck_assert_msg(wait_tick(&b, 300, 60), "the run did not reach tick 300 (last %lld)", (long long)b.h.tick);
   int64_t at = b.h.tick;
-  start(&ps[3], dir, "planner2", planner2);
-  int c2 = wait_for(&ps[3], 20, b.lcm);
-  int64_t published_by = b.h.tick;
+  for (int i = 0; i < 3; i++) {
+    again.utime = wham_node_now_us();
+    ck_assert_int_eq(wham_node_publish(b.lcm, WHAM_CHANNEL_PLAN, &wham_msg_plan, &again), WHAM_OK);
+    listen_for(&b, 0.01);
+  }
+  wham_convert_plan_release(&again);
   int tc = wait_for(&ps[1], 30, b.lcm);
-  for (int i = 0; i < 4; i++) wait_for(&ps[i], 10, b.lcm);
+  for (int i = 0; i < 3; i++) wait_for(&ps[i], 10, b.lcm);
   listen_for(&b, 0.1);
-  char *terr = slurp(ps[1].err), *p2err = slurp(ps[3].err);
-  fprintf(stderr, "plan_twice (%s): second planner started at tick %lld, done by tick %lld; %s", same ? "same" : "different",
-          (long long)at, (long long)published_by, terr);
-  /* the second planner published and was heard (acknowledged) while the run went on */
-  ck_assert_msg(c2 == 0, "the second planner: exit %d: %s", c2, p2err);
-  ck_assert_int_lt(published_by, 2500);
+  char *terr = slurp(ps[1].err);
+  fprintf(stderr, "plan_twice (%s): published again at tick %lld; %s", same ? "same" : "different", (long long)at, terr);
   if (same) {
     ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, terr);
-    ck_assert_int_ge(number_before(terr, "repeated plans ignored"), 1);
+    ck_assert_int_ge(number_before(terr, "repeated plans ignored"), 3);
     ck_assert_int_eq(b.h.tick, 2500);
     assert_same_state("with the plan published twice", b.h.q, want);
   } else {
@@ -459,17 +477,16 @@ static void plan_twice(const char *seed2, bool same) {
     ck_assert_int_lt(b.h.tick, 2500); /* stopped mid-run */
   }
   ck_assert_int_eq(ps[0].code, 0); /* the plant stopped at the end of the run */
-  ck_assert_int_eq(ps[2].code, 0);
-  assert_all_gone(ps, 4);
+  ck_assert_msg(ps[2].code == 0, "wham-planner exit %d: %s", ps[2].code, slurp(ps[2].err));
+  assert_all_gone(ps, 3);
   free(terr);
-  free(p2err);
   bus_close(&b);
 }
 
-START_TEST(plan_twice_same) { plan_twice("1", true); }
+START_TEST(plan_twice_same) { plan_twice(1, true); }
 END_TEST
 
-START_TEST(plan_twice_different) { plan_twice("2", false); }
+START_TEST(plan_twice_different) { plan_twice(2, false); }
 END_TEST
 
 /* ---- a logger started late ---- */

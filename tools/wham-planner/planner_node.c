@@ -37,12 +37,12 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
   err[0] = '\0';
   wham_heartbeat *hb = wham_heartbeat_create(lcm, "wham-planner", 0.5);
   bool ack = false;
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &ack);
+  lcm_subscription_t *sub = NULL;
   wham_planner *p = NULL;
   wham_plan_t pm;
   memset(&pm, 0, sizeof pm);
   wham_status st = WHAM_OK;
-  if (!hb || !sub) {
+  if (!hb) {
     snprintf(err, err_size, "cannot set up the heartbeat or subscribe");
     st = WHAM_ERR_IO;
     goto done;
@@ -70,6 +70,16 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
     snprintf(err, err_size, "the plan does not fit a WHAM_PLAN message: %s", wham_status_str(st));
     goto done;
   }
+  /* Listen for the acknowledgement only now: the statuses heard while planning (seconds in a
+   * slow build) would fill the subscription's queue, and LCM drops what comes on a full queue,
+   * the acknowledgement with it. It comes after the plan, so none is missed. */
+  sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &ack);
+  if (!sub) {
+    snprintf(err, err_size, "cannot subscribe to %s", WHAM_CHANNEL_STATUS);
+    st = WHAM_ERR_IO;
+    goto done;
+  }
+  lcm_subscription_set_queue_capacity(sub, 1000);
   wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->plan.iterations,
                      pm.found ? "publishing the plan" : "publishing a plan without a path");
   double start = wham_node_monotonic_s(), next = start;

@@ -298,6 +298,9 @@ wham_status traj_node_run(lcm_t *lcm, const wham_scene *s, const traj_node_optio
     result = WHAM_ERR_IO;
     goto done;
   }
+  /* Phase 2 takes seconds in a slow build: room for what comes meanwhile (a second plan above all) */
+  lcm_subscription_set_queue_capacity(sp, 100);
+  lcm_subscription_set_queue_capacity(sst, 1000);
   wham_heartbeat_set(n.hb, WHAM_STATUS_T_STATE_STARTING, 0, "waiting for the plan");
   if (opt->plan_log) {
     if (!plan_from_log(opt->plan_log, &n.plan, err, err_size)) {
