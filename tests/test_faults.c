@@ -18,7 +18,8 @@
  * Nothing waits without a limit, and every process started is checked gone
  * at the end (children of a failing case die with it: PR_SET_PDEATHSIG).
  * The reference final state comes from the library alone (planner,
- * trajectory, controller and simulator in this process). */
+ * trajectory, controller and simulator in this process), computed once the
+ * processes are done, so that the test never lags behind the bus it watches. */
 #define _GNU_SOURCE
 #include <check.h>
 #include <errno.h>
@@ -282,11 +283,11 @@ START_TEST(reorder_duplicate) {
   start(&ps[1], dir, "plant", plant);
   start(&ps[2], dir, "trajectory", traj);
   start(&ps[3], dir, "planner", planner);
-  double want[5];
-  library_run(2500, want);
   int tc = wait_for(&ps[2], 60, ctl.lcm);
   for (int i = 0; i < 4; i++) wait_for(&ps[i], 10, ctl.lcm);
   listen_for(&ctl, 0.1);
+  double want[5];
+  library_run(2500, want);
   assert_all_gone(ps, 4);
   char *terr = slurp(ps[2].err), *perr = slurp(ps[1].err), *rerr = slurp(ps[0].err);
   ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, terr);
@@ -445,13 +446,11 @@ static void plan_twice(uint64_t seed2, bool same) {
   char *plant[] = {WHAM_PLANT_BIN, SCENE, "--lcm-url", b.url, "--pace", "0.001", NULL};
   char *traj[] = {WHAM_TRAJECTORY_BIN, SCENE, "--lcm-url", b.url, NULL};
   char *planner[] = {WHAM_PLANNER_BIN, SCENE, "--lcm-url", b.url, NULL};
+  wham_plan_t again = plan_message(seed2); /* before the run: the test must not lag behind the bus */
   proc ps[3];
   start(&ps[0], dir, "plant", plant);
   start(&ps[1], dir, "trajectory", traj);
   start(&ps[2], dir, "planner", planner);
-  double want[5];
-  library_run(2500, want);
-  wham_plan_t again = plan_message(seed2);
   ck_assert_msg(wait_tick(&b, 300, 60), "the run did not reach tick 300 (last %lld)", (long long)b.h.tick);
   int64_t at = b.h.tick;
   for (int i = 0; i < 3; i++) {
@@ -463,6 +462,8 @@ static void plan_twice(uint64_t seed2, bool same) {
   int tc = wait_for(&ps[1], 30, b.lcm);
   for (int i = 0; i < 3; i++) wait_for(&ps[i], 10, b.lcm);
   listen_for(&b, 0.1);
+  double want[5];
+  library_run(2500, want);
   char *terr = slurp(ps[1].err);
   fprintf(stderr, "plan_twice (%s): published again at tick %lld; %s", same ? "same" : "different", (long long)at, terr);
   if (same) {
@@ -507,12 +508,12 @@ START_TEST(logger_late) {
   start(&ps[0], dir, "plant", plant);
   start(&ps[1], dir, "trajectory", traj);
   start(&ps[2], dir, "planner", planner);
-  double want[5];
-  library_run(2500, want);
   ck_assert_msg(wait_tick(&b, 800, 30), "the run did not reach tick 800 (last %lld)", (long long)b.h.tick);
   start(&ps[3], dir, "logger", logger);
   int tc = wait_for(&ps[1], 30, b.lcm);
   for (int i = 0; i < 4; i++) wait_for(&ps[i], 10, b.lcm);
+  double want[5];
+  library_run(2500, want);
   ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, slurp(ps[1].err));
   ck_assert_msg(ps[3].code == 0, "wham-logger exit %d: %s", ps[3].code, slurp(ps[3].err));
 
