@@ -412,7 +412,7 @@ static wham_status sample_statics(const wham_traj *tr, const edge_info *ei, wham
 
 /* Feed-forward torque of the velocity finger at sample i with torque tau_t:
  * quasi-static: its share of eq. (3) at the mid friction, else gravity. */
-static double ff_value(const wham_traj *tr, int i, double tau_t, wham_traj_mode mode) {
+static double ff_value_mu(const wham_traj *tr, int i, double tau_t, wham_traj_mode mode, double mm) {
   const wham_scene *s = &tr->scene;
   const wham_traj_sample *sm = &tr->samples[i];
   int V = sm->vel_finger;
@@ -429,13 +429,25 @@ static double ff_value(const wham_traj *tr, int i, double tau_t, wham_traj_mode 
     dir = tr->samples[i + 1].theta_v >= sm->theta_v ? 1 : -1;
   if (unit_fk(s, &sm->q, c, V, dir, xd, thd, xi, NULL) != WHAM_OK) return gh[V];
   memcpy(p.xi, xi, sizeof xi);
-  double mu[4], mm = 0.5 * (tr->opt.mu_min + tr->opt.mu_max);
+  double mu[4];
   for (int k = 0; k < 4; k++) mu[k] = mm;
   wham_statics_forces_report fr;
   if (wham_statics_forces(&p, mu, tau_t, WHAM_STATICS_AUTO, NULL, &fr) != WHAM_OK) return gh[V];
   double tv = gh[V];
   for (int k = 0; k < 4; k++) tv += (p.Jn[k * 2 + V] - mu[k] * xi[k] * p.Jt[k * 2 + V]) * fr.f[k];
   return isfinite(tv) ? tv : gh[V];
+}
+
+static double ff_value(const wham_traj *tr, int i, double tau_t, wham_traj_mode mode) {
+  return ff_value_mu(tr, i, tau_t, mode, 0.5 * (tr->opt.mu_min + tr->opt.mu_max));
+}
+
+/* The velocity finger's quasi-static torque at the worse of the friction
+ * bounds (the larger magnitude). */
+static double ff_worst(const wham_traj *tr, int i, double tau_t) {
+  double a = ff_value_mu(tr, i, tau_t, WHAM_TRAJ_QUASI_STATIC, tr->opt.mu_min);
+  double b = ff_value_mu(tr, i, tau_t, WHAM_TRAJ_QUASI_STATIC, tr->opt.mu_max);
+  return fabs(a) > fabs(b) ? a : b;
 }
 
 /* Feed-forward torque of the velocity finger at sample i: in quasi-static
@@ -971,13 +983,13 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
       /* the velocity finger's own torque limit: lower the margin until the
        * torque it needs for equilibrium leaves room for the PD */
       double capv = o->v_torque_share * s->finger[sm->vel_finger].torque_limit;
-      if (fabs(ff_value(tr, i, sm->tau_t, WHAM_TRAJ_QUASI_STATIC)) > capv) {
+      if (fabs(ff_worst(tr, i, sm->tau_t)) > capv) {
         const wham_torque_range Rg = sm->intersection;
         double weak = wham_traj_push_sign(Rg) > 0 ? Rg.lo : Rg.hi;
         double from = sm->tau_t;
         for (int j = o->tau_scan - 1; j >= 0; j--) {
           double tj = weak + (from - weak) * j / (o->tau_scan - 1);
-          if (fabs(ff_value(tr, i, tj, WHAM_TRAJ_QUASI_STATIC)) <= capv) {
+          if (fabs(ff_worst(tr, i, tj)) <= capv) {
             sm->tau_t = tj;
             rep->v_limited++;
             break;

@@ -33,8 +33,10 @@
 ///    When the check fails the torque is scanned through the intersection
 ///    (tau_scan values from tau_min up) until one passes, else the step is
 ///    counted as a failed check. Where the torque the velocity finger needs
-///    for equilibrium would exceed v_torque_share of its limit, the margin is
-///    lowered towards the weak end of the intersection;
+///    for equilibrium, at the worse of mu_min and mu_max, would exceed
+///    v_torque_share of its limit, the margin is lowered towards the weak end
+///    of the intersection (judged at the mid friction alone, the finger
+///    saturated at mu_max and fell behind the plan);
 ///  - dynamic where the intersection vanishes (case 2: a run of empty
 ///    steps) or splits (case 1: the ranges just before and just after a
 ///    contact transition do not intersect; the dynamic interval is a lead
@@ -134,7 +136,7 @@ typedef struct wham_traj_options {
                         ///< contact forces at the mid friction) to the PD; default true
   wham_traj_dyn_check dyn_check; ///< how tau_dyn candidates are verified; default PRESCRIBED
   double v_torque_share;///< share of the velocity finger's torque limit its quasi-static torque may
-                        ///< take; where tau_static would need more, the margin is lowered
+                        ///< take at either friction bound; where tau_static would need more, the margin is lowered
                         ///< (towards the weak end of the intersection) until it does not [1]; default 0.8
 } wham_traj_options;
 
