@@ -443,7 +443,99 @@ START_TEST(bad_input) {
 }
 END_TEST
 
+/* The paper scene's tipping edge (the object leaves the palm's corner and
+ * turns about its left palm vertex) is quasi-static at mu* = 0 only for an
+ * ideal velocity finger: judged with the velocity finger's own torque limit
+ * (wham_plan_options.v_torque_share) the same motion is infeasible from its
+ * first step, and no path is left. */
+START_TEST(tipping_needs_more_than_the_velocity_finger_has) {
+  wham_scene s = load("paper_hexagon.yaml");
+  wham_plan_options po = wham_plan_options_from_scene(&s);
+  ck_assert(po.v_torque_share == 0.0);
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(&s, &po, &p), WHAM_OK);
+  wham_plan_report pr;
+  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
+  ck_assert_int_eq(pr.outcome, WHAM_PLAN_FOUND);
+  int n = 0;
+  const int *path = wham_planner_path(p, &n);
+  wham_plan_options lim = po;
+  lim.v_torque_share = 0.8;
+  int tipping = 0, blocked = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    const wham_subgoal *P = wham_planner_subgoal(p, path[k]), *C = wham_planner_subgoal(p, path[k + 1]);
+    wham_contact c[4];
+    int palm = 0;
+    for (int i = 0; i < 4; i++) {
+      c[i] = P->contacts[C->edge_contacts[i]];
+      palm += c[i].body == WHAM_BODY_PALM;
+    }
+    wham_motion ideal, real;
+    ck_assert_int_eq(wham_plan_move(&s, &po, &P->q, c, C->finger, C->direction, 0.02, false, &ideal), WHAM_OK);
+    ck_assert_int_eq(wham_plan_move(&s, &lim, &P->q, c, C->finger, C->direction, 0.02, false, &real), WHAM_OK);
+    bool turns = palm == 1 && fabs(C->q.phi - P->q.phi) > 0.02 && C->mode == WHAM_EDGE_QUASI_STATIC;
+    if (!turns) continue;
+    tipping++;
+    ck_assert_int_ne(ideal.event, WHAM_EVENT_INFEASIBLE);
+    if (real.event == WHAM_EVENT_INFEASIBLE && real.travel < 1e-6) blocked++;
+  }
+  printf("tipping edges on the path: %d, infeasible for a velocity finger limited to 0.8 x %.1f N m: %d\n",
+         tipping, s.finger[WHAM_LEFT].torque_limit, blocked);
+  ck_assert_int_ge(tipping, 1);
+  ck_assert_int_ge(blocked, 1);
+  wham_planner_destroy(p);
+  ck_assert_int_eq(wham_planner_create(&s, &lim, &p), WHAM_OK);
+  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
+  ck_assert_int_ne(pr.outcome, WHAM_PLAN_FOUND);
+  wham_planner_destroy(p);
+}
+END_TEST
+
 /* ---- execution in the plant (the decisive test) ---------------------------- */
+
+/* Largest position deviation of the plant from the plan before time t_end. */
+typedef struct track_dev {
+  double t_end;
+  double dev;
+} track_dev;
+
+static void track_fn(void *user, const wham_sim_state *st, const wham_traj_sample *sm, const double tau[2]) {
+  (void)tau;
+  track_dev *d = user;
+  if (st->t >= d->t_end) return;
+  double e = fmax(fabs(st->q.x - sm->q.x), fabs(st->q.y - sm->q.y));
+  if (e > d->dev) d->dev = e;
+}
+
+/* The quasi-static motion before the first dynamic interval is followed by
+ * the plant at every friction coefficient of the bounds: the velocity
+ * finger's torque cap is judged at the worse bound, so the finger does not
+ * saturate at mu_max and fall behind (it did by 7.2 mm at mu = 0.075 when
+ * the cap was judged at the mid friction). */
+START_TEST(quasi_static_tracked_at_every_mu) {
+  wham_scene s;
+  wham_traj_report rep;
+  wham_traj *tr = paper_traj(&s, &rep, 1);
+  double t_dyn = -1.0;
+  for (int k = 0; k < wham_traj_interval_count(tr); k++)
+    if (wham_traj_interval_at(tr, k)->mode == WHAM_TRAJ_DYNAMIC) {
+      t_dyn = wham_traj_interval_at(tr, k)->t0;
+      break;
+    }
+  ck_assert(t_dyn > 0.5);
+  for (int m = 0; m <= 4; m++) {
+    wham_sim_options so = wham_sim_options_default(&s);
+    so.mu = s.friction.mu_min + (s.friction.mu_max - s.friction.mu_min) * m / 4.0;
+    track_dev d = {t_dyn, 0.0};
+    wham_traj_exec_report er;
+    ck_assert_int_eq(wham_traj_execute(tr, &s, &so, 0.0, track_fn, &d, &er), WHAM_OK);
+    printf("mu %.3f: largest deviation before %.3f s: %.2f mm\n", so.mu, t_dyn, 1e3 * d.dev);
+    ck_assert_msg(d.dev < 0.5 * s.goal.tolerance[0], "mu %.3f: the plant left the plan by %.4f m before %.3f s",
+                  so.mu, d.dev, t_dyn);
+  }
+  wham_traj_destroy(tr);
+}
+END_TEST
 
 START_TEST(execution_reaches_goal) {
   wham_scene s;
@@ -493,6 +585,8 @@ int main(void) {
   tcase_add_test(tp, determinism);
   tcase_add_test(tp, controller_pd_law);
   tcase_add_test(tp, bad_input);
+  tcase_add_test(tp, quasi_static_tracked_at_every_mu);
+  tcase_add_test(tp, tipping_needs_more_than_the_velocity_finger_has);
   suite_add_tcase(s, tp);
   /* The decisive test runs when WHAM_TRAJ_EXECUTE is set (see the
    * registration in tests/CMakeLists.txt). */

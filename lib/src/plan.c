@@ -50,6 +50,7 @@ wham_plan_options wham_plan_options_default(void) {
   o.rcond_min = 1e-7;
   o.max_travel = 2.0 * WHAM_PI;
   o.caging = true;
+  o.v_torque_share = 0.0;
   o.progress = NULL;
   o.progress_user = NULL;
   return o;

@@ -145,11 +145,42 @@ wham_status plan_fk(const wham_scene *s, const wham_config *q, const wham_contac
  * by wham_statics_fk, then the applicable torque range T(mu*) of eq. (7)
  * by wham_statics_torque_range (closed form for four contacts, NLopt where
  * the equilibrium matrix is singular). */
+/* The velocity finger's torque in equilibrium at torque finger torque tau:
+ * its row of eq. (3), g_h[V] + sum_i (J_n[i,V] - mu xi_i J_t[i,V]) f_i. */
+static bool v_torque_at(const wham_statics_problem *pr, const double *mus, double tau,
+                        const wham_statics_options *so, double *tv) {
+  wham_statics_forces_report fr;
+  if (wham_statics_forces(pr, mus, tau, WHAM_STATICS_AUTO, so, &fr) != WHAM_OK) return false;
+  int V = pr->vel_finger;
+  double t = pr->g_h[V];
+  for (int i = 0; i < pr->n; i++) t += (pr->Jn[i * 2 + V] - mus[i] * pr->xi[i] * pr->Jt[i * 2 + V]) * fr.f[i];
+  *tv = t;
+  return isfinite(t);
+}
+
+static wham_status quasi_static_check(const wham_scene *s, const wham_config *q,
+                                      const wham_contact c[4], int f, int dir, double mu,
+                                      double f_min, double rcond_min, double v_cap,
+                                      double xdot[3], double thdot[2], double range[2],
+                                      bool *feasible);
+
 wham_status wham_plan_quasi_static(const wham_scene *s, const wham_config *q,
                                    const wham_contact c[4], int f, int dir, double mu,
                                    double f_min, double rcond_min,
                                    double xdot[3], double thdot[2], double range[2],
                                    bool *feasible) {
+  return quasi_static_check(s, q, c, f, dir, mu, f_min, rcond_min, 0.0, xdot, thdot, range, feasible);
+}
+
+/* As wham_plan_quasi_static; with v_cap > 0 the velocity finger's own
+ * torque must also stay within v_cap [N m] for some torque of the range
+ * (it is affine in the torque finger's torque for four contacts, so the two
+ * ends of the range decide). */
+static wham_status quasi_static_check(const wham_scene *s, const wham_config *q,
+                                      const wham_contact c[4], int f, int dir, double mu,
+                                      double f_min, double rcond_min, double v_cap,
+                                      double xdot[3], double thdot[2], double range[2],
+                                      bool *feasible) {
   if (!s || !q || !c || !feasible || (f != WHAM_LEFT && f != WHAM_RIGHT) || (dir != 1 && dir != -1) ||
       !(mu >= 0.0) || !(f_min > 0.0))
     return WHAM_ERR_INVALID_ARG;
@@ -182,6 +213,15 @@ wham_status wham_plan_quasi_static(const wham_scene *s, const wham_config *q,
     range[1] = rep.range.hi;
   }
   *feasible = !rep.range.empty;
+  if (*feasible && v_cap > 0.0) {
+    double a, b;
+    if (!v_torque_at(&pr, mus, rep.range.lo, &so, &a) || !v_torque_at(&pr, mus, rep.range.hi, &so, &b)) {
+      *feasible = false;
+    } else {
+      bool crosses = (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0);
+      *feasible = crosses || fmin(fabs(a), fabs(b)) <= v_cap;
+    }
+  }
   return WHAM_OK;
 }
 
@@ -309,8 +349,9 @@ static probe classify(const plan_motion_ctx *m, const wham_config *q, const wham
     return p;
   }
   bool ok = false;
-  wham_status st = wham_plan_quasi_static(s, q, c, m->finger, m->direction, m->opt->mu,
-                                          m->opt->f_min, m->opt->rcond_min, NULL, NULL, NULL, &ok);
+  double v_cap = m->opt->v_torque_share > 0.0 ? m->opt->v_torque_share * s->finger[m->finger].torque_limit : 0.0;
+  wham_status st = quasi_static_check(s, q, c, m->finger, m->direction, m->opt->mu, m->opt->f_min,
+                                      m->opt->rcond_min, v_cap, NULL, NULL, NULL, &ok);
   if (st != WHAM_OK) {
     p.event = WHAM_EVENT_SINGULAR;
     return p;

@@ -85,6 +85,10 @@ typedef struct wham_plan_options {
   double rcond_min;       ///< eq. (4) counts as singular below this reciprocal condition; default 1e-7
   double max_travel;      ///< most a velocity finger turns in one NEW_SUBGOAL [rad]; default 2 pi
   bool caging;            ///< allow caging where quasi-static equilibrium fails; default true
+  double v_torque_share;  ///< quasi-static feasibility also asks that the velocity-controlled finger's
+                          ///< own equilibrium torque stay within this share of its torque_limit for
+                          ///< some torque of T(mu*) (the paper's velocity finger is ideal; a real one
+                          ///< saturates); 0 turns the test off [1]; default 0 (the paper's ideal finger)
   void (*progress)(void *user, int iteration, int subgoals); ///< called after every iteration (optional)
   void *progress_user;    ///< passed to progress
 } wham_plan_options;
