@@ -161,6 +161,9 @@ static void reset(wham_planner *p) {
   p->goal_id = -1;
   memset(&p->rep, 0, sizeof p->rep);
   p->rep.outcome = WHAM_PLAN_ITERATION_LIMIT;
+  p->rep.closest_distance = INFINITY;
+  p->rep.closest_from = -1;
+  p->rep.closest_finger = -1;
 }
 
 static wham_status add_initial(wham_planner *p) {
@@ -278,6 +281,15 @@ static wham_status new_subgoal(wham_planner *p, int y, int k, bool *reached) {
     p->rep.motions++;
     p->rep.steps += mo.steps;
     p->rep.events[mo.event]++;
+    double d = wham_plan_goal_distance(&p->scene, &mo.q);
+    if (d < p->rep.closest_distance) {
+      p->rep.closest_distance = d;
+      p->rep.closest_q = mo.q;
+      p->rep.closest_event = mo.event;
+      p->rep.closest_from = parent;
+      p->rep.closest_finger = f;
+      p->rep.closest_direction = dir;
+    }
     left -= mo.travel;
     if (mo.event != WHAM_EVENT_X_THROUGH && mo.event != WHAM_EVENT_Y_NEW &&
         mo.event != WHAM_EVENT_GOAL)

@@ -55,6 +55,12 @@ bool wham_plan_at_goal(const wham_scene *s, const wham_config *q) {
          fabs(wham_wrap_angle(q->phi - s->goal.pose.phi)) <= s->goal.tolerance[2];
 }
 
+double wham_plan_goal_distance(const wham_scene *s, const wham_config *q) {
+  double d = fabs(q->x - s->goal.pose.x) / s->goal.tolerance[0];
+  d = fmax(d, fabs(q->y - s->goal.pose.y) / s->goal.tolerance[1]);
+  return fmax(d, fabs(wham_wrap_angle(q->phi - s->goal.pose.phi)) / s->goal.tolerance[2]);
+}
+
 void plan_update_contacts(const wham_scene *s, const wham_config *q, wham_contact *c, int n) {
   for (int i = 0; i < n; i++) c[i] = wham_contact_update(s, q, &c[i]);
 }

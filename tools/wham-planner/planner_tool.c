@@ -32,6 +32,22 @@ static void on_progress(void *user, int iteration, int subgoals) {
   fflush(ps->err);
 }
 
+static const char *event_why(wham_motion_event e) {
+  switch (e) {
+    case WHAM_EVENT_INFEASIBLE:
+      return "no compressive equilibrium at mu* within the torque limit, and no caging";
+    case WHAM_EVENT_JOINT_LIMIT: return "a joint limit";
+    case WHAM_EVENT_SINGULAR: return "a singular configuration";
+    case WHAM_EVENT_PENETRATION: return "a body not in contact would penetrate the object";
+    case WHAM_EVENT_NO_SUCCESSOR: return "a contact left its edge and no contact continues the motion";
+    case WHAM_EVENT_Y_NEW: return "a fifth contact (already in the network)";
+    case WHAM_EVENT_X_THROUGH: return "a contact changed type";
+    case WHAM_EVENT_GOAL: return "the goal";
+    case WHAM_EVENT_NONE: return "the travel limit";
+  }
+  return "unknown";
+}
+
 static const char *mode_name(wham_edge_mode m) {
   return m == WHAM_EDGE_CAGING ? "caging" : (m == WHAM_EDGE_QUASI_STATIC ? "quasi-static" : "-");
 }
@@ -90,6 +106,24 @@ static void print_json(FILE *out, const wham_planner *p, const wham_plan_report 
   wham_json_end_array(&j);
   wham_json_key(&j, "ms");
   wham_json_number(&j, ms);
+  if (r->closest_from >= 0) {
+    /* the stretch that ended closest to the goal (in goal tolerances) */
+    wham_json_key(&j, "closest");
+    wham_json_begin_object(&j);
+    wham_json_key(&j, "distance");
+    wham_json_number(&j, r->closest_distance);
+    wham_json_key(&j, "pose");
+    wham_json_begin_array(&j);
+    wham_json_number(&j, r->closest_q.x);
+    wham_json_number(&j, r->closest_q.y);
+    wham_json_number(&j, r->closest_q.phi);
+    wham_json_end_array(&j);
+    wham_json_key(&j, "event");
+    wham_json_string(&j, wham_motion_event_name(r->closest_event));
+    wham_json_key(&j, "from");
+    wham_json_int(&j, r->closest_from);
+    wham_json_end_object(&j);
+  }
   wham_json_end_object(&j);
   wham_json_finish(&j);
 }
@@ -140,6 +174,14 @@ int planner_tool_run(const planner_args *a, FILE *out, FILE *err) {
                                                              : "the iteration limit was reached");
     fprintf(err, "wham-planner: %s: no path to the goal after %d iterations and %d subgoals: %s\n",
             a->scene_path, r.iterations, r.subgoals, why);
+    if (r.closest_from >= 0)
+      fprintf(err,
+              "wham-planner: closest approach: x %.6f m, y %.6f m, phi %.6f rad (goal x %.6f, y %.6f, "
+              "phi %.6f; %.2f tolerances away), where the %s finger turning %s from subgoal %d "
+              "stopped: %s\n",
+              r.closest_q.x, r.closest_q.y, r.closest_q.phi, s.goal.pose.x, s.goal.pose.y,
+              s.goal.pose.phi, r.closest_distance, r.closest_finger == WHAM_LEFT ? "left" : "right",
+              r.closest_direction > 0 ? "ccw" : "cw", r.closest_from, event_why(r.closest_event));
     code = WHAM_EXIT_FAILED;
   }
   wham_planner_destroy(p);

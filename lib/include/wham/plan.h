@@ -133,7 +133,24 @@ typedef struct wham_plan_report {
   int motions;               ///< motion stretches integrated
   long long steps;           ///< integration steps taken, bisection included
   int events[WHAM_EVENT_NO_SUCCESSOR + 1]; ///< how many stretches each event ended
+  /// The stretch of motion whose end came closest to the goal, in units of
+  /// the goal tolerance (the largest of |dx|/tol_x, |dy|/tol_y, |dphi|/tol_phi;
+  /// <= 1 within the tolerance): where it ended, what ended it, and the
+  /// subgoal, finger and direction it started from. Tells the user how far
+  /// a failed search got and why it stopped there. closest_from is -1 when
+  /// no stretch was integrated.
+  double closest_distance;
+  wham_config closest_q;          ///< where that stretch ended
+  wham_motion_event closest_event;///< what ended it
+  int closest_from;               ///< the subgoal it left from (the last X_through of its chain, or the Y)
+  int closest_finger;             ///< its velocity finger
+  int closest_direction;          ///< its direction (+1 / -1)
 } wham_plan_report;
+
+/// Distance of the object pose at q from the scene's goal in units of the
+/// goal tolerance: max(|dx|/tol_x, |dy|/tol_y, |dphi|/tol_phi), dphi wrapped;
+/// <= 1 exactly when wham_plan_at_goal holds.
+double wham_plan_goal_distance(const wham_scene *s, const wham_config *q);
 
 /// The planner: a scene, its options, the network and the generator.
 typedef struct wham_planner wham_planner;
