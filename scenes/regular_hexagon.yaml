@@ -1,4 +1,10 @@
-# The paper's second experiment: a regular hexagon of 335 g (circumradius 5 cm)
+# The paper's second experiment: a regular hexagon of 335 g (circumradius 5 cm;
+# the paper gives only the mass). Phase 1 finds no path on it: the turn about
+# vertex 0 stops at 0.4234 rad (24.3 deg), where the equilibrium at mu* turns
+# singular (the torque needed grows without bound, 7 N m or 100 N m alike),
+# short of the 30 deg at which the centre of gravity crosses the pivot and
+# caging could take over; other sizes and placements fare the same
+# (tests/test_plan.c, regular_hexagon_is_blocked; README).
 name: regular-hexagon
 gravity: 9.81            # m/s^2
 tilt_deg: 15             # support plane tilted 15 deg from vertical: in-plane g = 9.81 cos 15

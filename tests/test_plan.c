@@ -19,16 +19,27 @@
 #ifdef WHAM_TEST_SANITIZE
 #define PAPER_SEEDS 20
 #define PAPER_MIN_FOUND 19
-#define GENERATED_SCENES 4
+#define GENERATED_SCENES 6
+#define GENERATED_SEEDS 2
 #define VARIANT_SEEDS 5
 #define VARIANT_MIN_FOUND 5
 #else
 #define PAPER_SEEDS 100
 #define PAPER_MIN_FOUND 95
-#define GENERATED_SCENES 12
+#define GENERATED_SCENES 24
+#define GENERATED_SEEDS 2
 #define VARIANT_SEEDS 20
 #define VARIANT_MIN_FOUND 19
 #endif
+/* Iteration limit of the generated scenes and the smallest share of runs,
+ * per kind (hexagons, pentagons), that must find a path [%]. Measured with
+ * 2 seeds per scene: over the first 60 scenes (seeds 1000-1059) 19 of 30
+ * hexagons and 19 of 30 pentagons are solved, each for both seeds, and
+ * every unsolved one ends with its network exhausted (more iterations
+ * would not help); over the 24 of the normal build 7 of 12 and 9 of 12,
+ * over the 6 of the sanitizer build 2 of 3 and 3 of 3. */
+#define GENERATED_ITERATIONS 2000
+#define GENERATED_MIN_PERCENT 50
 
 /* ---- independent geometry ------------------------------------------------ */
 
@@ -526,29 +537,6 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
   }
 }
 
-START_TEST(paper_hexagon_seeds) {
-  wham_scene s = load("paper_hexagon.yaml");
-  int found = 0;
-  for (int seed = 1; seed <= PAPER_SEEDS; seed++) {
-    wham_plan_options opt = wham_plan_options_from_scene(&s);
-    opt.seed = (uint64_t)seed;
-    wham_planner *p = NULL;
-    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
-    wham_plan_report r;
-    ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
-    check_network(&s, p);
-    if (r.outcome == WHAM_PLAN_FOUND) {
-      found++;
-      check_path(&s, p);
-      ck_assert_int_ge(r.path_length, 2);
-      ck_assert_int_eq(r.subgoals, r.x_subgoals + r.y_subgoals);
-    }
-    wham_planner_destroy(p);
-  }
-  ck_assert_int_ge(found, PAPER_MIN_FOUND);
-}
-END_TEST
-
 static uint64_t fnv(uint64_t h, const void *data, size_t n) {
   const unsigned char *b = data;
   for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
@@ -623,17 +611,37 @@ START_TEST(unreachable_goal_ends) {
 }
 END_TEST
 
-/* The proposed variants of the shipped regular hexagon and pentagon
- * (tests/data/plan/make_variants.py) must be solved like the paper's scene;
- * the shipped ones must at least give sound networks. */
-static const char *const VARIANTS[] = {"hexagon_wide.yaml", "pentagon_r050.yaml"};
+/* Seed sweeps, one row per scene: seeds 1..seeds at the iteration limit
+ * (0: the scene's own), every network sound, every path re-checked from
+ * scratch and ending within the goal tolerance, and at least min_found
+ * paths. The counts were measured (tools: bench_plan SCENE): paper_hexagon
+ * 100/100, pentagon 100/100, hexagon_wide 100/100, pentagon_r050 100/100
+ * at the default 500 iterations. regular_hexagon finds none (see
+ * regular_hexagon_is_blocked); its row checks that its networks are sound
+ * and that every run ends by exhausting the network, not at the limit. */
+typedef struct sweep_row {
+  const char *scene;
+  int seeds, max_iterations, min_found;
+  bool exhausts; /* every run must end with every choice tried */
+} sweep_row;
 
-START_TEST(scene_variants) {
-  wham_scene s = load(VARIANTS[_i]);
+static const sweep_row SWEEPS[] = {
+    {"paper_hexagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
+    {"pentagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
+    {"hexagon_wide.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
+    {"pentagon_r050.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
+    {"regular_hexagon.yaml", VARIANT_SEEDS, 0, 0, true},
+};
+#define N_SWEEPS ((int)(sizeof SWEEPS / sizeof SWEEPS[0]))
+
+START_TEST(seed_sweep) {
+  const sweep_row *row = &SWEEPS[_i];
+  wham_scene s = load(row->scene);
   int found = 0;
-  for (int seed = 1; seed <= VARIANT_SEEDS; seed++) {
+  for (int seed = 1; seed <= row->seeds; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(&s);
     opt.seed = (uint64_t)seed;
+    if (row->max_iterations > 0) opt.max_iterations = row->max_iterations;
     wham_planner *p = NULL;
     ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
     wham_plan_report r;
@@ -642,28 +650,90 @@ START_TEST(scene_variants) {
     if (r.outcome == WHAM_PLAN_FOUND) {
       found++;
       check_path(&s, p);
+      ck_assert_int_ge(r.path_length, 2);
+      ck_assert_int_eq(r.subgoals, r.x_subgoals + r.y_subgoals);
+      ck_assert_double_le(r.closest_distance, 1.0);
+    } else {
+      ck_assert_double_gt(r.closest_distance, 1.0);
     }
+    if (row->exhausts) ck_assert_int_eq(r.outcome, WHAM_PLAN_EXHAUSTED);
     wham_planner_destroy(p);
   }
-  ck_assert_int_ge(found, VARIANT_MIN_FOUND);
+  printf("%s: paths found for %d of %d seeds\n", row->scene, found, row->seeds);
+  ck_assert_int_ge(found, row->min_found);
 }
 END_TEST
 
-static const char *const SHIPPED[] = {"regular_hexagon.yaml", "pentagon.yaml"};
-
-START_TEST(shipped_scene_networks) {
-  wham_scene s = load(SHIPPED[_i]);
+/* The furthest counter-clockwise turn any stretch of the regular hexagon's
+ * network reaches (over seeds 1..3), and its report. */
+static double furthest_turn(const wham_scene *s, wham_plan_report *out) {
+  double best = -INFINITY;
   for (int seed = 1; seed <= 3; seed++) {
-    wham_plan_options opt = wham_plan_options_from_scene(&s);
+    wham_plan_options opt = wham_plan_options_from_scene(s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
-    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+    ck_assert_int_eq(wham_planner_create(s, &opt, &p), WHAM_OK);
     wham_plan_report r;
     ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
-    check_network(&s, p);
-    if (r.outcome == WHAM_PLAN_FOUND) check_path(&s, p);
+    ck_assert_int_ne(r.outcome, WHAM_PLAN_FOUND);
+    ck_assert_int_ge(r.closest_from, 0);
+    if (r.closest_q.phi > best) {
+      best = r.closest_q.phi;
+      *out = r;
+    }
     wham_planner_destroy(p);
   }
+  return best;
+}
+
+/* Why the regular hexagon has no path (README, "What does not work yet"):
+ * the turn stops at about 24 degrees, short of the 30 degrees at which its
+ * centre of gravity crosses the pivot (vertex 0 on the palm) and caging
+ * could take over, because the torque the torque finger needs grows without
+ * bound there (the equilibrium becomes singular). The checks: the closest
+ * approach to the goal is a stretch that ends infeasible below pi/6 with
+ * the centre of gravity still on the far side of the pivot; a hundredfold
+ * actuator (100 N m for 7) moves that end by less than 1e-3 rad, so it is
+ * not the torque limit; and the same holds for regular hexagons of other
+ * sizes and placements on the palm, so it is not the scene's reading of the
+ * paper's (unspecified) size and placement. */
+static bool place_scene(const wham_polygon *P, double x0, wham_scene *out);
+static wham_polygon regular_polygon(int n, double R);
+
+START_TEST(regular_hexagon_is_blocked) {
+  wham_scene s = load("regular_hexagon.yaml");
+  wham_plan_report r;
+  double phi = furthest_turn(&s, &r);
+  ck_assert_int_eq(r.closest_event, WHAM_EVENT_INFEASIBLE);
+  ck_assert_double_gt(phi, 0.35);
+  ck_assert_double_lt(phi, WHAM_PI / 6.0);
+  /* the centre of gravity is still right of the lowest vertex, the pivot */
+  wham_polygon W = wham_polygon_transform(&s.object.polygon, (wham_pose){r.closest_q.x, r.closest_q.y, r.closest_q.phi});
+  int low = 0;
+  for (int k = 1; k < W.n; k++)
+    if (W.v[k].y < W.v[low].y) low = k;
+  ck_assert_int_eq(low, 0);
+  ck_assert_double_gt(r.closest_q.x - W.v[0].x, 0.004);
+  printf("regular hexagon: furthest turn %.6f rad (%s), centre of gravity %.6f m right of the pivot\n", phi,
+         wham_motion_event_name(r.closest_event), r.closest_q.x - W.v[0].x);
+  /* not the actuators: a hundred newton metres get no further */
+  wham_scene strong = s;
+  for (int f = 0; f < 2; f++) strong.finger[f].torque_limit = 100.0;
+  wham_plan_report rs;
+  double phi_strong = furthest_turn(&strong, &rs);
+  ck_assert_double_lt(fabs(phi_strong - phi), 1e-3);
+  /* not the size or the placement */
+  const double radius[] = {0.045, 0.048, 0.055, 0.06};
+  const double offset[] = {-0.01, 0.01};
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 2; j++) {
+      wham_polygon P = regular_polygon(6, radius[i]);
+      wham_scene v;
+      ck_assert(place_scene(&P, offset[j], &v));
+      wham_plan_report rv;
+      double pv = furthest_turn(&v, &rv);
+      ck_assert_double_lt(pv, WHAM_PI / 6.0);
+    }
 }
 END_TEST
 
@@ -722,73 +792,111 @@ static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, doubl
   return true;
 }
 
-/* The paper's hand and palm with a random object resting on its edge 0 in
- * the middle of the palm, each link lowered onto it, and the goal of the
- * shipped scenes: turned counter-clockwise about vertex 0 until the last
- * edge lies on the palm, vertex 0 slid 1 cm to the right. */
-static bool random_scene(uint64_t seed, int n, wham_scene *out) {
+/* The paper's hand and palm with object P (about its centroid, edge 0 at
+ * the bottom) resting on edge 0 at x0 on the palm, each link lowered onto
+ * it as in the shipped scenes, and their goal: turned counter-clockwise
+ * about vertex 0 until the last edge lies on the palm, vertex 0 slid 1 cm
+ * to the right. false when the placement does not give four contacts. */
+static bool place_scene(const wham_polygon *P, double x0, wham_scene *out) {
   wham_scene s = load("paper_hexagon.yaml");
+  int n = P->n;
+  s.object.polygon = *P;
+  s.object.frame_offset = wham_v2(0.0, 0.0);
+  s.object.inertia = wham_polygon_inertia(P, s.object.mass);
+  s.object.pose = (wham_pose){x0, -P->v[0].y, 0.0};
+  wham_polygon W = wham_polygon_transform(P, s.object.pose);
+  double tl, tr;
+  if (!touch_angle(&s, &W, WHAM_LEFT, &tl) || !touch_angle(&s, &W, WHAM_RIGHT, &tr)) return false;
+  s.finger[WHAM_LEFT].angle = tl;
+  s.finger[WHAM_RIGHT].angle = tr;
+  wham_vec2 d = wham_sub(W.v[0], W.v[n - 1]);
+  double beta = -atan2(d.y, d.x);
+  wham_vec2 pivot = wham_add(W.v[0], wham_v2(0.01, 0.0));
+  wham_vec2 c = wham_add(pivot, wham_rotate(beta, wham_sub(wham_v2(x0, s.object.pose.y), W.v[0])));
+  s.goal.pose = (wham_pose){c.x, c.y, beta};
+  snprintf(s.name, sizeof s.name, "placed-%d-gon", n);
+  s.path[0] = '\0';
+  wham_error e;
+  if (wham_scene_validate(&s, &e) != WHAM_OK) return false;
+  wham_config q = wham_scene_initial_config(&s);
+  wham_contact c4[WHAM_MAX_CONTACTS];
+  int nc = 0;
+  if (wham_contacts_find(&s, &q, NULL, c4, WHAM_MAX_CONTACTS, &nc) != WHAM_OK || nc != 4) return false;
+  *out = s;
+  return true;
+}
+
+/* A regular n-gon of circumradius R about its centroid, edge 0 at the bottom. */
+static wham_polygon regular_polygon(int n, double R) {
+  wham_polygon p;
+  p.n = n;
+  for (int k = 0; k < n; k++) {
+    double a = -0.5 * WHAM_PI - WHAM_PI / n + 2.0 * WHAM_PI * k / n;
+    p.v[k] = wham_v2(R * cos(a), R * sin(a));
+  }
+  return p;
+}
+
+/* A random scene: a random convex n-gon placed at a random x within 5 mm
+ * of the palm's middle (place_scene); 200 draws at most. */
+static bool random_scene(uint64_t seed, int n, wham_scene *out) {
   wham_rng r = wham_rng_make(seed);
   for (int attempt = 0; attempt < 200; attempt++) {
     wham_polygon P;
     if (!random_object(&r, n, &P)) continue;
-    s.object.polygon = P;
-    s.object.frame_offset = wham_v2(0.0, 0.0);
-    s.object.inertia = wham_polygon_inertia(&P, s.object.mass);
     double x0 = 0.01 * (wham_rng_uniform(&r) - 0.5);
-    s.object.pose = (wham_pose){x0, -P.v[0].y, 0.0};
-    wham_polygon W = wham_polygon_transform(&P, s.object.pose);
-    double tl, tr;
-    if (!touch_angle(&s, &W, WHAM_LEFT, &tl) || !touch_angle(&s, &W, WHAM_RIGHT, &tr)) continue;
-    s.finger[WHAM_LEFT].angle = tl;
-    s.finger[WHAM_RIGHT].angle = tr;
-    wham_vec2 d = wham_sub(W.v[0], W.v[n - 1]);
-    double beta = -atan2(d.y, d.x);
-    wham_vec2 pivot = wham_add(W.v[0], wham_v2(0.01, 0.0));
-    wham_vec2 c = wham_add(pivot, wham_rotate(beta, wham_sub(wham_v2(x0, s.object.pose.y), W.v[0])));
-    s.goal.pose = (wham_pose){c.x, c.y, beta};
-    snprintf(s.name, sizeof s.name, "random-%d-gon-%llu", n, (unsigned long long)seed);
-    s.path[0] = '\0';
-    wham_error e;
-    if (wham_scene_validate(&s, &e) != WHAM_OK) continue;
-    wham_config q = wham_scene_initial_config(&s);
-    wham_contact c4[WHAM_MAX_CONTACTS];
-    int nc = 0;
-    if (wham_contacts_find(&s, &q, NULL, c4, WHAM_MAX_CONTACTS, &nc) != WHAM_OK || nc != 4) continue;
-    *out = s;
+    if (!place_scene(&P, x0, out)) continue;
+    snprintf(out->name, sizeof out->name, "random-%d-gon-%llu", n, (unsigned long long)seed);
     return true;
   }
   return false;
 }
 
 START_TEST(generated_scenes) {
-  /* random hexagons and pentagons: every network must satisfy the
-   * invariants, every path found must re-check; the success rate is printed */
-  int scenes = 0, found = 0, runs = 0;
+  /* random hexagons (even k) and pentagons (odd k), GENERATED_SEEDS seeds
+   * each at GENERATED_ITERATIONS: every network must satisfy the
+   * invariants, every path found must re-check and end within the goal
+   * tolerance, and paths must be found in at least GENERATED_MIN_PERCENT of
+   * the runs of each kind (measured: see the figures above the table) */
+  int scenes = 0, found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0};
   for (int k = 0; k < GENERATED_SCENES; k++) {
-    int n = k % 2 ? 5 : 6;
+    int n = k % 2 ? 5 : 6, kind = k % 2;
     wham_scene s;
     if (!random_scene(1000 + (uint64_t)k, n, &s)) continue;
     scenes++;
-    for (int seed = 1; seed <= 5; seed++) {
+    drawn[kind]++;
+    int here = 0;
+    wham_plan_report last;
+    for (int seed = 1; seed <= GENERATED_SEEDS; seed++) {
       wham_plan_options opt = wham_plan_options_from_scene(&s);
       opt.seed = (uint64_t)seed;
-      opt.max_iterations = 2000;
+      opt.max_iterations = GENERATED_ITERATIONS;
       wham_planner *p = NULL;
       ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
       wham_plan_report r;
       ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
-      runs++;
+      runs[kind]++;
+      last = r;
       check_network(&s, p);
       if (r.outcome == WHAM_PLAN_FOUND) {
-        found++;
+        found[kind]++;
+        here++;
         check_path(&s, p);
+      } else {
+        ck_assert_msg(r.outcome == WHAM_PLAN_EXHAUSTED, "%s seed %d: %s", s.name, seed,
+                      wham_plan_outcome_name(r.outcome));
       }
       wham_planner_destroy(p);
     }
+    if (here) solved[kind]++;
+    printf("  %s: %d of %d seeds; last run %s, furthest turn %.3f of %.3f rad\n", s.name, here, GENERATED_SEEDS,
+           wham_plan_outcome_name(last.outcome), last.closest_q.phi, s.goal.pose.phi);
   }
-  printf("generated scenes: %d of %d drawn, paths found in %d of %d runs\n", scenes, GENERATED_SCENES, found, runs);
+  printf("generated scenes: %d of %d drawn; hexagons: paths in %d of %d runs, %d of %d scenes solved; "
+         "pentagons: %d of %d runs, %d of %d scenes\n",
+         scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], found[1], runs[1], solved[1], drawn[1]);
   ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
+  for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], GENERATED_MIN_PERCENT * runs[kind]);
 }
 END_TEST
 
@@ -807,12 +915,11 @@ static Suite *suite(void) {
   suite_add_tcase(s, t);
   t = tcase_create("network");
   tcase_set_timeout(t, 1200);
-  tcase_add_test(t, paper_hexagon_seeds);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
   tcase_add_test(t, generated_scenes);
-  tcase_add_loop_test(t, scene_variants, 0, 2);
-  tcase_add_loop_test(t, shipped_scene_networks, 0, 2);
+  tcase_add_loop_test(t, seed_sweep, 0, N_SWEEPS);
+  tcase_add_test(t, regular_hexagon_is_blocked);
   suite_add_tcase(s, t);
   return s;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Write the scene variants of tests/data/plan/ that wham-planner can solve,
-beside the shipped regular hexagon and pentagon, which it cannot (see the
-comments in the files). Same hand, palm and parameters as the shipped
+"""Write the scene variants of tests/data/plan/ that wham-planner can solve:
+the shipped regular hexagon stretched by 5 % along x (the shipped one has
+no path: see README, "What does not work yet") and a regular pentagon of
+circumradius 5 cm (the shipped pentagon, since it became 5 cm too). Same hand, palm and parameters as the shipped
 scenes; the object rests on its edge 0 in the middle of the palm, each link
 is lowered onto it until its face touches a vertex, and the goal is the
 shipped scenes' goal: turned counter-clockwise about vertex 0 until the last
