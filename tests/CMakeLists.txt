@@ -110,12 +110,18 @@ set(_pe ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
 add_test(NAME cli_planner_paper_json
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--seed 3 --json" -DEXPECT_RC=0
-                 "-DEXPECT_OUT_REGEX=^[{]\"found\":true,\"iterations\":[0-9]+,\"subgoals\":[0-9]+,\"path_length\":[0-9]+,\"path\":[[]0(,[0-9]+)+[]],\"ms\":[0-9.e+-]+[}]\n$"
+                 "-DEXPECT_OUT_REGEX=^[{]\"found\":true,\"iterations\":[0-9]+,\"subgoals\":[0-9]+,\"path_length\":[0-9]+,\"path\":[[]0(,[0-9]+)+[]],\"ms\":[0-9.e+-]+,\"closest\":[{]\"distance\":[0-9.e+-]+,\"pose\":[[][^]]*[]],\"event\":\"goal\",\"from\":[0-9]+[}][}]\n$"
                  -P ${_pe})
 add_test(NAME cli_planner_unreachable
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/unreachable.yaml
                  "-DARGS=--json" -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal"
                  "-DEXPECT_OUT_REGEX=^[{]\"found\":false," -P ${_pe})
+# the regular hexagon has no path: exit 1, and the closest approach is named
+# with what stopped it (README, "What does not work yet")
+add_test(NAME cli_planner_regular_hexagon
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/regular_hexagon.yaml
+                 -DEXPECT_RC=1 "-DEXPECT_ERR=phi 0.423390 rad (goal x -0.040000, y 0.043301, phi 1.047195; 12.48 tolerances away), where the right finger turning ccw from subgoal 7 stopped: no compressive equilibrium at mu* within the torque limit, and no caging"
+                 -P ${_pe})
 add_test(NAME cli_planner_bad_seed
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--seed -3" -DEXPECT_RC=2 "-DEXPECT_ERR=--seed" -P ${_pe})
@@ -216,6 +222,9 @@ add_test(NAME lcp_tool_json COMMAND sh -c "$<TARGET_FILE:wham-lcp> --json ${_lcp
 # The processes of a run, end to end (each case on its own private LCM URL).
 find_program(LCM_LOGPLAYER lcm-logplayer PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(LCM_LOGPLAYER lcm-logplayer)
+wham_add_suite(planner_node test_planner_node.c LIBS wham_node)
+target_compile_definitions(test_planner_node PRIVATE WHAM_PLANNER_BIN="$<TARGET_FILE:wham-planner>")
+add_dependencies(test_planner_node wham-planner)
 wham_add_suite(system test_system.c LIBS wham_node)
 target_compile_definitions(test_system PRIVATE WHAM_RUN_BIN="$<TARGET_FILE:wham-run>"
                            WHAM_PLANT_BIN="$<TARGET_FILE:wham-plant>"

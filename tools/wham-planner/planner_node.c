@@ -16,16 +16,30 @@ planner_node_options planner_node_options_default(const wham_scene *s) {
   o.plan = wham_plan_options_from_scene(s);
   o.resend_s = 0.1;
   o.ack_timeout_s = 10.0;
+  o.serve = false;
   return o;
 }
 
+/* What the planner learns from WHAM_STATUS: whether wham-trajectory has the
+ * plan (a heartbeat past STARTING), whether one is starting and waits for
+ * it, and the end of the run. */
+typedef struct status_watch {
+  bool ack;
+  bool end;
+} status_watch;
+
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
   (void)channel;
-  bool *ack = user;
+  status_watch *w = user;
   wham_status_t m;
   if (wham_msg_decode(&wham_msg_status, rbuf->data, rbuf->data_size, &m) != WHAM_OK) return;
-  if (strcmp(m.process, "wham-trajectory") == 0 && (m.state != WHAM_STATUS_T_STATE_STARTING || m.end_of_run))
-    *ack = true;
+  if (m.end_of_run) w->end = true;
+  if (strcmp(m.process, "wham-trajectory") == 0) {
+    if (m.state != WHAM_STATUS_T_STATE_STARTING || m.end_of_run)
+      w->ack = true;
+    else
+      w->ack = false; /* a trajectory process (again) waiting for a plan */
+  }
   wham_msg_release(&wham_msg_status, &m);
 }
 
@@ -36,8 +50,8 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
   memset(rep, 0, sizeof *rep);
   err[0] = '\0';
   wham_heartbeat *hb = wham_heartbeat_create(lcm, "wham-planner", 0.5);
-  bool ack = false;
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &ack);
+  status_watch w = {false, false};
+  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_STATUS, on_status, &w);
   wham_planner *p = NULL;
   wham_plan_t pm;
   memset(&pm, 0, sizeof pm);
@@ -73,7 +87,8 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
   wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->plan.iterations,
                      pm.found ? "publishing the plan" : "publishing a plan without a path");
   double start = wham_node_monotonic_s(), next = start;
-  while (!ack && wham_node_monotonic_s() - start < opt->ack_timeout_s) {
+  bool stopped = false;
+  while (!w.ack && wham_node_monotonic_s() - start < opt->ack_timeout_s) {
     double now = wham_node_monotonic_s();
     if (now >= next) {
       pm.utime = wham_node_now_us();
@@ -84,6 +99,7 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
     wham_node_event ev = wham_node_handle(lcm, t);
     if (ev == WHAM_NODE_STOP) {
       snprintf(err, err_size, "stopped by a signal before the plan was acknowledged");
+      stopped = true;
       break;
     }
     if (ev == WHAM_NODE_ERROR) {
@@ -93,9 +109,38 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
     }
     wham_heartbeat_poll(hb);
   }
-  rep->acknowledged = ack;
-  if (!ack && !err[0]) snprintf(err, err_size, "no acknowledgement of the plan from wham-trajectory within %.1f s",
-                                opt->ack_timeout_s);
+  rep->acknowledged = w.ack;
+  if (!w.ack && !err[0]) snprintf(err, err_size, "no acknowledgement of the plan from wham-trajectory within %.1f s",
+                                  opt->ack_timeout_s);
+  if (opt->serve && w.ack && pm.found && !stopped) {
+    /* serve: a trajectory process that starts later (or again) is sent the
+     * plan until it has it; the end of the run or a signal ends the job */
+    wham_heartbeat_set(hb, WHAM_STATUS_T_STATE_RUNNING, rep->plan.iterations, "serving the plan");
+    bool sending = false;
+    next = wham_node_monotonic_s();
+    while (!w.end) {
+      double now = wham_node_monotonic_s();
+      if (!w.ack && !sending) {
+        sending = true;
+        rep->requests++;
+      }
+      if (w.ack) sending = false;
+      if (sending && now >= next) {
+        pm.utime = wham_node_now_us();
+        if (wham_node_publish(lcm, WHAM_CHANNEL_PLAN, &wham_msg_plan, &pm) == WHAM_OK) rep->published++;
+        next = now + opt->resend_s;
+      }
+      wham_node_event ev = wham_node_handle(lcm, sending ? (int)(opt->resend_s * 1e3) + 1 : 100);
+      if (ev == WHAM_NODE_STOP) break;
+      if (ev == WHAM_NODE_ERROR) {
+        snprintf(err, err_size, "LCM receive failed");
+        st = WHAM_ERR_IO;
+        goto done;
+      }
+      wham_heartbeat_poll(hb);
+    }
+    rep->end_of_run = w.end;
+  }
 done:
   if (hb) {
     bool ok = st == WHAM_OK && rep->acknowledged && pm.found;
@@ -144,6 +189,7 @@ int planner_node_main(const planner_args *a, const char *url) {
     return 2;
   }
   planner_node_options opt = planner_node_options_default(&s);
+  opt.serve = !a->once;
   if (a->have_seed) opt.plan.seed = a->seed;
   if (a->have_max_iterations) opt.plan.max_iterations = a->max_iterations;
   if (wham_node_signals_install() != WHAM_OK) {
@@ -169,6 +215,9 @@ int planner_node_main(const planner_args *a, const char *url) {
                 wham_plan_outcome_name(rep.plan.outcome), rep.plan.iterations, rep.plan.subgoals,
                 rep.plan.path_length, rep.planning_ms, rep.published, rep.acknowledged ? ", acknowledged" : ": ",
                 rep.acknowledged ? "" : err);
+  if (opt.serve && rep.acknowledged)
+    wham_node_log("served the plan to %d later start(s) of wham-trajectory; %s", rep.requests,
+                  rep.end_of_run ? "the run ended" : "stopped by a signal");
   if (rep.plan.outcome != WHAM_PLAN_FOUND) {
     wham_node_log("no path to the goal: %s", wham_plan_outcome_name(rep.plan.outcome));
     return 1;

@@ -17,6 +17,10 @@ typedef struct planner_node_options {
   wham_plan_options plan;  /* planner settings; default wham_plan_options_from_scene() */
   double resend_s;         /* re-publish the plan this often until acknowledged [s]; default 0.1 */
   double ack_timeout_s;    /* stop re-publishing after this long [s]; default 10 */
+  bool serve;              /* after the acknowledgement, stay and serve the plan (publish it
+                            * again to every wham-trajectory that starts) until a WHAM_STATUS
+                            * with end_of_run or a signal; false: return at the
+                            * acknowledgement (--once). Default false */
 } planner_node_options;
 
 planner_node_options planner_node_options_default(const wham_scene *s);
@@ -26,6 +30,9 @@ typedef struct planner_node_report {
   double planning_ms;      /* its wall time [ms] */
   int published;           /* times the plan was published */
   bool acknowledged;       /* wham-trajectory said it has the plan (a status past STATE_STARTING) */
+  int requests;            /* serving: times a wham-trajectory started again after the
+                            * acknowledgement and was sent the plan */
+  bool end_of_run;         /* serving ended with the run's end_of_run status */
 } planner_node_report;
 
 /* Plan s, then publish (scene_yaml may be NULL: no WHAM_SCENE message).
@@ -35,8 +42,10 @@ wham_status planner_node_run(lcm_t *lcm, const wham_scene *s, const char *scene_
                              const planner_node_options *opt, planner_node_report *rep, char *err,
                              size_t err_size);
 
-/* main() in process mode (--lcm-url URL or --node). Exit 0 a path was found
- * and acknowledged, 1 no path, no acknowledgement or a failure, 2 bad input. */
+/* main() in process mode (--lcm-url URL or --node): serves the plan until
+ * the end of the run, or with a->once returns at the acknowledgement. Exit 0
+ * a path was found and acknowledged (and, serving, the run ended or a signal
+ * stopped it), 1 no path, no acknowledgement or a failure, 2 bad input. */
 int planner_node_main(const planner_args *a, const char *url);
 
 #endif

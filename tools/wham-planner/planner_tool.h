@@ -12,7 +12,8 @@ typedef struct planner_args {
   uint64_t seed;          /* --seed, else the scene's planner.seed */
   bool have_max_iterations;
   int max_iterations;     /* --max-iterations, else the scene's planner.max_iterations */
-  bool once;              /* plan once and exit (the only mode until LCM publishing lands) */
+  bool once;              /* process mode: exit at the acknowledgement instead of serving the plan
+                           * until the end of the run; offline the tool always plans once */
   bool network;           /* text output lists the whole network, not only the path */
   bool json;              /* one JSON summary object on out */
   bool progress;          /* a progress line on err after the first second */

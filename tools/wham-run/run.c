@@ -298,7 +298,8 @@ int run_execute(const run_options *o, const wham_scene *s, run_report *r, FILE *
   for (int i = 0; i < o->n_plant_args && i < RUN_MAX_EXTRA_ARGS; i++) argv_plant[k++] = (char *)o->plant_args[i];
   argv_plant[k] = NULL;
   char *argv_traj[] = {"wham-trajectory", scene, "--lcm-url", url, o->have_seed ? "--seed" : NULL, seed_s, NULL};
-  char *argv_planner[] = {"wham-planner", scene, "--lcm-url", url, o->have_seed ? "--seed" : NULL, seed_s, NULL};
+  /* --once: the planner's job in a run ends when wham-trajectory has the plan */
+  char *argv_planner[] = {"wham-planner", scene, "--lcm-url", url, "--once", o->have_seed ? "--seed" : NULL, seed_s, NULL};
 
   run_outcome outcome = RUN_GOAL_MISSED;
   r->pids[C_LOGGER] = spawn(o->bin_dir, "wham-logger", argv_logger);
