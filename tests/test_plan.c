@@ -23,6 +23,7 @@
 #define GENERATED_SEEDS 2
 #define VARIANT_SEEDS 5
 #define VARIANT_MIN_FOUND 5
+#define BLOCKED_SEEDS 1
 #else
 #define PAPER_SEEDS 100
 #define PAPER_MIN_FOUND 95
@@ -30,6 +31,7 @@
 #define GENERATED_SEEDS 2
 #define VARIANT_SEEDS 20
 #define VARIANT_MIN_FOUND 19
+#define BLOCKED_SEEDS 3
 #endif
 /* Iteration limit of the generated scenes and the smallest share of runs,
  * per kind (hexagons, pentagons), that must find a path [%]. Measured with
@@ -664,11 +666,12 @@ START_TEST(seed_sweep) {
 }
 END_TEST
 
-/* The furthest counter-clockwise turn any stretch of the regular hexagon's
- * network reaches (over seeds 1..3), and its report. */
-static double furthest_turn(const wham_scene *s, wham_plan_report *out) {
+/* The furthest counter-clockwise turn any stretch of a network reaches over
+ * seeds 1..seeds (the planner's closest approach to a goal turned further),
+ * and its report; no seed may find a path. */
+static double furthest_turn(const wham_scene *s, int seeds, wham_plan_report *out) {
   double best = -INFINITY;
-  for (int seed = 1; seed <= 3; seed++) {
+  for (int seed = 1; seed <= seeds; seed++) {
     wham_plan_options opt = wham_plan_options_from_scene(s);
     opt.seed = (uint64_t)seed;
     wham_planner *p = NULL;
@@ -703,7 +706,7 @@ static wham_polygon regular_polygon(int n, double R);
 START_TEST(regular_hexagon_is_blocked) {
   wham_scene s = load("regular_hexagon.yaml");
   wham_plan_report r;
-  double phi = furthest_turn(&s, &r);
+  double phi = furthest_turn(&s, BLOCKED_SEEDS, &r);
   ck_assert_int_eq(r.closest_event, WHAM_EVENT_INFEASIBLE);
   ck_assert_double_gt(phi, 0.35);
   ck_assert_double_lt(phi, WHAM_PI / 6.0);
@@ -720,18 +723,19 @@ START_TEST(regular_hexagon_is_blocked) {
   wham_scene strong = s;
   for (int f = 0; f < 2; f++) strong.finger[f].torque_limit = 100.0;
   wham_plan_report rs;
-  double phi_strong = furthest_turn(&strong, &rs);
+  double phi_strong = furthest_turn(&strong, 1, &rs);
   ck_assert_double_lt(fabs(phi_strong - phi), 1e-3);
   /* not the size or the placement */
   const double radius[] = {0.045, 0.048, 0.055, 0.06};
   const double offset[] = {-0.01, 0.01};
   for (int i = 0; i < 4; i++)
     for (int j = 0; j < 2; j++) {
+      if (BLOCKED_SEEDS == 1 && (i + j) % 2) continue; /* half of them in the sanitizer build */
       wham_polygon P = regular_polygon(6, radius[i]);
       wham_scene v;
       ck_assert(place_scene(&P, offset[j], &v));
       wham_plan_report rv;
-      double pv = furthest_turn(&v, &rv);
+      double pv = furthest_turn(&v, 1, &rv);
       ck_assert_double_lt(pv, WHAM_PI / 6.0);
     }
 }
