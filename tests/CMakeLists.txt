@@ -122,6 +122,14 @@ add_test(NAME cli_planner_regular_hexagon
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/regular_hexagon.yaml
                  -DEXPECT_RC=1 "-DEXPECT_ERR=phi 0.423390 rad (goal x -0.040000, y 0.043301, phi 1.047195; 12.48 tolerances away), where the right finger turning ccw from subgoal 7 stopped: no compressive equilibrium at mu* within the torque limit, and no caging"
                  -P ${_pe})
+# with the velocity finger's own torque limit the paper scene's tipping
+# edges are infeasible and no path is left (README, "What does not work yet")
+add_test(NAME cli_planner_velocity_finger_limited
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--v-torque-share 0.8" -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal" -P ${_pe})
+add_test(NAME cli_planner_bad_v_torque_share
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--v-torque-share -1" -DEXPECT_RC=2 "-DEXPECT_ERR=--v-torque-share" -P ${_pe})
 add_test(NAME cli_planner_bad_seed
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--seed -3" -DEXPECT_RC=2 "-DEXPECT_ERR=--seed" -P ${_pe})

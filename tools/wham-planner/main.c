@@ -7,11 +7,15 @@
 #include "planner_tool.h"
 
 static void usage(FILE *f) {
-  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--once] [--network] [--json]\n"
+  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--v-torque-share S] [--once]\n"
+        "       [--network] [--json]\n"
         "  Builds the subgoal network of Phase 1 for SCENE (YAML) at the nominal friction\n"
         "  mu* and prints the path from the initial configuration to the goal.\n"
         "  --seed N            random seed (default: the scene's planner.seed)\n"
         "  --max-iterations N  MAIN_RANDOM_SEARCH iterations (default: planner.max_iterations)\n"
+        "  --v-torque-share S  also ask that the velocity-controlled finger's own equilibrium\n"
+        "                      torque stay within S times its torque_limit (0, the default:\n"
+        "                      an ideal velocity finger, as in the paper)\n"
         "  --once              as a process: exit once wham-trajectory has the plan, instead\n"
         "                      of serving it (to every wham-trajectory that starts) until the\n"
         "                      run's end_of_run status or a signal; offline it always plans once\n"
@@ -61,6 +65,12 @@ int main(int argc, char **argv) {
       }
       a.have_max_iterations = true;
       a.max_iterations = (int)v;
+    } else if (!strcmp(arg, "--v-torque-share") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.v_torque_share) || !(a.v_torque_share >= 0.0) ||
+          !(a.v_torque_share <= 100.0)) {
+        fprintf(stderr, "wham-planner: --v-torque-share wants a number in [0, 100], got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
     } else {
       int rc = wham_cli_scene_arg("wham-planner", arg, &a.scene_path, usage);
       if (rc) return rc;
