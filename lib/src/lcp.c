@@ -52,6 +52,7 @@
 
 #define DENSE_CAP 1024
 
+
 /* max and min without libm's NaN rules, which keep them from inlining */
 static inline double dmax(double a, double b) { return a > b ? a : b; }
 static inline double dmin(double a, double b) { return a < b ? a : b; }
@@ -83,10 +84,11 @@ struct wham_lcp_workspace {
   double *Mc;   /* dense_cap^2, column-major copy of M */
   double *Binv; /* dense_cap^2, column-major basis inverse */
   int *Dp, *Di; /* nonzero rows of each column of Mc */
+  int pattern_ok; /* Dp/Di describe the current Mc */
   double *LU;   /* dense_cap^2, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
-  double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow;
+  double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
   int *head;    /* n_max: variable basic at each position */
   int *pos;     /* 2 n_max + 1: position of each variable or -1 */
   int *cand;    /* n_max */
@@ -169,6 +171,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->qf, nv);
   ALLOC(ws->ray, nv);
   ALLOC(ws->absrow, nv);
+  ALLOC(ws->rat, nv);
   ALLOC(ws->head, nv);
   ALLOC(ws->pos, 2 * nv + 1);
   ALLOC(ws->cand, nv);
@@ -193,7 +196,7 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   sparse_release(ws);
   wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->Dp); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
-  wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow);
+  wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
   wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
   wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.idx); wham_free(ws->eta.val);
@@ -470,6 +473,8 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
   return 0;
 }
 
+static void dense_pattern(wham_lcp_workspace *ws, int N);
+
 /* ---- back-end neutral operations ---------------------------------------- */
 
 /* Factor the current basis (and, dense, invert it). 0, 1 singular, <0 status. */
@@ -512,6 +517,7 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   int c = var_mcol(P, v);
   const double *Bi = ws->Binv;
   if (c >= 0) {
+    if (!ws->pattern_ok) dense_pattern(ws, N);
     const double *m = P->Mc + (size_t)c * N;
     memset(col, 0, sizeof *col * (size_t)N);
     for (int t = ws->Dp[c]; t < ws->Dp[c + 1]; t++) {
@@ -680,7 +686,9 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   int z0 = nf + 2 * n;
-  double *xB = ws->xB, *col = ws->col;
+  double *xB = ws->xB, *col = ws->col, *rat = ws->rat;
+  /* Free variables start basic at positions 0..nf-1 and never leave, so
+   * the ratio tests run over positions nf..N-1 only. */
   double qscale = 1.0;
   for (int i = 0; i < N; i++) qscale = dmax(qscale, fabs(P->q[i]));
   double feas = ws->zero_tol * qscale;
@@ -689,8 +697,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
 
   double xmin = 0;
-  for (int p = 0; p < N; p++)
-    if (!is_free_pos(ws, p) && xB[p] < xmin) xmin = xB[p];
+  for (int p = nf; p < N; p++) xmin = dmin(xmin, xB[p]);
   if (xmin >= -feas) return WHAM_LCP_SOLVED;
   ws->hash = 0;
   for (int p = 0; p < N; p++) ws->hash ^= var_key(ws->head[p]);
@@ -699,18 +706,17 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   /* z0 enters */
   basis_ftran_var(ws, z0, col);
   int nc = 0, r = -1;
-  double best = 0;
-  for (int p = 0; p < N; p++) {
-    if (is_free_pos(ws, p) || !(col[p] < 0)) continue;
-    double ratio = xB[p] / -col[p];
-    if (r < 0 || ratio < best) { best = ratio; r = p; }
+  double best = INFINITY;
+  for (int p = nf; p < N; p++) {
+    double c = col[p];
+    double t = xB[p] / (c < 0 ? -c : 1.0);
+    rat[p] = c < 0 ? t : INFINITY;
   }
+  for (int p = nf; p < N; p++)
+    if (rat[p] < best) { best = rat[p]; r = p; }
   if (r < 0) return WHAM_LCP_RAY_TERMINATION;
-  for (int p = 0; p < N; p++) {
-    if (is_free_pos(ws, p) || !(col[p] < 0)) continue;
-    double ratio = xB[p] / -col[p];
-    if (ratio <= best + 1e-12 * fabs(best)) ws->cand[nc++] = p;
-  }
+  for (int p = nf; p < N; p++)
+    if (rat[p] <= best + 1e-12 * fabs(best)) ws->cand[nc++] = p;
   if (nc > 1) {
     /* the lexicographic minimum of [x_p, B^-1_p] / |col_p| */
     r = lex_pick(ws, ws->cand, nc, col);
@@ -726,24 +732,27 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
     int entering = (leaving < nf + n) ? leaving + n : leaving - n;
     basis_ftran_var(ws, entering, col);
     double cmax = 0, xmax = 0;
-    for (int p = 0; p < N; p++) {
-      if (is_free_pos(ws, p)) continue;
+    for (int p = nf; p < N; p++) {
       cmax = dmax(cmax, fabs(col[p]));
       xmax = dmax(xmax, fabs(xB[p]));
     }
     double ptol = ws->zero_tol * (cmax > 0 ? cmax : 1.0);
     ws->snap = SNAP_REL * dmax(qscale, xmax);
     /* entries within rounding of zero are zeros, in the ratio test and in
-     * the update alike */
-    for (int p = 0; p < N; p++)
+     * the update alike; one pass also forms every ratio */
+    for (int p = 0; p < nf; p++)
       if (fabs(col[p]) <= ptol) col[p] = 0.0;
-    r = -1;
-    double minr = 0;
-    for (int p = 0; p < N; p++) {
-      if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = dmax(xB[p], 0.0) / col[p];
-      if (r < 0 || ratio < minr) { minr = ratio; r = p; }
+    for (int p = nf; p < N; p++) {
+      double c = col[p];
+      c = fabs(c) <= ptol ? 0.0 : c;
+      col[p] = c;
+      double t = dmax(xB[p], 0.0) / (c > ptol ? c : 1.0);
+      rat[p] = c > ptol ? t : INFINITY;
     }
+    r = -1;
+    double minr = INFINITY;
+    for (int p = nf; p < N; p++)
+      if (rat[p] < minr) { minr = rat[p]; r = p; }
     if (r < 0) {
       /* ray: the entering variable grows by 1, the basic ones by -col */
       memset(ws->ray, 0, sizeof *ws->ray * (size_t)N);
@@ -760,17 +769,15 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
       return WHAM_LCP_RAY_TERMINATION;
     }
     double ttol = 1e-12 * (minr + xmax / (cmax > 0 ? cmax : 1.0));
+    double lim = minr + ttol;
     nc = 0;
     int z0pos = ws->pos[z0];
     int z0tied = 0;
-    for (int p = 0; p < N; p++) {
-      if (is_free_pos(ws, p) || !(col[p] > ptol)) continue;
-      double ratio = dmax(xB[p], 0.0) / col[p];
-      if (ratio <= minr + ttol) {
+    for (int p = nf; p < N; p++)
+      if (rat[p] <= lim) {
         ws->cand[nc++] = p;
-        if (p == z0pos) z0tied = 1;
+        z0tied |= p == z0pos;
       }
-    }
     if (z0tied) {
       r = z0pos;
     } else if (nc > 1) {
@@ -920,19 +927,26 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   for (int p = 0; p < N; p++)
     if (p < nf || ws->head[p] != p) J[k++] = p;
   double *A = ws->LU, *b = ws->tmp;
+  double am[2] = {0, 0};
   for (int c = 0; c < k; c++) {
     const double *m = P->Mc + (size_t)J[c] * N;
-    for (int r = 0; r < k; r++) A[(size_t)c * k + r] = m[J[r]];
+    for (int r = 0; r < k; r++) {
+      double v = m[J[r]];
+      A[(size_t)c * k + r] = v;
+      am[r & 1] = dmax(am[r & 1], fabs(v));
+    }
   }
   for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
-  /* Gaussian elimination with partial pivoting, column-major A */
-  double amax = 0;
-  for (int t = 0; t < k * k; t++) amax = dmax(amax, fabs(A[t]));
+  /* Gaussian elimination with partial pivoting, column-major A: the
+   * multipliers stored in column c, then each later column updated as a
+   * contiguous axpy */
+  double amax = dmax(am[0], am[1]);
   for (int c = 0; c < k; c++) {
+    double *ac = A + (size_t)c * k;
     int piv = c;
     for (int r = c + 1; r < k; r++)
-      if (fabs(A[(size_t)c * k + r]) > fabs(A[(size_t)c * k + piv])) piv = r;
-    if (!(fabs(A[(size_t)c * k + piv]) > 1e-13 * amax)) return 0;
+      if (fabs(ac[r]) > fabs(ac[piv])) piv = r;
+    if (!(fabs(ac[piv]) > 1e-13 * amax)) return 0;
     if (piv != c) {
       for (int t = c; t < k; t++) {
         double x = A[(size_t)t * k + c];
@@ -941,35 +955,50 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
       }
       double x = b[c]; b[c] = b[piv]; b[piv] = x;
     }
-    double inv = 1.0 / A[(size_t)c * k + c];
-    for (int r = c + 1; r < k; r++) {
-      double f = A[(size_t)c * k + r] * inv;
+    double inv = 1.0 / ac[c];
+    for (int r = c + 1; r < k; r++) ac[r] *= inv;
+    double bc = b[c];
+    for (int r = c + 1; r < k; r++) b[r] -= ac[r] * bc;
+    for (int t = c + 1; t < k; t++) {
+      double *at = A + (size_t)t * k;
+      double f = at[c];
       if (f == 0.0) continue;
-      for (int t = c + 1; t < k; t++) A[(size_t)t * k + r] -= f * A[(size_t)t * k + c];
-      b[r] -= f * b[c];
+      for (int r = c + 1; r < k; r++) at[r] -= ac[r] * f;
     }
   }
   for (int c = k - 1; c >= 0; c--) {
-    double x = b[c];
-    for (int t = c + 1; t < k; t++) x -= A[(size_t)t * k + c] * b[t];
-    b[c] = x / A[(size_t)c * k + c];
+    double x = b[c] / A[(size_t)c * k + c];
+    b[c] = x;
+    const double *ac = A + (size_t)c * k;
+    for (int r = 0; r < c; r++) b[r] -= ac[r] * x;
   }
-  /* basic values: z on J, w = M z + q elsewhere */
-  for (int p = 0; p < N; p++) ws->xB[p] = P->q[p];
-  for (int c = 0; c < k; c++) {
-    const double *m = P->Mc + (size_t)J[c] * N;
-    double zc = b[c];
-    for (int p = 0; p < N; p++) ws->xB[p] += m[p] * zc;
+  /* z on J is the candidate; every other basic value is w = M z + q */
+  double *z = ws->zf;
+  memset(z, 0, sizeof *z * (size_t)N);
+  for (int c = 0; c < k; c++) z[J[c]] = b[c];
+  double qs = 1.0, zmin = 0;
+  for (int p = 0; p < N; p++) qs = dmax(qs, fabs(P->q[p]));
+  for (int c = 0; c < k; c++)
+    if (J[c] >= nf) zmin = dmin(zmin, b[c]);
+  double feas = ws->zero_tol * qs;
+  if (!(zmin >= -feas)) return 0;
+  for (int c = 0; c < k; c++)
+    if (J[c] >= nf) z[J[c]] = dmax(b[c], 0.0);
+  prob_matvec(P, z, ws->wf, ws->absrow);
+  double wmin = 0;
+  for (int p = nf; p < N; p++)
+    if (ws->head[p] == p) wmin = dmin(wmin, ws->wf[p]);
+  if (!(wmin >= -feas)) return 0;
+  for (int p = 0; p < N; p++) ws->xB[p] = ws->head[p] == p && p >= nf ? ws->wf[p] : z[p];
+  double r = 0, rel = 0;
+  for (int i = 0; i < N; i++) {
+    double w = ws->wf[i];
+    double ri = i < nf ? fabs(w) : fabs(dmin(z[i], w));
+    if (!(ri <= r)) r = ri;
+    double q = ri / (1.0 + ws->absrow[i]);
+    if (!(q <= rel)) rel = q;
   }
-  double qs = 1.0, xmin = 0;
-  for (int c = 0; c < k; c++) ws->xB[J[c]] = b[c];
-  for (int p = 0; p < N; p++) {
-    qs = dmax(qs, fabs(P->q[p]));
-    if (p >= nf) xmin = dmin(xmin, ws->xB[p]);
-  }
-  if (!(xmin >= -ws->zero_tol * qs)) return 0;
-  double rel;
-  *res = extract(ws, &rel);
+  *res = r;
   return rel <= tol;
 }
 
@@ -1171,10 +1200,13 @@ static void dense_pattern(wham_lcp_workspace *ws, int N) {
   for (int j = 0; j < N; j++) {
     ws->Dp[j] = k;
     const double *m = ws->Mc + (size_t)j * N;
-    for (int i = 0; i < N; i++)
-      if (m[i] != 0.0) ws->Di[k++] = i;
+    for (int i = 0; i < N; i++) {
+      ws->Di[k] = i; /* branch-free: the slot is kept only for a nonzero */
+      k += m[i] != 0.0;
+    }
   }
   ws->Dp[N] = k;
+  ws->pattern_ok = 1;
 }
 
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
@@ -1207,17 +1239,32 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (p->M) {
     /* one pass: finiteness, nonzeros, and (when it fits) the column-major copy */
     int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE;
-    int finite = 1;
+    /* v - v is 0 for every finite v and NaN otherwise; four sums of them
+     * check every entry without a branch. The nonzeros matter only where
+     * the back end depends on the density. */
+    int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
+                (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
+    double pr[4] = {0, 0, 0, 0};
     for (int i = 0; i < N; i++) {
       const double *row = p->M + (size_t)i * N;
-      for (int j = 0; j < N; j++) {
-        double v = row[j];
-        finite &= isfinite(v) != 0;
-        nnz += v != 0.0;
-        if (fits) ws->Mc[(size_t)j * N + i] = v;
+      int j = 0;
+      for (; j + 4 <= N; j += 4) {
+        pr[0] += row[j] - row[j];
+        pr[1] += row[j + 1] - row[j + 1];
+        pr[2] += row[j + 2] - row[j + 2];
+        pr[3] += row[j + 3] - row[j + 3];
       }
+      for (; j < N; j++) pr[0] += row[j] - row[j];
+      if (count) {
+        int cnt = 0;
+        for (j = 0; j < N; j++) cnt += row[j] != 0.0;
+        nnz += cnt;
+      }
+      if (fits)
+        for (j = 0; j < N; j++) ws->Mc[(size_t)j * N + i] = row[j];
     }
-    if (!finite) return WHAM_OK;
+    double nanprobe = pr[0] + pr[1] + pr[2] + pr[3];
+    if (nanprobe != 0.0 || nanprobe != nanprobe) return WHAM_OK;
     transposed = fits;
   } else {
     nnz = p->Mp[N];
@@ -1237,7 +1284,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
         for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
     }
     P.Mc = Mc;
-    dense_pattern(ws, N);
+    ws->pattern_ok = 0; /* made on the first pivot that needs it */
   } else if (p->Mp) {
     P.Mp = p->Mp;
     P.Mi = p->Mi;
@@ -1304,7 +1351,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
     }
   for (int i = 0; i < nf; i++) q[i] = p->a[i];
   for (int i = 0; i < n; i++) q[nf + i] = p->b[i];
-  dense_pattern(ws, N);
+  ws->pattern_ok = 0;
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
   int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;
