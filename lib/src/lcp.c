@@ -83,6 +83,7 @@ struct wham_lcp_workspace {
   /* dense back end */
   double *Mc;   /* dense_cap^2, column-major copy of M */
   double *Binv; /* dense_cap^2, column-major basis inverse */
+  unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
   int *Dp, *Di; /* nonzero rows of each column of Mc */
   int pattern_ok; /* Dp/Di describe the current Mc */
   double *LU;   /* dense_cap^2, column-major LU of the basis */
@@ -156,6 +157,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
 #define ALLOC(p, cnt) do { (p) = wham_calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
+  ALLOC(ws->unit, nd);
   ALLOC(ws->LU, nd * nd);
   ALLOC(ws->perm, nd);
   ALLOC(ws->Dp, nd + 1);
@@ -194,7 +196,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->Dp); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->unit); wham_free(ws->Dp); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
@@ -340,6 +342,7 @@ static void dense_invert(wham_lcp_workspace *ws) {
     e[k] = 1.0;
     dense_lu_solve(ws, e);
     memcpy(ws->Binv + (size_t)k * N, e, sizeof *e * (size_t)N);
+    ws->unit[k] = 0;
   }
 }
 
@@ -520,9 +523,15 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
     if (!ws->pattern_ok) dense_pattern(ws, N);
     const double *m = P->Mc + (size_t)c * N;
     memset(col, 0, sizeof *col * (size_t)N);
+    /* columns of B^-1 never touched since the identity are unit vectors */
+    const unsigned char *unit = ws->unit;
     for (int t = ws->Dp[c]; t < ws->Dp[c + 1]; t++) {
       int k = ws->Di[t];
       double mk = -m[k];
+      if (unit[k]) {
+        col[k] += mk;
+        continue;
+      }
       const double *b = Bi + (size_t)k * N;
       for (int p = 0; p < N; p++) col[p] += b[p] * mk;
     }
@@ -532,6 +541,10 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
     for (int k = 0; k < N; k++) {
       double dk = -d[k];
       if (dk == 0.0) continue;
+      if (ws->unit[k]) {
+        col[k] += dk;
+        continue;
+      }
       const double *b = Bi + (size_t)k * N;
       for (int p = 0; p < N; p++) col[p] += b[p] * dk;
     }
@@ -565,6 +578,7 @@ static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
     if (t == 0.0) continue;
     for (int p = 0; p < N; p++) b[p] -= col[p] * t;
     b[r] = t;
+    ws->unit[k] = 0;
   }
   return 0;
 }
@@ -1106,6 +1120,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       } else {
         memset(ws->Binv, 0, sizeof *ws->Binv * (size_t)N * (size_t)N);
         for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + p] = 1.0;
+        memset(ws->unit, 1, (size_t)N);
         ws->since_refactor = 0;
       }
       memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);

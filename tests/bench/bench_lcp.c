@@ -1,7 +1,9 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small]
+ *
+ * --small runs only the classes with n <= 20 (one polygon, the sliding box).
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
@@ -564,11 +566,12 @@ static void bench_fc2d(const char *dir, int siconos_max) {
 }
 
 int main(int argc, char **argv) {
-  int quick = 0, only_fc2d = 0;
+  int quick = 0, only_fc2d = 0, small = 0;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
     else if (!strcmp(argv[a], "--fc2d-only")) only_fc2d = 1;
+    else if (!strcmp(argv[a], "--small")) small = 1;
     else fc2d = argv[a];
   }
   int reps = quick ? 5 : 21;
@@ -580,6 +583,7 @@ int main(int argc, char **argv) {
   bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_slide(quick ? 200 : 1000, reps);
+  if (small) return 0;
   static const int Ks[] = {1, 10, 100, 1000};
   for (int i = 0; i < 4; i++) {
     int K = Ks[i];
