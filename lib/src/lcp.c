@@ -84,8 +84,8 @@ struct wham_lcp_workspace {
   double *Mc;   /* dense_cap^2, column-major copy of M */
   double *Binv; /* dense_cap^2, column-major basis inverse */
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
-  int *Dp, *Di; /* nonzero rows of each column of Mc */
-  int pattern_ok; /* Dp/Di describe the current Mc */
+  int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
+  int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
   double *LU;   /* dense_cap^2, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
@@ -160,7 +160,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->unit, nd);
   ALLOC(ws->LU, nd * nd);
   ALLOC(ws->perm, nd);
-  ALLOC(ws->Dp, nd + 1);
+  ALLOC(ws->Dn, nd);
   ALLOC(ws->Di, nd * nd);
   ALLOC(ws->xB, nv);
   ALLOC(ws->col, nv);
@@ -196,7 +196,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->unit); wham_free(ws->Dp); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->unit); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
@@ -476,7 +476,8 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
   return 0;
 }
 
-static void dense_pattern(wham_lcp_workspace *ws, int N);
+static void dense_pattern_reset(wham_lcp_workspace *ws, int N);
+static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count);
 
 /* ---- back-end neutral operations ---------------------------------------- */
 
@@ -520,13 +521,14 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   int c = var_mcol(P, v);
   const double *Bi = ws->Binv;
   if (c >= 0) {
-    if (!ws->pattern_ok) dense_pattern(ws, N);
+    int cnt;
+    const int *di = dense_col_pattern(ws, c, &cnt);
     const double *m = P->Mc + (size_t)c * N;
     memset(col, 0, sizeof *col * (size_t)N);
     /* columns of B^-1 never touched since the identity are unit vectors */
     const unsigned char *unit = ws->unit;
-    for (int t = ws->Dp[c]; t < ws->Dp[c + 1]; t++) {
-      int k = ws->Di[t];
+    for (int t = 0; t < cnt; t++) {
+      int k = di[t];
       double mk = -m[k];
       if (unit[k]) {
         col[k] += mk;
@@ -598,11 +600,15 @@ static inline int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->
  * Entries closer than a small fraction of the rows' size are taken as equal,
  * so that rounding noise in B^-1 does not decide. */
 static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
-  double s = 0;
-  for (int k = 0; k < N; k++) s = dmax(s, dmax(fabs(a[k] / ca), fabs(b[k] / cb)));
-  double tol = 1e-11 * s;
+  double ia = 1.0 / ca, ib = 1.0 / cb;
+  double s0 = 0, s1 = 0;
   for (int k = 0; k < N; k++) {
-    double x = a[k] / ca, y = b[k] / cb;
+    s0 = dmax(s0, fabs(a[k]));
+    s1 = dmax(s1, fabs(b[k]));
+  }
+  double tol = 1e-11 * dmax(s0 * ia, s1 * ib);
+  for (int k = 0; k < N; k++) {
+    double x = a[k] * ia, y = b[k] * ib;
     if (x < y - tol) return -1;
     if (x > y + tol) return 1;
   }
@@ -1209,19 +1215,26 @@ static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
   return 1;
 }
 
-/* The nonzero rows of each column of ws->Mc. */
-static void dense_pattern(wham_lcp_workspace *ws, int N) {
-  int k = 0;
-  for (int j = 0; j < N; j++) {
-    ws->Dp[j] = k;
+/* Forget the column patterns of ws->Mc (a new matrix). */
+static void dense_pattern_reset(wham_lcp_workspace *ws, int N) {
+  for (int j = 0; j < N; j++) ws->Dn[j] = -1;
+}
+
+/* The nonzero rows of column j of ws->Mc, found on the first use. */
+static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count) {
+  int N = ws->P->N;
+  int *di = ws->Di + (size_t)j * N;
+  if (ws->Dn[j] < 0) {
     const double *m = ws->Mc + (size_t)j * N;
+    int k = 0;
     for (int i = 0; i < N; i++) {
-      ws->Di[k] = i; /* branch-free: the slot is kept only for a nonzero */
+      di[k] = i; /* branch-free: the slot is kept only for a nonzero */
       k += m[i] != 0.0;
     }
+    ws->Dn[j] = k;
   }
-  ws->Dp[N] = k;
-  ws->pattern_ok = 1;
+  *count = ws->Dn[j];
+  return di;
 }
 
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
@@ -1299,7 +1312,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
         for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
     }
     P.Mc = Mc;
-    ws->pattern_ok = 0; /* made on the first pivot that needs it */
+    dense_pattern_reset(ws, N); /* each column's is made on its first use */
   } else if (p->Mp) {
     P.Mp = p->Mp;
     P.Mi = p->Mi;
@@ -1366,7 +1379,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
     }
   for (int i = 0; i < nf; i++) q[i] = p->a[i];
   for (int i = 0; i < n; i++) q[nf + i] = p->b[i];
-  ws->pattern_ok = 0;
+  dense_pattern_reset(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
   int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;
