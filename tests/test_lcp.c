@@ -369,6 +369,94 @@ START_TEST(sliding_sequence_warm) {
 }
 END_TEST
 
+/* A warm start from a wrong basis (random, or the answer's with some
+ * entries flipped) must still give a right answer, or the cold outcome. */
+START_TEST(warm_wrong_basis) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon(100 + _i / 4, 4 + _i % 2, &g), 0);
+  int n = g.n;
+  double *M = lcpgen_dense(&g);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, g.q}, ps = {n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_options o = wham_lcp_options_default();
+  wham_lcp_report rc, r;
+  double z[32];
+  int cold[32], basis[32];
+  ck_assert_int_eq(wham_lcp_solve(ws, &pd, &o, NULL, z, NULL, cold, &rc), WHAM_OK);
+  rng_state = 4242 + _i;
+  for (int trial = 0; trial < 20; trial++) {
+    for (int i = 0; i < n; i++) {
+      if (_i % 4 < 2) basis[i] = urand(0, 1) < 0.5; /* random */
+      else basis[i] = cold[i] ^ (urand(0, 1) < 0.2); /* near the answer's */
+    }
+    for (int be = 0; be < 2; be++) {
+      o.backend = be ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+      ck_assert_int_eq(wham_lcp_solve(ws, be ? &ps : &pd, &o, basis, z, NULL, NULL, &r), WHAM_OK);
+      ck_assert_msg(r.outcome == rc.outcome, "trial %d backend %d: warm %s, cold %s", trial, be,
+                    wham_lcp_outcome_name(r.outcome), wham_lcp_outcome_name(rc.outcome));
+      if (r.outcome == WHAM_LCP_SOLVED) {
+        double v = check_answer(n, 0, M, g.q, z);
+        ck_assert_msg(v < 1e-9, "trial %d backend %d: warm answer violates the LCP by %g", trial, be, v);
+      }
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(M);
+  lcpgen_free(&g);
+}
+END_TEST
+
+/* One workspace for problems of different sizes, storages and kinds in
+ * turn gives what a fresh workspace gives each of them: no state of one
+ * solve (basis inverse, column patterns) leaks into the next. */
+START_TEST(workspace_reuse) {
+  wham_lcp_workspace *shared = wham_lcp_workspace_create(160);
+  rng_state = 777 + _i;
+  int solved = 0;
+  for (int k = 0; k < 30; k++) {
+    lcpgen_problem g;
+    int kind = (k + _i) % 3;
+    if (kind == 0) ck_assert_int_eq(lcpgen_polygon(k + 10 * _i, 4 + k % 2, &g), 0);
+    else if (kind == 1) ck_assert_int_eq(lcpgen_stack(k, 1 + k % 3, &g), 0);
+    else ck_assert_int_eq(lcpgen_chain(k, 1 + k % 2, &g), 0);
+    int n = g.n;
+    double *M = lcpgen_dense(&g);
+    wham_lcp p = k % 2 ? (wham_lcp){n, 0, M, NULL, NULL, NULL, g.q} : (wham_lcp){n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+    wham_lcp_options o = wham_lcp_options_default();
+    o.backend = k % 4 == 3 ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_AUTO;
+    double *z1 = malloc(sizeof(double) * n), *z2 = malloc(sizeof(double) * n);
+    int *b1 = malloc(sizeof(int) * n), *b2 = malloc(sizeof(int) * n);
+    wham_lcp_report r1, r2;
+    wham_lcp_workspace *fresh = wham_lcp_workspace_create(n);
+    ck_assert_int_eq(wham_lcp_solve(fresh, &p, &o, NULL, z1, NULL, b1, &r1), WHAM_OK);
+    ck_assert_int_eq(wham_lcp_solve(shared, &p, &o, NULL, z2, NULL, b2, &r2), WHAM_OK);
+    ck_assert_int_eq(r1.outcome, r2.outcome);
+    ck_assert_int_eq(r1.pivots, r2.pivots);
+    ck_assert_msg(r2.outcome == WHAM_LCP_SOLVED || r2.outcome == WHAM_LCP_RAY_TERMINATION, "problem %d: %s", k,
+                  wham_lcp_outcome_name(r2.outcome));
+    solved += r2.outcome == WHAM_LCP_SOLVED;
+    if (r1.outcome == WHAM_LCP_SOLVED) {
+      for (int i = 0; i < n; i++) {
+        ck_assert_int_eq(b1[i], b2[i]);
+        ck_assert_double_eq_tol(z1[i], z2[i], 1e-12 * (1 + fabs(z1[i])));
+      }
+      ck_assert(check_answer(n, 0, M, g.q, z2) < 1e-9);
+      /* and warm from its own basis on the shared workspace */
+      ck_assert_int_eq(wham_lcp_solve(shared, &p, &o, b2, z2, NULL, NULL, &r2), WHAM_OK);
+      ck_assert_int_eq(r2.outcome, WHAM_LCP_SOLVED);
+      ck_assert_int_eq(r2.pivots, 0);
+      ck_assert(check_answer(n, 0, M, g.q, z2) < 1e-9);
+    }
+    wham_lcp_workspace_destroy(fresh);
+    free(z1); free(z2); free(b1); free(b2);
+    free(M);
+    lcpgen_free(&g);
+  }
+  ck_assert_msg(solved >= 25, "only %d of 30 solved", solved);
+  wham_lcp_workspace_destroy(shared);
+}
+END_TEST
+
 /* ---- degenerate problems -------------------------------------------------- */
 
 /* Every ratio test ties: q = -1 with a matrix whose rows repeat. Without a
@@ -706,6 +794,8 @@ static Suite *lcp_suite(void) {
   CASE(contact_polygon_5, 200, 60);
   CASE(contact_stack_chain, 8, 60);
   CASE(sliding_sequence_warm, 4, 60);
+  CASE(warm_wrong_basis, 16, 60);
+  CASE(workspace_reuse, 3, 60);
   CASE(degenerate_ties, 12, 60);
   CASE(murty_exponential, 9, 30);
   CASE(ray_termination, (int)(sizeof RAYS / sizeof RAYS[0]), 10);
