@@ -1010,16 +1010,16 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
     if (ws->head[p] == p) wmin = dmin(wmin, ws->wf[p]);
   if (!(wmin >= -feas)) return 0;
   for (int p = 0; p < N; p++) ws->xB[p] = ws->head[p] == p && p >= nf ? ws->wf[p] : z[p];
-  double r = 0, rel = 0;
+  double r = 0;
+  int ok = 1;
   for (int i = 0; i < N; i++) {
     double w = ws->wf[i];
     double ri = i < nf ? fabs(w) : fabs(dmin(z[i], w));
     if (!(ri <= r)) r = ri;
-    double q = ri / (1.0 + ws->absrow[i]);
-    if (!(q <= rel)) rel = q;
+    ok &= ri <= tol * (1.0 + ws->absrow[i]);
   }
   *res = r;
-  return rel <= tol;
+  return ok;
 }
 
 /* The solve on the internal problem P (already validated). */
@@ -1276,20 +1276,38 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     for (int i = 0; i < N; i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
-      for (; j + 4 <= N; j += 4) {
-        pr[0] += row[j] - row[j];
-        pr[1] += row[j + 1] - row[j + 1];
-        pr[2] += row[j + 2] - row[j + 2];
-        pr[3] += row[j + 3] - row[j + 3];
+      if (fits) {
+        /* the check rides along with the column-major copy */
+        double *mc = ws->Mc + i;
+        for (; j + 4 <= N; j += 4) {
+          double a = row[j], b = row[j + 1], c = row[j + 2], d = row[j + 3];
+          pr[0] += a - a;
+          pr[1] += b - b;
+          pr[2] += c - c;
+          pr[3] += d - d;
+          mc[(size_t)j * N] = a;
+          mc[(size_t)(j + 1) * N] = b;
+          mc[(size_t)(j + 2) * N] = c;
+          mc[(size_t)(j + 3) * N] = d;
+        }
+        for (; j < N; j++) {
+          pr[0] += row[j] - row[j];
+          mc[(size_t)j * N] = row[j];
+        }
+      } else {
+        for (; j + 4 <= N; j += 4) {
+          pr[0] += row[j] - row[j];
+          pr[1] += row[j + 1] - row[j + 1];
+          pr[2] += row[j + 2] - row[j + 2];
+          pr[3] += row[j + 3] - row[j + 3];
+        }
+        for (; j < N; j++) pr[0] += row[j] - row[j];
       }
-      for (; j < N; j++) pr[0] += row[j] - row[j];
       if (count) {
         int cnt = 0;
         for (j = 0; j < N; j++) cnt += row[j] != 0.0;
         nnz += cnt;
       }
-      if (fits)
-        for (j = 0; j < N; j++) ws->Mc[(size_t)j * N + i] = row[j];
     }
     double nanprobe = pr[0] + pr[1] + pr[2] + pr[3];
     if (nanprobe != 0.0 || nanprobe != nanprobe) return WHAM_OK;
