@@ -641,8 +641,8 @@ static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int
    * that ties are seen as ties and the lexicographic rule decides them */
   double snap = ws->snap;
   for (int p = 0; p < N; p++) {
-    x[p] -= t * col[p];
-    if (fabs(x[p]) <= snap) x[p] = 0.0;
+    double y = x[p] - t * col[p];
+    x[p] = fabs(y) <= snap ? 0.0 : y;
   }
   x[r] = fabs(t) <= snap ? 0.0 : t;
   int st = basis_update(ws, r, col);
@@ -762,17 +762,17 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
      * the update alike; one pass also forms every ratio */
     for (int p = 0; p < nf; p++)
       if (fabs(col[p]) <= ptol) col[p] = 0.0;
+    r = -1;
+    double minr = INFINITY;
     for (int p = nf; p < N; p++) {
       double c = col[p];
       c = fabs(c) <= ptol ? 0.0 : c;
       col[p] = c;
       double t = dmax(xB[p], 0.0) / (c > ptol ? c : 1.0);
-      rat[p] = c > ptol ? t : INFINITY;
+      t = c > ptol ? t : INFINITY;
+      rat[p] = t;
+      if (t < minr) { minr = t; r = p; }
     }
-    r = -1;
-    double minr = INFINITY;
-    for (int p = nf; p < N; p++)
-      if (rat[p] < minr) { minr = rat[p]; r = p; }
     if (r < 0) {
       /* ray: the entering variable grows by 1, the basic ones by -col */
       memset(ws->ray, 0, sizeof *ws->ray * (size_t)N);
