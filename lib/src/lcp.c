@@ -964,9 +964,13 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   for (int c = 0; c < k; c++) {
     double *ac = A + (size_t)c * k;
     int piv = c;
-    for (int r = c + 1; r < k; r++)
-      if (fabs(ac[r]) > fabs(ac[piv])) piv = r;
-    if (!(fabs(ac[piv]) > 1e-13 * amax)) return 0;
+    double big = fabs(ac[c]);
+    for (int r = c + 1; r < k; r++) {
+      double a = fabs(ac[r]);
+      piv = a > big ? r : piv;
+      big = a > big ? a : big;
+    }
+    if (!(big > 1e-13 * amax)) return 0;
     if (piv != c) {
       for (int t = c; t < k; t++) {
         double x = A[(size_t)t * k + c];
