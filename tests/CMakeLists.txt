@@ -21,6 +21,10 @@ wham_add_suite(dynamics test_dynamics.c)
 wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 wham_add_suite(lcp test_lcp.c lcp_gen.c)
+# Allocation failure walked over every create/load path (KLU's allocations
+# included, through SuiteSparse_config).
+wham_add_suite(alloc_fail test_alloc_fail.c lcp_gen.c LIBS ${SUITESPARSE_LIBRARIES})
+target_include_directories(test_alloc_fail PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)

@@ -30,10 +30,16 @@ typedef struct cursor {
   const char *path;
   char *err;
   int errlen;
+  int oom;             /* an allocation failed (the error is then WHAM_ERR_NO_MEMORY) */
 } cursor;
 
 static void fail(cursor *c, const char *what) {
   if (c->err && c->errlen > 0) snprintf(c->err, (size_t)c->errlen, "%s:%d: %s", c->path, c->line, what);
+}
+
+static void fail_oom(cursor *c) {
+  c->oom = 1;
+  fail(c, "out of memory");
 }
 
 /* Skip blanks, newlines and (text format) comment lines. */
@@ -208,13 +214,13 @@ static int read_text(cursor *c, wham_lcp_set *s) {
       if (read_int(c, 1, &nnz, "the number of nonzeros", 0, 2000000000)) return -1;
     }
     entry *e = push(s);
-    if (!e) { fail(c, "out of memory"); return -1; }
+    if (!e) { fail_oom(c); return -1; }
     snprintf(e->name, sizeof e->name, "%s", name);
     e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
-    if (!e->q) { fail(c, "out of memory"); return -1; }
+    if (!e->q) { fail_oom(c); return -1; }
     if (nnz < 0) {
       e->M = wham_malloc(sizeof *e->M * ((size_t)n * (size_t)n > 0 ? (size_t)n * (size_t)n : 1));
-      if (!e->M) { fail(c, "out of memory"); return -1; }
+      if (!e->M) { fail_oom(c); return -1; }
       for (size_t k = 0; k < (size_t)n * (size_t)n; k++)
         if (read_num(c, 1, &e->M[k], "an entry of M")) return -1;
     } else {
@@ -222,14 +228,14 @@ static int read_text(cursor *c, wham_lcp_set *s) {
       int *tj = wham_malloc(sizeof *tj * (size_t)(nnz > 0 ? nnz : 1));
       double *tv = wham_malloc(sizeof *tv * (size_t)(nnz > 0 ? nnz : 1));
       int bad = !ti || !tj || !tv;
-      if (bad) fail(c, "out of memory");
+      if (bad) fail_oom(c);
       for (int k = 0; k < nnz && !bad; k++) {
         if (read_int(c, 1, &ti[k], "a row index", 0, n - 1) || read_int(c, 1, &tj[k], "a column index", 0, n - 1) ||
             read_num(c, 1, &tv[k], "a value of M"))
           bad = 1;
       }
       if (!bad && triplets_to_csc(e, n, nnz, ti, tj, tv)) {
-        fail(c, "out of memory");
+        fail_oom(c);
         bad = 1;
       }
       wham_free(ti);
@@ -259,13 +265,13 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   if (read_int(c, 0, &s0, "the matrix row count", n, n)) return -1;
   if (read_int(c, 0, &s1, "the matrix column count", n, n)) return -1;
   entry *e = push(s);
-  if (!e) { fail(c, "out of memory"); return -1; }
+  if (!e) { fail_oom(c); return -1; }
   const char *base = strrchr(c->path, '/');
   snprintf(e->name, sizeof e->name, "%s", base ? base + 1 : c->path);
   size_t nn = (size_t)n * (size_t)n;
   e->M = wham_calloc(nn > 0 ? nn : 1, sizeof *e->M);
   e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
-  if (!e->M || !e->q) { fail(c, "out of memory"); return -1; }
+  if (!e->M || !e->q) { fail_oom(c); return -1; }
   if (storage == 0) {
     int r, k;
     if (read_int(c, 0, &r, "the dense row count", n, n) || read_int(c, 0, &k, "the dense column count", n, n)) return -1;
@@ -283,8 +289,8 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
     int *bs0 = wham_malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = wham_malloc(sizeof *bs1 * (size_t)(bn1 + 1));
     int *i1 = NULL, *i2 = NULL;
     int bad = !bs0 || !bs1;
-    if (bad) fail(c, "out of memory");
-    bs0[0] = bs1[0] = 0;
+    if (bad) fail_oom(c);
+    else bs0[0] = bs1[0] = 0;
     for (int i = 0; i < bn0 && !bad; i++) bad = read_int(c, 0, &bs0[i + 1], "a cumulative block row size", bs0[i] + 1, n);
     for (int i = 0; i < bn1 && !bad; i++) bad = read_int(c, 0, &bs1[i + 1], "a cumulative block column size", bs1[i] + 1, n);
     if (!bad && (bs0[bn0] != n || bs1[bn1] != n)) {
@@ -296,7 +302,7 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
     if (!bad) {
       i1 = wham_malloc(sizeof *i1 * (size_t)f1);
       i2 = wham_malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
-      if (!i1 || !i2) { fail(c, "out of memory"); bad = 1; }
+      if (!i1 || !i2) { fail_oom(c); bad = 1; }
     }
     for (int i = 0; i < f1 && !bad; i++) bad = read_int(c, 0, &i1[i], "a block row pointer", 0, nb);
     for (int i = 0; i < f2 && !bad; i++) bad = read_int(c, 0, &i2[i], "a block column index", 0, bn1 - 1);
@@ -350,22 +356,23 @@ wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, i
   fclose(f);
   if (!buf || rerr) {
     wham_free(buf);
-    if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: cannot read", path);
+    if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: %s", path, buf ? "cannot read" : "out of memory");
     return buf ? WHAM_ERR_IO : WHAM_ERR_NO_MEMORY;
   }
   wham_lcp_set *s = wham_calloc(1, sizeof *s);
   if (!s) {
     wham_free(buf);
+    if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: out of memory", path);
     return WHAM_ERR_NO_MEMORY;
   }
-  cursor c = {buf, 0, len, 1, "", path, err, errlen};
+  cursor c = {buf, 0, len, 1, "", path, err, errlen, 0};
   size_t pl = strlen(path);
   int siconos = pl >= 4 && strcmp(path + pl - 4, ".dat") == 0;
   int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
   wham_free(buf);
   if (r) {
     wham_lcp_set_destroy(s);
-    return WHAM_ERR_PARSE;
+    return c.oom ? WHAM_ERR_NO_MEMORY : WHAM_ERR_PARSE;
   }
   if (s->count == 0) {
     c.line = 1;

@@ -146,8 +146,9 @@ typedef struct wham_lcp_set wham_lcp_set;
 /// numbers fill M column by column, as Siconos' own reader does), others
 /// in wham's text format (several problems; "n" then M row by row then q, or
 /// "n nnz" then nnz lines "i j value" 0-based then q; the last "#" comment
-/// line before a problem names it). On failure returns WHAM_ERR_IO or
-/// WHAM_ERR_PARSE, sets *out to NULL and writes "file:line: what" into err.
+/// line before a problem names it). On failure returns WHAM_ERR_IO,
+/// WHAM_ERR_PARSE or WHAM_ERR_NO_MEMORY, sets *out to NULL and writes
+/// "file:line: what" into err.
 wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, int errlen);
 
 /// Number of problems in a set (0 for NULL).
