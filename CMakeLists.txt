@@ -59,6 +59,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 add_subdirectory(lib)
 add_subdirectory(lcmtypes)
 add_subdirectory(tools)
+add_subdirectory(examples)
 
 if(WHAM_BUILD_TESTS)
   enable_testing()

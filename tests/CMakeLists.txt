@@ -97,6 +97,14 @@ add_test(NAME install_outside_program
                  -DSANITIZE=${WHAM_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
 
+# The example runs and prints a consistent account of a run (on the paper
+# scene the goal is currently missed by 1.33 cm; the example says so and
+# exits 0).
+add_test(NAME example_plan_and_simulate
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:plan_and_simulate>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/example_check.cmake)
+
 # wham-inspect's JSON keys are a contract.
 add_test(NAME cli_inspect_json_keys
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-inspect>
