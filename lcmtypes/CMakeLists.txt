@@ -1,10 +1,17 @@
 # LCM message types of package wham; lcm-gen runs at build time.
 #
-# C:      build/lcmtypes/c/wham_*.{c,h} in the static library wham_lcmtypes,
-#         together with wham_msg.c (decoding that validates lengths first).
+# C:      build/lcmtypes/c/wham_*.{c,h} in the library wham_lcmtypes
+#         (libwham_lcmtypes), together with wham_msg.c (decoding that
+#         validates lengths first).
 # Python: build/lcmtypes/python/wham/ (for the `lcm` package from PyPI).
 # Java:   build/lcmtypes/wham_types.jar (for lcm-spy), when javac and jar exist.
 # No generated file is committed.
+#
+# Installed: libwham_lcmtypes in the libdir, the headers (generated ones and
+# wham_msg.h) in include/wham/lcmtypes, a pkg-config file wham-lcmtypes.pc,
+# the target wham::lcmtypes in wham's CMake package, the Python package in
+# share/wham/python/wham, the jar as share/java/wham_types.jar and the .lcm
+# definitions in share/wham/lcmtypes.
 
 set(WHAM_LCM_TYPES config contact subgoal plan trajectory command state status scene)
 
@@ -36,14 +43,35 @@ add_custom_command(
   COMMENT "lcm-gen: C sources of the wham types"
   VERBATIM)
 
-add_library(wham_lcmtypes STATIC ${_c_out} wham_msg.c)
+add_library(wham_lcmtypes ${_c_out} wham_msg.c)
+add_library(wham::lcmtypes ALIAS wham_lcmtypes)
 # lcm-gen 1.3.1 writes helpers with parameters they do not use.
 set_source_files_properties(${_c_out} PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")
+# In the tree the headers are included by their names ("wham_msg.h");
+# installed, as <wham/lcmtypes/wham_msg.h>.
 target_include_directories(wham_lcmtypes PUBLIC
-  ${CMAKE_CURRENT_BINARY_DIR}/c ${CMAKE_CURRENT_SOURCE_DIR})
-# The generated code includes <lcm/lcm_coretypes.h> only (--c-no-pubsub).
-target_include_directories(wham_lcmtypes SYSTEM PUBLIC ${LCM_INCLUDE_DIRS})
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/c> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The generated code includes <lcm/lcm_coretypes.h> only (--c-no-pubsub):
+# no liblcm to link, only its header.
+target_include_directories(wham_lcmtypes SYSTEM PUBLIC "$<BUILD_INTERFACE:${LCM_INCLUDE_DIRS}>")
 target_link_libraries(wham_lcmtypes PUBLIC wham)
+set_target_properties(wham_lcmtypes PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                      EXPORT_NAME lcmtypes)
+
+install(TARGETS wham_lcmtypes EXPORT whamTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(_c_headers)
+foreach(_t ${WHAM_LCM_TYPES})
+  list(APPEND _c_headers ${CMAKE_CURRENT_BINARY_DIR}/c/wham_${_t}_t.h)
+endforeach()
+install(FILES ${_c_headers} wham_msg.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wham/lcmtypes)
+install(FILES ${_lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/wham/lcmtypes)
+file(RELATIVE_PATH WHAM_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(wham-lcmtypes.pc.in ${CMAKE_CURRENT_BINARY_DIR}/wham-lcmtypes.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wham-lcmtypes.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 add_custom_command(
   OUTPUT ${_py_out}
@@ -55,6 +83,8 @@ add_custom_command(
   COMMENT "lcm-gen: Python modules of the wham types"
   VERBATIM)
 add_custom_target(wham_lcmtypes_python ALL DEPENDS ${_py_out})
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python/wham DESTINATION ${CMAKE_INSTALL_DATADIR}/wham/python
+        FILES_MATCHING PATTERN "*.py")
 set(WHAM_LCMTYPES_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR}/python PARENT_SCOPE)
 set(WHAM_LCM_TYPES ${WHAM_LCM_TYPES} PARENT_SCOPE)
 
@@ -75,6 +105,7 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     COMMENT "lcm-gen + javac: wham_types.jar for lcm-spy"
     VERBATIM)
   add_custom_target(wham_lcmtypes_java ALL DEPENDS ${_jar})
+  install(FILES ${_jar} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 else()
   message(STATUS "wham: javac, jar or lcm.jar not found; wham_types.jar is not built")
 endif()

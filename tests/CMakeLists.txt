@@ -89,12 +89,14 @@ foreach(_s paper_hexagon regular_hexagon pentagon)
   add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
 endforeach()
 
-# The install rules cannot rot: an outside program builds and runs against
-# an installed copy, through find_package(wham) and through pkg-config.
+# The install rules cannot rot: outside programs (the library, the message
+# types, the installed example) build and run against an installed copy,
+# through find_package(wham) and through pkg-config; Python reads a message
+# with the installed module.
 add_test(NAME install_outside_program
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/outside
                  -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
-                 -DSANITIZE=${WHAM_SANITIZE}
+                 -DSANITIZE=${WHAM_SANITIZE} -DEXPECT_JAR=$<TARGET_EXISTS:wham_lcmtypes_java>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
 
 # The example runs and prints a consistent account of a run (on the paper
