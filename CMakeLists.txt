@@ -68,3 +68,23 @@ if(WHAM_BUILD_TESTS)
 endif()
 
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wham/scenes FILES_MATCHING PATTERN "*.yaml")
+
+# The API reference (doxygen from Debian): target `docs`; with tests, a test
+# that fails on any doxygen warning.
+find_program(DOXYGEN doxygen)
+if(DOXYGEN)
+  set(WHAM_DOCS_OUT ${PROJECT_BINARY_DIR}/docs/api)
+  configure_file(docs/api/Doxyfile.in ${PROJECT_BINARY_DIR}/docs/Doxyfile @ONLY)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${WHAM_DOCS_OUT}
+    COMMAND ${DOXYGEN} ${PROJECT_BINARY_DIR}/docs/Doxyfile
+    COMMENT "doxygen: the API reference in ${WHAM_DOCS_OUT}/html"
+    VERBATIM)
+  if(WHAM_BUILD_TESTS)
+    add_test(NAME docs_no_warnings
+             COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN} -DDOXYFILE=${PROJECT_BINARY_DIR}/docs/Doxyfile
+                     -DOUT=${WHAM_DOCS_OUT} -P ${PROJECT_SOURCE_DIR}/docs/api/check_docs.cmake)
+  endif()
+else()
+  message(STATUS "wham: doxygen not found; no target docs")
+endif()

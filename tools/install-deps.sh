@@ -6,7 +6,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
 PKGS="build-essential cmake pkg-config git
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java libglib2.0-dev
   libeigen3-dev libsuitesparse-dev libnlopt-dev libyaml-dev
-  check libsubunit-dev libcairo2-dev"
+  check libsubunit-dev libcairo2-dev doxygen"
 missing=
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -79,7 +79,7 @@ typedef struct wham_dyn_options {
 /// The defaults documented on each field.
 wham_dyn_options wham_dyn_options_default(void);
 
-/// One step's data.
+/// One step's data. The pointers are the caller's, read during the call only.
 typedef struct wham_dyn_problem {
   const wham_scene *scene;      ///< hand and object (masses, inertias, g_eff)
   wham_config q;                ///< configuration at t^l (the contact matrices are taken here)
@@ -113,8 +113,9 @@ typedef struct wham_dyn_result {
 /// Opaque memory of dynamics steps (the LCP matrices and solver workspace).
 typedef struct wham_dyn_workspace wham_dyn_workspace;
 
-/// Create a workspace for steps of up to WHAM_DYN_MAX_CONTACTS contacts.
-/// Returns NULL when out of memory.
+/// Create a workspace for steps of up to WHAM_DYN_MAX_CONTACTS contacts;
+/// the caller owns it (wham_dyn_workspace_destroy). Returns NULL when out
+/// of memory.
 wham_dyn_workspace *wham_dyn_workspace_create(void);
 
 /// Free a workspace; NULL is a no-op.

@@ -42,16 +42,23 @@ typedef struct wham_polygon {
   wham_vec2 v[WHAM_MAX_VERTS];  ///< vertices [m]
 } wham_polygon;
 
+/// The vector (x, y).
 static inline wham_vec2 wham_v2(double x, double y) { wham_vec2 r = {x, y}; return r; }
+/// a + b.
 static inline wham_vec2 wham_add(wham_vec2 a, wham_vec2 b) { return wham_v2(a.x + b.x, a.y + b.y); }
+/// a - b.
 static inline wham_vec2 wham_sub(wham_vec2 a, wham_vec2 b) { return wham_v2(a.x - b.x, a.y - b.y); }
+/// s a.
 static inline wham_vec2 wham_scale(double s, wham_vec2 a) { return wham_v2(s * a.x, s * a.y); }
+/// The dot product a . b.
 static inline double wham_dot(wham_vec2 a, wham_vec2 b) { return a.x * b.x + a.y * b.y; }
 /// Scalar 2-D cross product a x b.
 static inline double wham_cross(wham_vec2 a, wham_vec2 b) { return a.x * b.y - a.y * b.x; }
 /// The vector turned by +90 degrees: (-a.y, a.x) (equals z x a).
 static inline wham_vec2 wham_perp(wham_vec2 a) { return wham_v2(-a.y, a.x); }
+/// The Euclidean length |a|.
 static inline double wham_norm(wham_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
+/// a / |a|; the zero vector stays zero.
 static inline wham_vec2 wham_normalize(wham_vec2 a) {
   double n = wham_norm(a);
   return n > 0.0 ? wham_scale(1.0 / n, a) : a;
@@ -88,7 +95,7 @@ double wham_polygon_inertia_about(const wham_polygon *p, double mass, wham_vec2 
 
 /// Why a polygon is refused by wham_polygon_check.
 typedef enum wham_polygon_defect {
-  WHAM_POLYGON_OK = 0,
+  WHAM_POLYGON_OK = 0,        ///< no defect
   WHAM_POLYGON_TOO_FEW,       ///< fewer than 3 vertices
   WHAM_POLYGON_TOO_MANY,      ///< more than WHAM_MAX_VERTS vertices
   WHAM_POLYGON_NOT_FINITE,    ///< a coordinate is NaN or infinite
@@ -105,7 +112,7 @@ const char *wham_polygon_defect_str(wham_polygon_defect d);
 
 /// The polygon with every vertex mapped by pose (a world copy of a body).
 wham_polygon wham_polygon_transform(const wham_polygon *p, wham_pose pose);
-/// The polygon translated by -c (for instance to put it about its centroid).
+/// The polygon translated by d [m] (by minus its centroid, for instance, to put it about its centroid).
 wham_polygon wham_polygon_translate(const wham_polygon *p, wham_vec2 d);
 
 /// Penetration depth of two convex polygons by the separating axis test:
@@ -113,7 +120,7 @@ wham_polygon wham_polygon_translate(const wham_polygon *p, wham_vec2 d);
 /// overlap, zero or negative (the separation) when they do not [m].
 double wham_polygon_penetration(const wham_polygon *a, const wham_polygon *b);
 
-/// Outward unit normal of edge i of a counter-clockwise polygon.
+/// Outward unit normal of edge i (0 <= i < p->n) of a counter-clockwise polygon.
 static inline wham_vec2 wham_polygon_edge_normal(const wham_polygon *p, int i) {
   wham_vec2 e = wham_sub(p->v[(i + 1) % p->n], p->v[i]);
   return wham_normalize(wham_v2(e.y, -e.x));

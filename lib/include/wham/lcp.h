@@ -26,6 +26,8 @@ extern "C" {
 #endif
 
 /// A (possibly mixed) LCP. Exactly one of M (dense) or Mp/Mi/Mx (sparse) is set.
+/// The struct only points at the caller's arrays, which the solver reads
+/// during a call and never keeps or frees.
 typedef struct wham_lcp {
   int n;            ///< number of complementarity rows (size of z and w), >= 0
   int nfree;        ///< number of free variables and equality rows placed first (0 for a pure LCP)
@@ -36,7 +38,8 @@ typedef struct wham_lcp {
   const double *q;  ///< constant vector, nfree+n entries
 } wham_lcp;
 
-/// A mixed LCP given by its four dense blocks, exactly as eq. (13) writes it.
+/// A mixed LCP given by its four dense blocks, exactly as eq. (13) writes it
+/// (the caller's arrays, read during a call only).
 typedef struct wham_mlcp {
   int nf;           ///< number of free variables u and equality rows
   int n;            ///< number of complementarity pairs (z, w)
@@ -93,7 +96,9 @@ typedef struct wham_lcp_report {
 /// Opaque solver memory.
 typedef struct wham_lcp_workspace wham_lcp_workspace;
 
-/// Create a workspace for problems of up to n_max rows in all (nfree + n).
+/// Create a workspace for problems of up to n_max rows in all (nfree + n);
+/// the caller owns it and frees it with wham_lcp_workspace_destroy. One
+/// workspace serves one thread at a time.
 /// The dense back end allocates nothing after this call; the sparse back end
 /// allocates (through KLU) inside each solve. Returns NULL when out of memory
 /// or n_max < 0. The dense buffers hold up to min(n_max, 1024) rows
@@ -141,7 +146,8 @@ double wham_lcp_residual(const wham_lcp *p, const double *z);
 /// A list of LCPs read from a file; owns its memory.
 typedef struct wham_lcp_set wham_lcp_set;
 
-/// Read every problem of a file. Files ending in ".dat" are read as Siconos
+/// Read every problem of a file into a new set that the caller frees with
+/// wham_lcp_set_destroy. Files ending in ".dat" are read as Siconos
 /// numerics LCP files (one problem; dense or sparse-block storage; the dense
 /// numbers fill M column by column, as Siconos' own reader does), others
 /// in wham's text format (several problems; "n" then M row by row then q, or

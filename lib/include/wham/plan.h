@@ -138,7 +138,8 @@ typedef struct wham_plan_report {
 /// The planner: a scene, its options, the network and the generator.
 typedef struct wham_planner wham_planner;
 
-/// Make a planner for scene s (copied). The initial configuration must have
+/// Make a planner for scene s (copied, as are the options); the caller owns
+/// it and frees it with wham_planner_destroy. The initial configuration must have
 /// four or five contacts (WHAM_ERR_INVALID_SCENE otherwise). NULL options
 /// mean wham_plan_options_from_scene. *out is NULL on failure.
 wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *opt,
@@ -147,7 +148,9 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
 void wham_planner_destroy(wham_planner *p);
 
 /// Run MAIN_RANDOM_SEARCH until the goal is reached or a limit (fresh
-/// network, generator reseeded). Fills *rep.
+/// network, generator reseeded). Fills *rep. What was found is
+/// rep->outcome; the status is WHAM_OK unless the call failed
+/// (WHAM_ERR_NO_MEMORY when the network could not grow).
 wham_status wham_planner_run(wham_planner *p, wham_plan_report *rep);
 
 /// Run one MAIN_RANDOM_SEARCH iteration on the current network. *reached

@@ -26,7 +26,10 @@ extern "C" {
 #define WHAM_MAX_PALM 8
 
 /// Index of a finger: left is 0, right is 1 (theta[0] and theta[1]).
-enum { WHAM_LEFT = 0, WHAM_RIGHT = 1 };
+enum {
+  WHAM_LEFT = 0, ///< the left finger
+  WHAM_RIGHT = 1 ///< the right finger
+};
 
 /// One one-joint finger.
 typedef struct wham_finger {
@@ -49,7 +52,9 @@ typedef struct wham_config {
   double theta[2]; ///< joint angles, theta[WHAM_LEFT] and theta[WHAM_RIGHT] [rad]
 } wham_config;
 
-/// Everything a scene file says, with defaults filled in.
+/// Everything a scene file says, with defaults filled in. A plain value
+/// that owns no memory: copy it freely, there is nothing to free. The
+/// modules that keep a scene (planner, plant, trajectory) keep a copy.
 typedef struct wham_scene {
   char name[64];            ///< scene name (key `name`)
   char path[512];           ///< file it was loaded from ("" when built in code)
@@ -68,41 +73,41 @@ typedef struct wham_scene {
     double mass;            ///< [kg], > 0
     double inertia;         ///< about the centroid [kg m^2]; from the polygon unless given
     wham_pose pose;         ///< initial centroid pose
-  } object;
+  } object;                 ///< the object to manipulate (key `object`)
 
   struct {
     wham_pose pose;         ///< goal centroid pose
     double tolerance[3];    ///< |dx|, |dy| [m], |dphi| [rad]; default 0.01, 0.01, 0.05
-  } goal;
+  } goal;                   ///< where the object must end (key `goal`)
 
   struct {
     double mu_min;          ///< lower bound of the friction coefficient, >= 0
     double mu_max;          ///< upper bound, >= mu_min
     double nominal;         ///< mu* for Phase 1, in [mu_min, mu_max]; default mu_min
-  } friction;
+  } friction;               ///< the friction coefficient's bounds (key `friction`)
 
   struct {
     double f_min;           ///< smallest normal force that counts as compressive [N], default 0.001
-  } statics;
+  } statics;                ///< quasi-static model settings (key `statics`)
 
   struct {
     uint64_t seed;          ///< random seed, default 1
     int max_iterations;     ///< default 500
     double joint_speed;     ///< velocity-finger speed in Phase 1 [rad/s], default 0.5
-  } planner;
+  } planner;                ///< Phase 1 settings (key `planner`)
 
   struct {
     double tau_margin;      ///< [N m], default 2.0
     double tau_caging;      ///< [N m], default 0.5
     double segment_time;    ///< [s], default 0.5
     double dt;              ///< control step [s], default 0.001
-  } trajectory;
+  } trajectory;             ///< Phase 2 settings (key `trajectory`)
 
   struct {
     double dt;              ///< simulation step [s], default 0.001
     double kp;              ///< PD gain [N m/rad], default 60
     double kd;              ///< PD gain [N m s/rad], default 1.5
-  } plant;
+  } plant;                  ///< plant and controller settings (key `plant`)
 } wham_scene;
 
 /// Where and why loading failed. `line` is 1-based, 0 when no line applies.
@@ -123,8 +128,9 @@ wham_scene wham_scene_default(void);
 int wham_error_format(const wham_error *err, char *buf, size_t size);
 
 /// Load and validate a scene file. On failure returns WHAM_ERR_IO,
-/// WHAM_ERR_PARSE or WHAM_ERR_INVALID_SCENE, fills *err (optional) and
-/// leaves *scene zeroed.
+/// WHAM_ERR_PARSE, WHAM_ERR_INVALID_SCENE or WHAM_ERR_NO_MEMORY (message
+/// "out of memory"), fills *err (optional) and leaves *scene zeroed.
+/// Nothing stays allocated after the call, whatever its outcome.
 ///
 /// The file holds one YAML mapping (block or flow style) with exactly the
 /// keys of DESIGN.md, "Scene files"; a key it does not know is an error, so

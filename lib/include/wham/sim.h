@@ -113,7 +113,8 @@ typedef struct wham_sim_report {
 typedef struct wham_sim wham_sim;
 
 /// Create a plant at the scene's initial state (time 0, at rest). The scene
-/// is copied. opt may be NULL for the defaults. Returns NULL and sets *status
+/// and the options are copied; the caller owns the plant and frees it with
+/// wham_sim_destroy. A step allocates nothing. opt may be NULL for the defaults. Returns NULL and sets *status
 /// (optional) to WHAM_ERR_INVALID_ARG for a NULL scene, a non-finite or
 /// non-positive dt, margin or coefficient, or a negative mu, or to
 /// WHAM_ERR_NO_MEMORY.

@@ -235,16 +235,19 @@ typedef struct wham_traj wham_traj;
 
 /// Phase 2 for a path of n >= 2 subgoals (path[0] the initial one, each
 /// path[k + 1] a child of path[k] with its finger, direction and
-/// edge_contacts). opt NULL: wham_traj_options_from_scene. On WHAM_OK,
-/// *out holds the trajectory whatever the outcome (NULL for
-/// NO_TRAJECTORY); destroy it with wham_traj_destroy. Returns
-/// WHAM_ERR_INVALID_ARG for bad input, WHAM_ERR_NO_MEMORY.
+/// edge_contacts). opt NULL: wham_traj_options_from_scene. s, path and opt
+/// are read during the call; the trajectory keeps its own copies. On
+/// WHAM_OK, *out holds the trajectory whatever the outcome (NULL for
+/// NO_TRAJECTORY); the caller owns it and destroys it with
+/// wham_traj_destroy. Returns WHAM_ERR_INVALID_ARG for bad input,
+/// WHAM_ERR_NO_MEMORY (then *out is NULL and nothing stays allocated).
 wham_status wham_traj_generate(const wham_scene *s, const wham_subgoal *path, int n,
                                const wham_traj_options *opt, wham_traj **out,
                                wham_traj_report *rep);
 
 /// The same for the path a planner found (WHAM_ERR_INFEASIBLE when it
-/// has none).
+/// has none). The trajectory does not refer to the planner, which may be
+/// destroyed at once.
 wham_status wham_traj_generate_from_planner(const wham_scene *s, const wham_planner *p,
                                             const wham_traj_options *opt, wham_traj **out,
                                             wham_traj_report *rep);
@@ -252,13 +255,20 @@ wham_status wham_traj_generate_from_planner(const wham_scene *s, const wham_plan
 /// Free a trajectory; NULL is a no-op.
 void wham_traj_destroy(wham_traj *tr);
 
-/// Number of samples / segments / intervals.
+/// Number of control steps (samples); 0 for NULL.
 int wham_traj_sample_count(const wham_traj *tr);
+/// Number of segments; 0 for NULL.
 int wham_traj_segment_count(const wham_traj *tr);
+/// Number of mode intervals (the timeline); 0 for NULL.
 int wham_traj_interval_count(const wham_traj *tr);
-/// Sample / segment / interval i, or NULL out of range.
+/// Sample i, or NULL out of range; owned by the trajectory, valid until
+/// wham_traj_destroy.
 const wham_traj_sample *wham_traj_sample_at(const wham_traj *tr, int i);
+/// Segment i, or NULL out of range; owned by the trajectory, valid until
+/// wham_traj_destroy.
 const wham_traj_segment *wham_traj_segment_at(const wham_traj *tr, int i);
+/// Mode interval i, or NULL out of range; owned by the trajectory, valid
+/// until wham_traj_destroy.
 const wham_traj_interval *wham_traj_interval_at(const wham_traj *tr, int i);
 /// Total duration [s].
 double wham_traj_duration(const wham_traj *tr);
@@ -348,14 +358,20 @@ typedef struct wham_traj_exec_report {
   int steps;               ///< plant steps taken
 } wham_traj_exec_report;
 
+/// Called by wham_traj_execute before every plant step with trace_user, the
+/// plant's state, the sample in use and the torques sent [N m]; the
+/// pointers are valid during the call only.
+typedef void (*wham_traj_trace_fn)(void *user, const wham_sim_state *state,
+                                   const wham_traj_sample *sample, const double tau[2]);
+
 /// Execute the trajectory in the plant (sim.h) from the scene's initial
 /// state: at every plant step (sim_opt->dt, or the scene's plant.dt when
 /// sim_opt is NULL) the controller's torques (wham_traj_control), then
 /// hold_time [s] >= 0 more with the last sample's commands; compare the
-/// final pose with the goal. trace (optional) is called before every step
-/// with the plant's state, the sample in use and the torques sent.
-typedef void (*wham_traj_trace_fn)(void *user, const wham_sim_state *state,
-                                   const wham_traj_sample *sample, const double tau[2]);
+/// final pose with the goal. trace (optional) is called before every step.
+/// Returns WHAM_OK when the run was made (a failed plant step is reported
+/// in rep->plant_failed), WHAM_ERR_INVALID_ARG for bad input,
+/// WHAM_ERR_NO_MEMORY when the plant could not be created.
 wham_status wham_traj_execute(const wham_traj *tr, const wham_scene *s,
                               const wham_sim_options *sim_opt, double hold_time,
                               wham_traj_trace_fn trace, void *trace_user,

@@ -1,0 +1,20 @@
+# Run doxygen over the public headers and fail on any warning (an
+# undocumented function, type, field or enumerator, or a malformed comment).
+# -DDOXYGEN, -DDOXYFILE, -DOUT.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+execute_process(COMMAND ${DOXYGEN} ${DOXYFILE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "doxygen failed (${rc}):\n${out}\n${err}")
+endif()
+file(READ ${OUT}/warnings.log log)
+string(STRIP "${log}${err}" log)
+if(log)
+  string(REGEX MATCHALL "\n" _n "\n${log}")
+  list(LENGTH _n n)
+  message(FATAL_ERROR "doxygen: ${n} line(s) of warnings:\n${log}")
+endif()
+if(NOT EXISTS ${OUT}/html/index.html)
+  message(FATAL_ERROR "doxygen wrote no ${OUT}/html/index.html")
+endif()
+message(STATUS "doxygen: no warning; ${OUT}/html/index.html")
