@@ -71,11 +71,26 @@ static void t_free(void *p) {
 
 static const wham_allocator test_allocator = {t_malloc, t_calloc, t_realloc, t_free};
 
+/* SuiteSparse's hooks: the same allocator, with KLU's calls counted apart */
+static long n_klu_calls;
+static void *s_malloc(size_t n) {
+  n_klu_calls++;
+  return t_malloc(n);
+}
+static void *s_calloc(size_t n, size_t m) {
+  n_klu_calls++;
+  return t_calloc(n, m);
+}
+static void *s_realloc(void *p, size_t n) {
+  n_klu_calls++;
+  return t_realloc(p, n);
+}
+
 static void install(void) {
   wham_set_allocator(&test_allocator);
-  SuiteSparse_config.malloc_func = t_malloc;
-  SuiteSparse_config.calloc_func = t_calloc;
-  SuiteSparse_config.realloc_func = t_realloc;
+  SuiteSparse_config.malloc_func = s_malloc;
+  SuiteSparse_config.calloc_func = s_calloc;
+  SuiteSparse_config.realloc_func = s_realloc;
   SuiteSparse_config.free_func = t_free;
 }
 static void uninstall(void) {
@@ -100,9 +115,9 @@ static long walk(const char *name, path_fn fn, void *ctx, wham_status expected) 
   int same = 1;
   /* the reference run: nothing fails */
   countdown = -1;
-  n_calls = 0;
+  n_calls = n_klu_calls = 0;
   wham_status st = fn(ctx, &same);
-  long calls = n_calls;
+  long calls = n_calls, klu_calls = n_klu_calls;
   ck_assert_msg(st == expected, "%s: %s without failures, expected %s", name, wham_status_str(st),
                 wham_status_str(expected));
   ck_assert_msg(live == base, "%s: %ld blocks leaked without failures", name, live - base);
@@ -119,7 +134,8 @@ static long walk(const char *name, path_fn fn, void *ctx, wham_status expected) 
                   wham_status_str(st));
     if (n_failed == before) { /* nothing failed: the walk is over */
       ck_assert_msg(st == expected && same, "%s: %s after %ld allocations", name, wham_status_str(st), k);
-      printf("alloc walk %-28s %5ld allocations walked, %ld failures absorbed, 0 leaks\n", name, k, absorbed);
+      printf("alloc walk %-28s %5ld allocations walked (%ld in KLU), %ld failures absorbed, 0 leaks\n", name, k,
+             klu_calls, absorbed);
       fflush(stdout);
       return k;
     }
@@ -128,6 +144,7 @@ static long walk(const char *name, path_fn fn, void *ctx, wham_status expected) 
       ck_assert_msg(same, "%s: allocation %ld failed, %s returned with a different answer", name, k,
                     wham_status_str(st));
       absorbed++;
+      if (getenv("WHAM_ALLOC_WALK_VERBOSE")) printf("  %s: allocation %ld failed and was absorbed\n", name, k);
     } else {
       ck_assert_msg(st == WHAM_ERR_NO_MEMORY, "%s: allocation %ld failed, got %s", name, k,
                     wham_status_str(st));
@@ -511,11 +528,16 @@ START_TEST(traj) {
   wham_plan_report prep;
   ck_assert_int_eq(wham_planner_run(c.planner, &prep), WHAM_OK);
   ck_assert_int_eq(prep.outcome, WHAM_PLAN_FOUND);
-  /* a coarser control step keeps the walk short; the paths are the same */
+  /* a coarser control step and fewer candidates keep the walk short (it
+   * generates the trajectory once per allocation); the code paths, and so
+   * the allocation sites, are those of the default options */
   c.opt = wham_traj_options_from_scene(&c.s);
-  c.opt.dt = 0.004;
+  c.opt.dt = 0.01;
+  c.opt.tau_scan = 4;
+  c.opt.mu_samples = 2;
+  c.opt.n_lead = 1;
   ck_assert_int_gt(walk("trajectory generation", path_traj, &c, WHAM_OK), 10);
-  ck_assert_int_gt(c.ref.n_samples, 100);
+  ck_assert_int_gt(c.ref.n_samples, 50);
   wham_traj_report rep;
   ck_assert_int_eq(wham_traj_generate_from_planner(&c.s, c.planner, &c.opt, &c.traj, &rep), WHAM_OK);
   ck_assert_ptr_nonnull(c.traj);
