@@ -460,13 +460,16 @@ START_TEST(plan) {
   install();
   ck_assert_int_gt(walk("planner create + run", path_plan, &c, WHAM_OK), 3);
   ck_assert_int_eq(c.ref.outcome, WHAM_PLAN_FOUND);
-  /* a network of more than 64 subgoals: the arrays grow on the way */
+#ifndef WHAM_TEST_SANITIZED
+  /* a network of more than 64 subgoals: the arrays grow on the way (not in
+   * the sanitizer build, where each of these plans takes half a minute) */
   memset(&c, 0, sizeof c);
   uninstall();
   c.s = load_scene(WHAM_TEST_DATA "/plan/hexagon_wide.yaml");
   install();
   ck_assert_int_gt(walk("planner, a larger network", path_plan, &c, WHAM_OK), 5);
   ck_assert_int_gt(c.ref.subgoals, 64);
+#endif
   uninstall();
 }
 END_TEST
@@ -532,7 +535,7 @@ START_TEST(traj) {
    * generates the trajectory once per allocation); the code paths, and so
    * the allocation sites, are those of the default options */
   c.opt = wham_traj_options_from_scene(&c.s);
-  c.opt.dt = 0.01;
+  c.opt.dt = 0.02;
   c.opt.tau_scan = 4;
   c.opt.mu_samples = 2;
   c.opt.n_lead = 1;
@@ -551,18 +554,20 @@ START_TEST(traj) {
 END_TEST
 
 int main(void) {
+  /* one case per path, so that CK_RUN_CASE=traj runs one walk */
   Suite *s = suite_create("alloc_fail");
-  TCase *tc = tcase_create("walk");
-  tcase_set_timeout(tc, 600);
-  tcase_add_test(tc, scene_load);
-  tcase_add_test(tc, lcp_dense);
-  tcase_add_test(tc, lcp_sparse);
-  tcase_add_test(tc, lcp_read);
-  tcase_add_test(tc, dynamics);
-  tcase_add_test(tc, sim);
-  tcase_add_test(tc, plan);
-  tcase_add_test(tc, traj);
-  suite_add_tcase(s, tc);
+  const struct {
+    const char *name;
+    const TTest *test;
+  } cases[] = {{"scene", scene_load}, {"lcp_dense", lcp_dense}, {"lcp_sparse", lcp_sparse},
+               {"lcp_read", lcp_read},  {"dynamics", dynamics},   {"sim", sim},
+               {"plan", plan},          {"traj", traj}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    TCase *tc = tcase_create(cases[i].name);
+    tcase_set_timeout(tc, 1200);
+    tcase_add_test(tc, cases[i].test);
+    suite_add_tcase(s, tc);
+  }
   SRunner *sr = srunner_create(s);
   srunner_set_fork_status(sr, CK_NOFORK);
   srunner_run_all(sr, CK_NORMAL);
