@@ -21,6 +21,14 @@ wham_add_suite(dynamics test_dynamics.c)
 wham_add_suite(sim test_sim.c ${PROJECT_SOURCE_DIR}/tools/wham-sim/simtool.c LIBS wham_cli)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 wham_add_suite(lcp test_lcp.c lcp_gen.c)
+# Allocation failure walked over every create/load path (KLU's allocations
+# included, through SuiteSparse_config).
+wham_add_suite(alloc_fail test_alloc_fail.c lcp_gen.c LIBS ${SUITESPARSE_LIBRARIES})
+target_include_directories(test_alloc_fail PRIVATE ${SUITESPARSE_INCLUDE_DIR})
+if(WHAM_SANITIZE)
+  target_compile_definitions(test_alloc_fail PRIVATE WHAM_TEST_SANITIZED)
+  set_tests_properties(alloc_fail PROPERTIES TIMEOUT 3000)
+endif()
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)
@@ -85,13 +93,23 @@ foreach(_s paper_hexagon regular_hexagon pentagon)
   add_test(NAME cli_inspect_${_s} COMMAND wham-inspect ${PROJECT_SOURCE_DIR}/scenes/${_s}.yaml --json)
 endforeach()
 
-# The install rules cannot rot: an outside program builds and runs against
-# an installed copy, through find_package(wham) and through pkg-config.
+# The install rules cannot rot: outside programs (the library, the message
+# types, the installed example) build and run against an installed copy,
+# through find_package(wham) and through pkg-config; Python reads a message
+# with the installed module.
 add_test(NAME install_outside_program
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/outside
                  -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outside
-                 -DSANITIZE=${WHAM_SANITIZE}
+                 -DSANITIZE=${WHAM_SANITIZE} -DEXPECT_JAR=$<TARGET_EXISTS:wham_lcmtypes_java>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/outside/run.cmake)
+
+# The example runs and prints a consistent account of a run (on the paper
+# scene the goal is currently missed by 1.33 cm; the example says so and
+# exits 0).
+add_test(NAME example_plan_and_simulate
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:plan_and_simulate>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/example_check.cmake)
 
 # wham-inspect's JSON keys are a contract.
 add_test(NAME cli_inspect_json_keys
