@@ -671,6 +671,9 @@ static const badfile BADFILES[] = {
   {"index_out_of_range", "2 1\n0 7 1.0\n1 1\n", ":2: a column index must be an integer in [0, 1]"},
   {"empty", "# nothing\n", ":1: no problem in file"},
   {"negative_size", "-3\n", ":1: the size n must be an integer"},
+  /* found by fuzz_lcp_text: a few bytes claiming a huge n once asked for n^2 doubles */
+  {"huge_n", "1\n2\n3\n# claims 33333 rows\n33333\n0\n", ":5: M and q: the file is too short for the 1111122222 numbers"},
+  {"huge_nnz", "2 2000000000\n0 0 1\n", ":1: the triplets and q: the file is too short"},
 };
 
 START_TEST(text_format_errors) {
@@ -688,6 +691,50 @@ START_TEST(text_format_errors) {
   ck_assert_ptr_null(s);
   ck_assert_msg(strstr(err, b->expect) != NULL, "%s: message \"%s\"", b->name, err);
   ck_assert_int_eq(wham_lcp_set_read("/nonexistent/x.lcp", &s, err, sizeof err), WHAM_ERR_IO);
+}
+END_TEST
+
+/* The same text parsed from memory and read from its file gives the same
+ * problems; the Siconos reader, chosen by a name ending in ".dat", refuses
+ * headers that announce more numbers than follow before allocating. */
+START_TEST(parse_from_memory) {
+  char path[512], err[256];
+  snprintf(path, sizeof path, "%s/lcp/lcp_deudeu_block.dat", WHAM_TEST_DATA);
+  FILE *f = fopen(path, "rb");
+  ck_assert_ptr_nonnull(f);
+  char text[8192];
+  size_t len = fread(text, 1, sizeof text, f);
+  fclose(f);
+  ck_assert_uint_lt(len, sizeof text);
+  wham_lcp_set *a, *b;
+  ck_assert_msg(wham_lcp_set_read(path, &a, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_msg(wham_lcp_set_parse(text, len, "deudeu.dat", &b, err, sizeof err) == WHAM_OK, "%s", err);
+  const wham_lcp *pa = wham_lcp_set_get(a, 0), *pb = wham_lcp_set_get(b, 0);
+  ck_assert_int_eq(pa->n, pb->n);
+  for (int k = 0; k < pa->n * pa->n; k++) ck_assert_double_eq(pa->M[k], pb->M[k]);
+  for (int k = 0; k < pa->n; k++) ck_assert_double_eq(pa->q[k], pb->q[k]);
+  ck_assert_str_eq(wham_lcp_set_name(b, 0), "deudeu.dat");
+  wham_lcp_set_destroy(a);
+  wham_lcp_set_destroy(b);
+  /* not NUL-terminated: only len bytes are read */
+  const char two[] = "1\n2\n-1\n7";
+  ck_assert_int_eq(wham_lcp_set_parse(two, sizeof two - 2, "two.lcp", &b, err, sizeof err), WHAM_OK);
+  ck_assert_int_eq(wham_lcp_set_count(b), 1);
+  ck_assert_double_eq(wham_lcp_set_get(b, 0)->q[0], -1.0);
+  wham_lcp_set_destroy(b);
+  const struct { const char *text, *expect; } bad[] = {
+    {"100000000 0 100000000 100000000 100000000 100000000\n1 2 3\n", "x.dat:1: M and q: the file is too short"},
+    {"99999 1 99999 99999 0 1 1 99999 99999\n", "x.dat:1: q: the file is too short"},
+    {"4 1 4 4 100000000 1 1 4 4 2 100000000\n", "x.dat:1: the block structure and q: the file is too short"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    b = (wham_lcp_set *)1;
+    ck_assert_int_eq(wham_lcp_set_parse(bad[i].text, strlen(bad[i].text), "x.dat", &b, err, sizeof err),
+                     WHAM_ERR_PARSE);
+    ck_assert_ptr_null(b);
+    ck_assert_msg(strstr(err, bad[i].expect) != NULL, "message \"%s\"", err);
+  }
+  ck_assert_int_eq(wham_lcp_set_parse(NULL, 3, "x.lcp", &b, err, sizeof err), WHAM_ERR_INVALID_ARG);
 }
 END_TEST
 
@@ -717,6 +764,7 @@ static Suite *lcp_suite(void) {
   CASE(mixed_random_pd, 40, 20);
   CASE(text_format, 1, 10);
   CASE(text_format_errors, (int)(sizeof BADFILES / sizeof BADFILES[0]), 10);
+  CASE(parse_from_memory, 1, 10);
 #undef CASE
   return s;
 }

@@ -111,6 +111,19 @@ static int read_int(cursor *c, int comments, int *v, const char *what, int lo, i
   return 0;
 }
 
+/* Every number takes at least one byte and all but the last a separator, so
+ * the rest of the text holds at most (left + 1) / 2 of them: a header that
+ * announces more is wrong, and is found so before anything is allocated for
+ * it (a few bytes claiming n = 10^8 must not ask for 10^16 doubles). */
+static int room_for(cursor *c, size_t count, const char *what) {
+  size_t left = c->len - c->i;
+  if (count <= (left + 1) / 2) return 0;
+  char m[200];
+  snprintf(m, sizeof m, "%s: the file is too short for the %zu numbers announced", what, count);
+  fail(c, m);
+  return -1;
+}
+
 static void entry_free(entry *e) {
   wham_free(e->M);
   wham_free(e->Mx);
@@ -207,6 +220,8 @@ static int read_text(cursor *c, wham_lcp_set *s) {
     if (c->i < c->len && c->s[c->i] != '\n' && c->s[c->i] != '#') {
       if (read_int(c, 1, &nnz, "the number of nonzeros", 0, 2000000000)) return -1;
     }
+    size_t want = nnz < 0 ? (size_t)n * (size_t)n + (size_t)n : 3 * (size_t)nnz + (size_t)n;
+    if (room_for(c, want, nnz < 0 ? "M and q" : "the triplets and q")) return -1;
     entry *e = push(s);
     if (!e) { fail(c, "out of memory"); return -1; }
     snprintf(e->name, sizeof e->name, "%s", name);
@@ -258,6 +273,10 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   if (read_int(c, 0, &storage, "the storage type (0 dense, 1 sparse-block)", 0, 1)) return -1;
   if (read_int(c, 0, &s0, "the matrix row count", n, n)) return -1;
   if (read_int(c, 0, &s1, "the matrix column count", n, n)) return -1;
+  /* dense storage: M and q follow; sparse-block storage: at least q */
+  if (room_for(c, storage == 0 ? (size_t)n * (size_t)n + (size_t)n : (size_t)n,
+               storage == 0 ? "M and q" : "q"))
+    return -1;
   entry *e = push(s);
   if (!e) { fail(c, "out of memory"); return -1; }
   const char *base = strrchr(c->path, '/');
@@ -280,11 +299,13 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
         read_int(c, 0, &bn0, "the number of block rows", 1, n) ||
         read_int(c, 0, &bn1, "the number of block columns", 1, n))
       return -1;
+    if (room_for(c, (size_t)bn0 + (size_t)bn1 + 2 + 2 * (size_t)nb + (size_t)n, "the block structure and q"))
+      return -1;
     int *bs0 = wham_malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = wham_malloc(sizeof *bs1 * (size_t)(bn1 + 1));
     int *i1 = NULL, *i2 = NULL;
     int bad = !bs0 || !bs1;
     if (bad) fail(c, "out of memory");
-    bs0[0] = bs1[0] = 0;
+    else bs0[0] = bs1[0] = 0;
     for (int i = 0; i < bn0 && !bad; i++) bad = read_int(c, 0, &bs0[i + 1], "a cumulative block row size", bs0[i] + 1, n);
     for (int i = 0; i < bn1 && !bad; i++) bad = read_int(c, 0, &bs1[i + 1], "a cumulative block column size", bs1[i] + 1, n);
     if (!bad && (bs0[bn0] != n || bs1[bn1] != n)) {
@@ -353,16 +374,23 @@ wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, i
     if (err && errlen > 0) snprintf(err, (size_t)errlen, "%s: cannot read", path);
     return buf ? WHAM_ERR_IO : WHAM_ERR_NO_MEMORY;
   }
-  wham_lcp_set *s = wham_calloc(1, sizeof *s);
-  if (!s) {
-    wham_free(buf);
-    return WHAM_ERR_NO_MEMORY;
-  }
-  cursor c = {buf, 0, len, 1, "", path, err, errlen};
-  size_t pl = strlen(path);
-  int siconos = pl >= 4 && strcmp(path + pl - 4, ".dat") == 0;
-  int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
+  wham_status st = wham_lcp_set_parse(buf, len, path, out, err, errlen);
   wham_free(buf);
+  return st;
+}
+
+wham_status wham_lcp_set_parse(const char *text, size_t len, const char *name, wham_lcp_set **out,
+                               char *err, int errlen) {
+  if (err && errlen > 0) err[0] = 0;
+  if (!out) return WHAM_ERR_INVALID_ARG;
+  *out = NULL;
+  if (!name || (!text && len)) return WHAM_ERR_INVALID_ARG;
+  wham_lcp_set *s = wham_calloc(1, sizeof *s);
+  if (!s) return WHAM_ERR_NO_MEMORY;
+  cursor c = {text ? text : "", 0, len, 1, "", name, err, errlen};
+  size_t pl = strlen(name);
+  int siconos = pl >= 4 && strcmp(name + pl - 4, ".dat") == 0;
+  int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
   if (r) {
     wham_lcp_set_destroy(s);
     return WHAM_ERR_PARSE;

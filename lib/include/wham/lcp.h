@@ -19,6 +19,8 @@
 #ifndef WHAM_LCP_H
 #define WHAM_LCP_H
 
+#include <stddef.h>
+
 #include "wham/status.h"
 
 #ifdef __cplusplus
@@ -149,6 +151,14 @@ typedef struct wham_lcp_set wham_lcp_set;
 /// line before a problem names it). On failure returns WHAM_ERR_IO or
 /// WHAM_ERR_PARSE, sets *out to NULL and writes "file:line: what" into err.
 wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, int errlen);
+
+/// The same from text in memory (len bytes, not necessarily NUL-terminated):
+/// name stands for the file in messages ("name:line: what") and, ending in
+/// ".dat", selects the Siconos format. Returns WHAM_OK, WHAM_ERR_PARSE,
+/// WHAM_ERR_NO_MEMORY or WHAM_ERR_INVALID_ARG (NULL out or name, NULL text
+/// with len > 0); *out is NULL on failure.
+wham_status wham_lcp_set_parse(const char *text, size_t len, const char *name, wham_lcp_set **out,
+                               char *err, int errlen);
 
 /// Number of problems in a set (0 for NULL).
 int wham_lcp_set_count(const wham_lcp_set *s);
