@@ -1,8 +1,8 @@
 #!/bin/sh
 # Run one libFuzzer target for a given time:  tools/fuzz.sh TARGET SECONDS
-# Targets: scene (more as tests/fuzz/CMakeLists.txt lists them). Builds a
+# Targets: scene, lcp_text, lcp_siconos, msg, log (tests/fuzz/CMakeLists.txt). Builds a
 # clang + libFuzzer + ASan/UBSan tree in build-fuzz/ first. New inputs go to
-# build-fuzz/corpus/TARGET; crashes to build-fuzz/crash-*; copy a crash into
+# build-fuzz/corpus/TARGET; crashes to build-fuzz/TARGET-crash-*; copy a crash into
 # tests/fuzz/corpus/TARGET once fixed, so the ctest replay keeps it.
 set -e
 cd "$(dirname "$0")/.."
@@ -18,6 +18,13 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DWHAM_FUZZ=ON -DCMAKE_BUILD_TYPE=
 cmake --build build-fuzz -j"$(nproc)" --target "fuzz_$T"
 mkdir -p "build-fuzz/corpus/$T"
 SEEDS="tests/fuzz/corpus/$T"
-[ "$T" = scene ] && for d in scenes tests/data/scenes; do [ -d "$d" ] && SEEDS="$SEEDS $d"; done
-exec build-fuzz/tests/fuzz/fuzz_"$T" -max_total_time="$S" -artifact_prefix=build-fuzz/ \
+case "$T" in
+  scene) EXTRA="scenes tests/data/scenes" ;;
+  lcp_siconos) EXTRA="tests/data/lcp" ;;
+  *) EXTRA= ;;
+esac
+for d in $EXTRA; do [ -d "$d" ] && SEEDS="$SEEDS $d"; done
+# single seed files go into the working corpus (libFuzzer takes directories)
+[ "$T" = lcp_text ] && cp tests/data/lcp/*.lcp "build-fuzz/corpus/$T/"
+exec build-fuzz/tests/fuzz/fuzz_"$T" -max_total_time="$S" -artifact_prefix="build-fuzz/$T-" \
   -print_final_stats=1 "build-fuzz/corpus/$T" $SEEDS
