@@ -27,3 +27,21 @@ endfunction()
 
 wham_add_fuzz(scene fuzz_scene.c
   CORPUS ${PROJECT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/../data/scenes)
+
+wham_add_fuzz(lcp_text fuzz_lcp_text.c
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../data/lcp/text_sample.lcp)
+wham_add_fuzz(lcp_siconos fuzz_lcp_siconos.c
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../data/lcp)
+wham_add_fuzz(msg fuzz_msg.c LIBS wham_lcmtypes)
+wham_add_fuzz(log fuzz_log.c LIBS wham_replay)
+
+# The generator of the msg and log seeds (tests/fuzz/corpus/{msg,log} were
+# made with it); fuzz_seeds regenerates them and replays the fresh ones.
+add_executable(make_seeds make_seeds.c)
+target_link_libraries(make_seeds PRIVATE wham wham_node)
+add_test(NAME fuzz_seeds
+         COMMAND ${CMAKE_COMMAND} -DMAKE_SEEDS=$<TARGET_FILE:make_seeds>
+                 -DREPLAY_MSG=$<TARGET_FILE:replay_msg> -DREPLAY_LOG=$<TARGET_FILE:replay_log>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 -DDIR=${CMAKE_CURRENT_BINARY_DIR}/fresh_seeds
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/seeds_replay.cmake)

@@ -1,0 +1,21 @@
+# Regenerate the msg and log seeds into DIR and replay them through their
+# fuzz targets: the seeds must stay well-formed as the types and the library
+# change, and the targets must pass on them.
+file(REMOVE_RECURSE ${DIR})
+execute_process(COMMAND ${MAKE_SEEDS} ${SCENE} ${DIR} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "make_seeds failed (${rc})")
+endif()
+file(GLOB msgs ${DIR}/msg/seed_*)
+list(LENGTH msgs n)
+if(NOT n EQUAL 9)
+  message(FATAL_ERROR "expected 9 message seeds, found ${n}")
+endif()
+foreach(pair "${REPLAY_MSG};msg" "${REPLAY_LOG};log")
+  list(GET pair 0 exe)
+  list(GET pair 1 sub)
+  execute_process(COMMAND ${exe} ${DIR}/${sub} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "replaying the fresh ${sub} seeds failed (${rc})")
+  endif()
+endforeach()
