@@ -3,7 +3,7 @@
  * fuzzers start from well-formed encodings of every type:
  *   DIR/msg/seed_<type>   one byte (the type's index in wham_msg_all) and
  *                         an encoded message of that type;
- *   DIR/log/seed_run.lcmlog  a short log as wham-logger writes it: the scene,
+ *   DIR/log/seed_run  a short log as wham-logger writes it: the scene,
  *                         the plan, the first samples of the trajectory, the
  *                         plant's status, states and commands, the end of run.
  * usage: make_seeds SCENE DIR [TICKS] (TICKS default 12). Exit 0, 1 on a
@@ -103,7 +103,7 @@ int main(int argc, char **argv) {
   if (wham_scene_load(scene_path, &s, &e) != WHAM_OK) die(e.message);
   char *text = read_text(scene_path);
   if (!text) die("cannot read the scene");
-  snprintf(path, sizeof path, "%s/log/seed_run.lcmlog", out_dir);
+  snprintf(path, sizeof path, "%s/log/seed_run", out_dir);
   out_log = lcm_eventlog_create(path, "w");
   if (!out_log) die(path);
 
