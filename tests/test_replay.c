@@ -803,6 +803,36 @@ START_TEST(no_wham_channels) {
 }
 END_TEST
 
+/* More mode intervals than the summary lists: the count is still one per
+ * change of mode (it once grew by one per sample past the listed ones). */
+START_TEST(many_intervals) {
+  enum { N_ALT = 70, N_TAIL = 100, N = N_ALT + N_TAIL };
+  double t[N], zero[N];
+  int8_t mode[N];
+  for (int i = 0; i < N; i++) {
+    t[i] = 0.001 * i;
+    zero[i] = 0.0;
+    mode[i] = (int8_t)(i < N_ALT ? i % 2 : 2);
+  }
+  wham_trajectory_t m = {0, (char *)"x", 0, 0.001, 7.0, N, t, zero, zero, zero, mode,
+                         zero, zero, zero, zero, zero, zero};
+  void *buf;
+  size_t len;
+  ck_assert_int_eq(wham_msg_encode(&wham_msg_trajectory, &m, &buf, &len), WHAM_OK);
+  wham_replay *r = wham_replay_create();
+  ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_TRAJECTORY, buf, len), WHAM_OK);
+  free(buf);
+  wham_replay_summary s;
+  wham_replay_summarize(r, &s);
+  ck_assert_int_eq(s.n_intervals, N_ALT + 1);
+  for (int i = 0; i < WHAM_REPLAY_MAX_INTERVALS; i++) {
+    ck_assert_int_eq(s.intervals[i].mode, i % 2);
+    ck_assert_double_eq_tol(s.intervals[i].t0, 0.001 * i, 1e-15);
+  }
+  wham_replay_destroy(r);
+}
+END_TEST
+
 START_TEST(plant_setting_words) {
   wham_replay_plant_setting p;
   ck_assert(wham_replay_parse_plant_setting("running mu=0.25 dt=0.001", &p));
@@ -945,6 +975,7 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, event_cut_out);
   tcase_add_test(tc, no_wham_channels);
   tcase_add_test(tc, plant_setting_words);
+  tcase_add_test(tc, many_intervals);
   suite_add_tcase(s, tc);
   TCase *tp = tcase_create("process");
   tcase_set_timeout(tp, 300);

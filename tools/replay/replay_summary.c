@@ -1,4 +1,5 @@
 /* replay_summary.c: the summary of a collected run, as a struct, JSON and text. */
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -11,11 +12,13 @@ static const char *finger_name(int f) {
   return f == WHAM_LEFT ? "left" : f == WHAM_RIGHT ? "right" : "unknown";
 }
 
-/* Append an interval of mode m starting at t0, or extend the last one. */
-static void push_mode(wham_replay_summary *s, int m, double t0) {
-  if (s->n_intervals > 0 && s->n_intervals <= WHAM_REPLAY_MAX_INTERVALS &&
-      s->intervals[s->n_intervals - 1].mode == m)
-    return;
+/* Append an interval of mode m starting at t0, or extend the last one.
+ * *last is the mode of the last interval, also beyond the listed ones
+ * (INT_MIN before the first), so that the count stays one per change of
+ * mode past WHAM_REPLAY_MAX_INTERVALS. */
+static void push_mode(wham_replay_summary *s, int m, double t0, int *last) {
+  if (s->n_intervals > 0 && *last == m) return;
+  *last = m;
   if (s->n_intervals > 0 && s->n_intervals <= WHAM_REPLAY_MAX_INTERVALS)
     s->intervals[s->n_intervals - 1].t1 = t0;
   if (s->n_intervals < WHAM_REPLAY_MAX_INTERVALS) {
@@ -60,7 +63,8 @@ void wham_replay_summarize(const wham_replay *r, wham_replay_summary *s) {
     s->traj_samples = tr->num_samples;
     s->vel_finger = tr->vel_finger == 0 ? WHAM_LEFT : tr->vel_finger == 1 ? WHAM_RIGHT : -1;
     double dt = isfinite(tr->dt) && tr->dt > 0 ? tr->dt : 0;
-    for (int i = 0; i < tr->num_samples; i++) push_mode(s, tr->mode[i], tr->t[i]);
+    int last = INT_MIN;
+    for (int i = 0; i < tr->num_samples; i++) push_mode(s, tr->mode[i], tr->t[i], &last);
     if (tr->num_samples > 0) {
       s->traj_duration = tr->t[tr->num_samples - 1] + dt;
       close_modes(s, s->traj_duration);
@@ -69,8 +73,9 @@ void wham_replay_summarize(const wham_replay *r, wham_replay_summary *s) {
     /* without a trajectory, the modes the controller sent, on the plant's clock */
     double dt = r->scene_loaded ? r->scene.plant.dt : 0;
     s->modes_from_commands = true;
+    int last = INT_MIN;
     for (int i = 0; i < r->n_commands; i++)
-      push_mode(s, r->commands[i].mode, (double)r->commands[i].tick * dt);
+      push_mode(s, r->commands[i].mode, (double)r->commands[i].tick * dt, &last);
     close_modes(s, (double)(r->commands[r->n_commands - 1].tick + 1) * dt);
   }
   s->n_commands = r->n_commands;
