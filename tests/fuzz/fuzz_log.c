@@ -63,10 +63,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
 
   wham_replay_summary sum;
   wham_replay_summarize(r, &sum);
-  if (sum.n_intervals < 0 || sum.n_intervals > WHAM_REPLAY_MAX_INTERVALS) abort();
   int nc = 0, ns = 0;
   wham_replay_commands(r, &nc);
   wham_replay_states(r, &ns);
+  /* at most one interval per trajectory sample (or command without one) */
+  if (sum.n_intervals < 0 || sum.n_intervals > (sum.has_trajectory ? sum.traj_samples : nc)) abort();
   if (sum.n_commands != nc || sum.n_states != ns) abort();
   if (memchr(sum.scene_name, '\0', sizeof sum.scene_name) == NULL ||
       memchr(sum.scene_error, '\0', sizeof sum.scene_error) == NULL ||
