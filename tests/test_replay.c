@@ -833,6 +833,60 @@ START_TEST(many_intervals) {
 }
 END_TEST
 
+/* Ticks anywhere in the int64 range: gaps that do not fit an int64 are
+ * counted saturated, and nothing overflows (the sanitizer build checks). */
+START_TEST(extreme_ticks) {
+  wham_replay *r = wham_replay_create();
+  const int64_t ticks[3] = {INT64_MIN, 0, INT64_MAX};
+  for (int i = 0; i < 3; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    m.last_command_tick = -1;
+    wham_command_t c;
+    memset(&c, 0, sizeof c);
+    c.tick = ticks[2 - i];
+    void *buf;
+    size_t len;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_command, &c, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_COMMAND, buf, len), WHAM_OK);
+    free(buf);
+  }
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  /* INT64_MIN to 0 misses 2^63 - 1 ticks, 0 to INT64_MAX another 2^63 - 2 */
+  ck_assert_int_eq(v.state_ticks.missing, INT64_MAX);
+  ck_assert_int_eq(v.state_ticks.first, INT64_MIN);
+  ck_assert_int_eq(v.state_ticks.last, INT64_MAX);
+  ck_assert_int_eq(v.command_ticks.out_of_order, 2);
+  ck_assert_int_eq(v.command_ticks.missing, 0);
+  ck_assert(!v.log_ok);
+  wham_replay_summary s;
+  wham_replay_summarize(r, &s);
+  ck_assert_int_eq(s.n_intervals, 1);
+  ck_assert_int_eq(s.ticks, INT64_MAX);
+  wham_replay_destroy(r);
+  /* one gap of exactly 2^63 - 2 ticks fits */
+  r = wham_replay_create();
+  for (int i = 1; i < 3; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    void *buf;
+    size_t len;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+  }
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  ck_assert_int_eq(v.state_ticks.missing, INT64_MAX - 1);
+  wham_replay_destroy(r);
+}
+END_TEST
+
 START_TEST(plant_setting_words) {
   wham_replay_plant_setting p;
   ck_assert(wham_replay_parse_plant_setting("running mu=0.25 dt=0.001", &p));
@@ -976,6 +1030,7 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, no_wham_channels);
   tcase_add_test(tc, plant_setting_words);
   tcase_add_test(tc, many_intervals);
+  tcase_add_test(tc, extreme_ticks);
   suite_add_tcase(s, tc);
   TCase *tp = tcase_create("process");
   tcase_set_timeout(tp, 300);

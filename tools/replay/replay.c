@@ -223,7 +223,12 @@ wham_status wham_replay_read_file(wham_replay *r, const char *path, wham_replay_
   lcm_eventlog_event_t *ev;
   int64_t prev_num = -1;
   while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
-    if (rep->events > 0 && ev->eventnum > prev_num + 1) rep->skipped_events += ev->eventnum - prev_num - 1;
+    if (rep->events > 0 && ev->eventnum > prev_num) {
+      /* the gap of event numbers, which need not fit an int64 (saturating) */
+      uint64_t gap = (uint64_t)ev->eventnum - (uint64_t)prev_num - 1u;
+      uint64_t room = (uint64_t)(INT64_MAX - rep->skipped_events);
+      rep->skipped_events = gap >= room ? INT64_MAX : rep->skipped_events + (int64_t)gap;
+    }
     prev_num = ev->eventnum;
     rep->events++;
     rep->good_bytes = (int64_t)ftello(log->f);

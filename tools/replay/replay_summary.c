@@ -76,7 +76,7 @@ void wham_replay_summarize(const wham_replay *r, wham_replay_summary *s) {
     int last = INT_MIN;
     for (int i = 0; i < r->n_commands; i++)
       push_mode(s, r->commands[i].mode, (double)r->commands[i].tick * dt, &last);
-    close_modes(s, (double)(r->commands[r->n_commands - 1].tick + 1) * dt);
+    close_modes(s, ((double)r->commands[r->n_commands - 1].tick + 1.0) * dt); /* tick + 1 may not fit */
   }
   s->n_commands = r->n_commands;
   s->n_states = r->n_states;

@@ -2,6 +2,7 @@
  * commands through the plant from its initial state. */
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,6 +28,14 @@ static void problem(wham_replay_verify_report *v, int max_listed, const char *fm
   va_end(ap);
 }
 
+/* *acc += the gap b - a - 1 between two int64 values a < b, which need not
+ * fit an int64 (a log may hold any tick), saturating at INT64_MAX. */
+static void add_gap(int64_t *acc, int64_t a, int64_t b) {
+  uint64_t gap = (uint64_t)b - (uint64_t)a - 1u;
+  uint64_t room = (uint64_t)(INT64_MAX - *acc);
+  *acc = gap >= room ? INT64_MAX : *acc + (int64_t)gap;
+}
+
 /* The tick bookkeeping of a sequence of ticks in order of arrival. */
 static void count_ticks(const int64_t *ticks, size_t stride_bytes, int n, wham_replay_ticks *t) {
   t->first = t->last = -1;
@@ -42,7 +51,7 @@ static void count_ticks(const int64_t *ticks, size_t stride_bytes, int n, wham_r
     } else if (k < prev) {
       t->out_of_order++;
     } else {
-      if (k > prev + 1) t->missing += k - prev - 1;
+      add_gap(&t->missing, prev, k);
     }
     if (k > t->last) t->last = k;
     prev = k;
