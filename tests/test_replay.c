@@ -887,6 +887,47 @@ START_TEST(extreme_ticks) {
 }
 END_TEST
 
+/* A state at a far-off negative tick: the check does not step the plant
+ * tick by tick towards the next state with zero torques (it once did, for
+ * 10^12 ticks); without a command for the tick it stops at once. */
+START_TEST(far_negative_tick) {
+  load_scene();
+  wham_replay *r = wham_replay_create();
+  wham_scene_t sm = {0, (char *)"paper-hexagon", (char *)"paper_hexagon.yaml", scene_text};
+  void *buf;
+  size_t len;
+  ck_assert_int_eq(wham_msg_encode(&wham_msg_scene, &sm, &buf, &len), WHAM_OK);
+  ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_SCENE, buf, len), WHAM_OK);
+  free(buf);
+  ck_assert_ptr_nonnull(wham_replay_scene(r, NULL));
+  const int64_t ticks[2] = {-1000000000000LL, 0};
+  for (int i = 0; i < 2; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    wham_config q0 = wham_scene_initial_config(&scene);
+    m.q.x = q0.x;
+    m.q.y = q0.y;
+    m.q.phi = q0.phi;
+    m.q.theta[0] = q0.theta[0];
+    m.q.theta[1] = q0.theta[1];
+    m.last_command_tick = -1;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+  }
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  ck_assert_int_eq(v.steps, 0);
+  ck_assert_int_eq(v.outcome, WHAM_REPLAY_VERIFY_INCOMPLETE);
+  ck_assert_int_eq(v.start_tick, ticks[0]);
+  bool said = false;
+  for (int i = 0; i < v.n_listed; i++) said |= strstr(v.problem[i], "no command for tick -1000000000000") != NULL;
+  ck_assert(said);
+  wham_replay_destroy(r);
+}
+END_TEST
+
 START_TEST(plant_setting_words) {
   wham_replay_plant_setting p;
   ck_assert(wham_replay_parse_plant_setting("running mu=0.25 dt=0.001", &p));
@@ -1031,6 +1072,7 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, plant_setting_words);
   tcase_add_test(tc, many_intervals);
   tcase_add_test(tc, extreme_ticks);
+  tcase_add_test(tc, far_negative_tick);
   suite_add_tcase(s, tc);
   TCase *tp = tcase_create("process");
   tcase_set_timeout(tp, 300);

@@ -3,7 +3,8 @@
 # Targets: scene, lcp_text, lcp_siconos, msg, log (tests/fuzz/CMakeLists.txt). Builds a
 # clang + libFuzzer + ASan/UBSan tree in build-fuzz/ first. New inputs go to
 # build-fuzz/corpus/TARGET; crashes to build-fuzz/TARGET-crash-*; copy a crash into
-# tests/fuzz/corpus/TARGET once fixed, so the ctest replay keeps it.
+# tests/fuzz/corpus/TARGET once fixed, so the ctest replay keeps it. An input
+# that runs longer than 25 s is reported as a timeout-* (a hang).
 set -e
 cd "$(dirname "$0")/.."
 T=${1:?usage: tools/fuzz.sh TARGET SECONDS}
@@ -27,4 +28,4 @@ for d in $EXTRA; do [ -d "$d" ] && SEEDS="$SEEDS $d"; done
 # single seed files go into the working corpus (libFuzzer takes directories)
 [ "$T" = lcp_text ] && cp tests/data/lcp/*.lcp "build-fuzz/corpus/$T/"
 exec build-fuzz/tests/fuzz/fuzz_"$T" -max_total_time="$S" -artifact_prefix="build-fuzz/$T-" \
-  -print_final_stats=1 "build-fuzz/corpus/$T" $SEEDS
+  -timeout=25 -print_final_stats=1 "build-fuzz/corpus/$T" $SEEDS

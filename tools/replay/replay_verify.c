@@ -186,11 +186,15 @@ wham_status wham_replay_verify(const wham_replay *r, const wham_replay_verify_op
          * state's last_command_tick: k in lock-step, the latest one heard
          * when the plant steps on the wall clock), else the one for tick k */
         int64_t want = k;
-        if (pos < r->n_states && order[pos].tick == k + 1)
-          want = r->states[order[pos].index].last_command_tick;
+        bool told = pos < r->n_states && order[pos].tick == k + 1;
+        if (told) want = r->states[order[pos].index].last_command_tick;
         static const double no_torque[2] = {0.0, 0.0};
         const double *tau = no_torque;
-        if (want >= 0) {
+        /* zero torques only when a logged state says no command was applied
+         * yet; every other step needs a logged command, so that a log with
+         * a far-off tick (say a state at -10^18) is not stepped through
+         * tick by tick: the steps are bounded by the states and commands */
+        if (want >= 0 || !told) {
           int ci = command_for(r, want, &hint);
           if (ci < 0) {
             problem(v, ml, "no command for tick %lld: the re-simulation stops there",
