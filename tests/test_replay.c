@@ -803,6 +803,131 @@ START_TEST(no_wham_channels) {
 }
 END_TEST
 
+/* More mode intervals than the summary lists: the count is still one per
+ * change of mode (it once grew by one per sample past the listed ones). */
+START_TEST(many_intervals) {
+  enum { N_ALT = 70, N_TAIL = 100, N = N_ALT + N_TAIL };
+  double t[N], zero[N];
+  int8_t mode[N];
+  for (int i = 0; i < N; i++) {
+    t[i] = 0.001 * i;
+    zero[i] = 0.0;
+    mode[i] = (int8_t)(i < N_ALT ? i % 2 : 2);
+  }
+  wham_trajectory_t m = {0, (char *)"x", 0, 0.001, 7.0, N, t, zero, zero, zero, mode,
+                         zero, zero, zero, zero, zero, zero};
+  void *buf;
+  size_t len;
+  ck_assert_int_eq(wham_msg_encode(&wham_msg_trajectory, &m, &buf, &len), WHAM_OK);
+  wham_replay *r = wham_replay_create();
+  ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_TRAJECTORY, buf, len), WHAM_OK);
+  free(buf);
+  wham_replay_summary s;
+  wham_replay_summarize(r, &s);
+  ck_assert_int_eq(s.n_intervals, N_ALT + 1);
+  for (int i = 0; i < WHAM_REPLAY_MAX_INTERVALS; i++) {
+    ck_assert_int_eq(s.intervals[i].mode, i % 2);
+    ck_assert_double_eq_tol(s.intervals[i].t0, 0.001 * i, 1e-15);
+  }
+  wham_replay_destroy(r);
+}
+END_TEST
+
+/* Ticks anywhere in the int64 range: gaps that do not fit an int64 are
+ * counted saturated, and nothing overflows (the sanitizer build checks). */
+START_TEST(extreme_ticks) {
+  wham_replay *r = wham_replay_create();
+  const int64_t ticks[3] = {INT64_MIN, 0, INT64_MAX};
+  for (int i = 0; i < 3; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    m.last_command_tick = -1;
+    wham_command_t c;
+    memset(&c, 0, sizeof c);
+    c.tick = ticks[2 - i];
+    void *buf;
+    size_t len;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_command, &c, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_COMMAND, buf, len), WHAM_OK);
+    free(buf);
+  }
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  /* INT64_MIN to 0 misses 2^63 - 1 ticks, 0 to INT64_MAX another 2^63 - 2 */
+  ck_assert_int_eq(v.state_ticks.missing, INT64_MAX);
+  ck_assert_int_eq(v.state_ticks.first, INT64_MIN);
+  ck_assert_int_eq(v.state_ticks.last, INT64_MAX);
+  ck_assert_int_eq(v.command_ticks.out_of_order, 2);
+  ck_assert_int_eq(v.command_ticks.missing, 0);
+  ck_assert(!v.log_ok);
+  wham_replay_summary s;
+  wham_replay_summarize(r, &s);
+  ck_assert_int_eq(s.n_intervals, 1);
+  ck_assert_int_eq(s.ticks, INT64_MAX);
+  wham_replay_destroy(r);
+  /* one gap of exactly 2^63 - 2 ticks fits */
+  r = wham_replay_create();
+  for (int i = 1; i < 3; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    void *buf;
+    size_t len;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+  }
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  ck_assert_int_eq(v.state_ticks.missing, INT64_MAX - 1);
+  wham_replay_destroy(r);
+}
+END_TEST
+
+/* A state at a far-off negative tick: the check does not step the plant
+ * tick by tick towards the next state with zero torques (it once did, for
+ * 10^12 ticks); without a command for the tick it stops at once. */
+START_TEST(far_negative_tick) {
+  load_scene();
+  wham_replay *r = wham_replay_create();
+  wham_scene_t sm = {0, (char *)"paper-hexagon", (char *)"paper_hexagon.yaml", scene_text};
+  void *buf;
+  size_t len;
+  ck_assert_int_eq(wham_msg_encode(&wham_msg_scene, &sm, &buf, &len), WHAM_OK);
+  ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_SCENE, buf, len), WHAM_OK);
+  free(buf);
+  ck_assert_ptr_nonnull(wham_replay_scene(r, NULL));
+  const int64_t ticks[2] = {-1000000000000LL, 0};
+  for (int i = 0; i < 2; i++) {
+    wham_state_t m;
+    memset(&m, 0, sizeof m);
+    m.tick = ticks[i];
+    wham_config q0 = wham_scene_initial_config(&scene);
+    m.q.x = q0.x;
+    m.q.y = q0.y;
+    m.q.phi = q0.phi;
+    m.q.theta[0] = q0.theta[0];
+    m.q.theta[1] = q0.theta[1];
+    m.last_command_tick = -1;
+    ck_assert_int_eq(wham_msg_encode(&wham_msg_state, &m, &buf, &len), WHAM_OK);
+    ck_assert_int_eq(wham_replay_add(r, WHAM_CHANNEL_STATE, buf, len), WHAM_OK);
+    free(buf);
+  }
+  wham_replay_verify_report v;
+  ck_assert_int_eq(wham_replay_verify(r, NULL, false, &v), WHAM_OK);
+  ck_assert_int_eq(v.steps, 0);
+  ck_assert_int_eq(v.outcome, WHAM_REPLAY_VERIFY_INCOMPLETE);
+  ck_assert_int_eq(v.start_tick, ticks[0]);
+  bool said = false;
+  for (int i = 0; i < v.n_listed; i++) said |= strstr(v.problem[i], "no command for tick -1000000000000") != NULL;
+  ck_assert(said);
+  wham_replay_destroy(r);
+}
+END_TEST
+
 START_TEST(plant_setting_words) {
   wham_replay_plant_setting p;
   ck_assert(wham_replay_parse_plant_setting("running mu=0.25 dt=0.001", &p));
@@ -945,6 +1070,9 @@ static Suite *replay_suite(void) {
   tcase_add_test(tc, event_cut_out);
   tcase_add_test(tc, no_wham_channels);
   tcase_add_test(tc, plant_setting_words);
+  tcase_add_test(tc, many_intervals);
+  tcase_add_test(tc, extreme_ticks);
+  tcase_add_test(tc, far_negative_tick);
   suite_add_tcase(s, tc);
   TCase *tp = tcase_create("process");
   tcase_set_timeout(tp, 300);

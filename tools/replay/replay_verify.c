@@ -2,6 +2,7 @@
  * commands through the plant from its initial state. */
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,6 +28,14 @@ static void problem(wham_replay_verify_report *v, int max_listed, const char *fm
   va_end(ap);
 }
 
+/* *acc += the gap b - a - 1 between two int64 values a < b, which need not
+ * fit an int64 (a log may hold any tick), saturating at INT64_MAX. */
+static void add_gap(int64_t *acc, int64_t a, int64_t b) {
+  uint64_t gap = (uint64_t)b - (uint64_t)a - 1u;
+  uint64_t room = (uint64_t)(INT64_MAX - *acc);
+  *acc = gap >= room ? INT64_MAX : *acc + (int64_t)gap;
+}
+
 /* The tick bookkeeping of a sequence of ticks in order of arrival. */
 static void count_ticks(const int64_t *ticks, size_t stride_bytes, int n, wham_replay_ticks *t) {
   t->first = t->last = -1;
@@ -42,7 +51,7 @@ static void count_ticks(const int64_t *ticks, size_t stride_bytes, int n, wham_r
     } else if (k < prev) {
       t->out_of_order++;
     } else {
-      if (k > prev + 1) t->missing += k - prev - 1;
+      add_gap(&t->missing, prev, k);
     }
     if (k > t->last) t->last = k;
     prev = k;
@@ -177,11 +186,15 @@ wham_status wham_replay_verify(const wham_replay *r, const wham_replay_verify_op
          * state's last_command_tick: k in lock-step, the latest one heard
          * when the plant steps on the wall clock), else the one for tick k */
         int64_t want = k;
-        if (pos < r->n_states && order[pos].tick == k + 1)
-          want = r->states[order[pos].index].last_command_tick;
+        bool told = pos < r->n_states && order[pos].tick == k + 1;
+        if (told) want = r->states[order[pos].index].last_command_tick;
         static const double no_torque[2] = {0.0, 0.0};
         const double *tau = no_torque;
-        if (want >= 0) {
+        /* zero torques only when a logged state says no command was applied
+         * yet; every other step needs a logged command, so that a log with
+         * a far-off tick (say a state at -10^18) is not stepped through
+         * tick by tick: the steps are bounded by the states and commands */
+        if (want >= 0 || !told) {
           int ci = command_for(r, want, &hint);
           if (ci < 0) {
             problem(v, ml, "no command for tick %lld: the re-simulation stops there",
