@@ -20,6 +20,7 @@
 #include "wham/traj.h"
 #include "wham_channels.h"
 #include "wham_msg.h"
+#include "wham_node.h"
 
 static double now_s(void) {
   struct timespec ts;
@@ -47,19 +48,6 @@ static void put(const char *channel, const wham_msg_type *type, const void *msg)
   free(buf);
 }
 
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "/tmp/wham_bench_replay";
   mkdir(dir, 0777);
@@ -70,7 +58,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench_replay: %s\n", e.message);
     return 1;
   }
-  char *text = read_text(scene_path);
+  char *text = wham_node_read_text(scene_path);
   char log_path[1024];
   snprintf(log_path, sizeof log_path, "%s/run.lcmlog", dir);
   out_log = lcm_eventlog_create(log_path, "w");

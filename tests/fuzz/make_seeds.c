@@ -20,6 +20,7 @@
 #include "wham_channels.h"
 #include "wham_convert.h"
 #include "wham_msg.h"
+#include "wham_node.h"
 
 #define TRAJ_SAMPLES 40 /* the seed log's trajectory: its first samples */
 
@@ -70,19 +71,6 @@ static void put(const char *channel, const wham_msg_type *type, const void *msg)
   utime += 1000;
 }
 
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 int main(int argc, char **argv) {
   if (argc < 3) {
     fprintf(stderr, "usage: make_seeds SCENE DIR [TICKS]\n");
@@ -101,7 +89,7 @@ int main(int argc, char **argv) {
   wham_scene s;
   wham_error e;
   if (wham_scene_load(scene_path, &s, &e) != WHAM_OK) die(e.message);
-  char *text = read_text(scene_path);
+  char *text = wham_node_read_text(scene_path);
   if (!text) die("cannot read the scene");
   snprintf(path, sizeof path, "%s/log/seed_run", out_dir);
   out_log = lcm_eventlog_create(path, "w");
