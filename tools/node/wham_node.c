@@ -278,6 +278,13 @@ void wham_node_log(const char *fmt, ...) {
   fprintf(stderr, "%s\n", line);
 }
 
+void wham_node_log_scene_error(const wham_error *e, const char *path) {
+  if (e->line > 0)
+    wham_node_log("%s:%d: %s", e->file, e->line, e->message);
+  else
+    wham_node_log("%s: %s", e->file[0] ? e->file : path, e->message);
+}
+
 /* ---- files ---- */
 
 char *wham_node_read_text(const char *path) {

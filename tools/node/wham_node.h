@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "wham/scene.h"
 #include "wham/status.h"
 #include "wham_msg.h"
 
@@ -131,6 +132,10 @@ void wham_node_log_set_name(const char *name);
 
 /// Write "NAME[PID]: message" and a newline to stderr.
 void wham_node_log(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/// Log a scene loading error as "FILE:LINE: message" (path stands for the
+/// file when the error names none).
+void wham_node_log_scene_error(const wham_error *e, const char *path);
 
 /* ---- files ---- */
 

@@ -169,10 +169,7 @@ int planner_node_main(const planner_args *a, const char *url) {
   wham_scene s;
   wham_error e;
   if (wham_scene_load(a->scene_path, &s, &e) != WHAM_OK) {
-    if (e.line > 0)
-      wham_node_log("%s:%d: %s", e.file, e.line, e.message);
-    else
-      wham_node_log("%s: %s", e.file[0] ? e.file : a->scene_path, e.message);
+    wham_node_log_scene_error(&e, a->scene_path);
     return 2;
   }
   planner_node_options opt = planner_node_options_default(&s);

@@ -404,10 +404,7 @@ int traj_node_main(const traj_args *a, const char *url, const char *plan_log) {
   wham_scene s;
   wham_error e;
   if (wham_scene_load(a->scene_path, &s, &e) != WHAM_OK) {
-    if (e.line > 0)
-      wham_node_log("%s:%d: %s", e.file, e.line, e.message);
-    else
-      wham_node_log("%s: %s", e.file[0] ? e.file : a->scene_path, e.message);
+    wham_node_log_scene_error(&e, a->scene_path);
     return 2;
   }
   traj_node_options opt = traj_node_options_default(&s);
