@@ -690,6 +690,36 @@ START_TEST(bad_arguments) {
 }
 END_TEST
 
+/* The velocity finger's torque of equilibrium forces is the torque that the
+ * same forces balance when that finger is the torque-controlled one: the
+ * residual of the problem with the roles swapped (a different code path)
+ * vanishes there and is 1 N m off by 1 N m. */
+START_TEST(velocity_torque_is_the_swapped_balance) {
+  for (int which = 0; which < 2; which++) {
+    tsys s = crafted(which);
+    wham_statics_problem pl, pr;
+    build_problem(&s, WHAM_LEFT, 7.0, 0.001, &pl);
+    build_problem(&s, WHAM_RIGHT, 7.0, 0.001, &pr);
+    static const int xis[4] = {1, -1, 0, 1};
+    for (int i = 0; i < 4; i++) pl.xi[i] = pr.xi[i] = xis[i];
+    double mu[4] = {0.1, 0.05, 0.0, 0.08};
+    wham_statics_forces_report fr;
+    ck_assert_int_eq(wham_statics_forces(&pl, mu, 0.8, WHAM_STATICS_CLOSED_FORM, NULL, &fr), WHAM_OK);
+    ck_assert_double_lt(fr.residual, 1e-9);
+    double tv = wham_statics_velocity_torque(&pl, mu, fr.f);
+    ck_assert(isfinite(tv));
+    ck_assert_double_lt(wham_statics_residual(&pr, mu, fr.f, tv), 1e-9);
+    ck_assert_double_lt(fabs(wham_statics_residual(&pr, mu, fr.f, tv + 1.0) - 1.0), 1e-9);
+  }
+  wham_statics_problem p;
+  tsys s = crafted(0);
+  build_problem(&s, WHAM_LEFT, 7.0, 0.001, &p);
+  double f[4] = {1, 1, 1, 1}, bad[4] = {0.1, -0.1, 0.1, 0.1};
+  ck_assert(isnan(wham_statics_velocity_torque(&p, bad, f)));
+  ck_assert(isnan(wham_statics_velocity_torque(NULL, bad, f)));
+}
+END_TEST
+
 /* ---- torque ranges ----------------------------------------------------- */
 
 static void check_range_forces(const tsys *s, const wham_statics_problem *p, const double *mu,
@@ -1281,6 +1311,7 @@ int main(void) {
   tcase_add_test(tk, fk_rolling_band);
   tcase_add_test(tk, fk_singular_reported);
   tcase_add_test(tk, bad_arguments);
+  tcase_add_test(tk, velocity_torque_is_the_swapped_balance);
   suite_add_tcase(s, tk);
   TCase *tr = tcase_create("ranges");
   tcase_set_timeout(tr, 120);

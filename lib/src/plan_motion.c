@@ -151,17 +151,13 @@ wham_status plan_fk(const wham_scene *s, const wham_config *q, const wham_contac
  * by wham_statics_fk, then the applicable torque range T(mu*) of eq. (7)
  * by wham_statics_torque_range (closed form for four contacts, NLopt where
  * the equilibrium matrix is singular). */
-/* The velocity finger's torque in equilibrium at torque finger torque tau:
- * its row of eq. (3), g_h[V] + sum_i (J_n[i,V] - mu xi_i J_t[i,V]) f_i. */
+/* The velocity finger's torque in equilibrium at torque finger torque tau. */
 static bool v_torque_at(const wham_statics_problem *pr, const double *mus, double tau,
                         const wham_statics_options *so, double *tv) {
   wham_statics_forces_report fr;
   if (wham_statics_forces(pr, mus, tau, WHAM_STATICS_AUTO, so, &fr) != WHAM_OK) return false;
-  int V = pr->vel_finger;
-  double t = pr->g_h[V];
-  for (int i = 0; i < pr->n; i++) t += (pr->Jn[i * 2 + V] - mus[i] * pr->xi[i] * pr->Jt[i * 2 + V]) * fr.f[i];
-  *tv = t;
-  return isfinite(t);
+  *tv = wham_statics_velocity_torque(pr, mus, fr.f);
+  return isfinite(*tv);
 }
 
 static wham_status quasi_static_check(const wham_scene *s, const wham_config *q,

@@ -169,6 +169,15 @@ static double residual_m(const wham_statics_problem *p, const double *M, const d
   return worst;
 }
 
+double wham_statics_velocity_torque(const wham_statics_problem *p, const double *mu,
+                                    const double *f) {
+  if (!problem_ok(p) || !mu_ok(mu, p ? p->n : 0) || !f) return NAN;
+  const int V = p->vel_finger;
+  double t = p->g_h[V];
+  for (int i = 0; i < p->n; i++) t += (p->Jn[i * 2 + V] - mu[i] * (double)p->xi[i] * p->Jt[i * 2 + V]) * f[i];
+  return t;
+}
+
 double wham_statics_residual(const wham_statics_problem *p, const double *mu, const double *f,
                              double tau) {
   if (!problem_ok(p) || !mu_ok(mu, p ? p->n : 0) || !f) return NAN;

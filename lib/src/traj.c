@@ -433,8 +433,7 @@ static double ff_value_mu(const wham_traj *tr, int i, double tau_t, wham_traj_mo
   for (int k = 0; k < 4; k++) mu[k] = mm;
   wham_statics_forces_report fr;
   if (wham_statics_forces(&p, mu, tau_t, WHAM_STATICS_AUTO, NULL, &fr) != WHAM_OK) return gh[V];
-  double tv = gh[V];
-  for (int k = 0; k < 4; k++) tv += (p.Jn[k * 2 + V] - mu[k] * xi[k] * p.Jt[k * 2 + V]) * fr.f[k];
+  double tv = wham_statics_velocity_torque(&p, mu, fr.f);
   return isfinite(tv) ? tv : gh[V];
 }
 

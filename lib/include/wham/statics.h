@@ -195,6 +195,13 @@ wham_status wham_statics_forces(const wham_statics_problem *p, const double *mu,
 double wham_statics_residual(const wham_statics_problem *p, const double *mu, const double *f,
                              double tau);
 
+/// The velocity-controlled finger's joint torque that normal forces f hold in
+/// equilibrium, its row of eq. (3): g_h[V] + sum_i (J_n[i,V] - mu_i xi_i
+/// J_t[i,V]) f_i [N m]. The paper's velocity finger is ideal and never asks;
+/// a real one must stay within its torque limit. NAN for a bad argument.
+double wham_statics_velocity_torque(const wham_statics_problem *p, const double *mu,
+                                    const double *f);
+
 /// The ranges over the friction bounds [mu_min, mu_max].
 typedef struct wham_statics_bounds_report {
   wham_torque_range mu_min;        ///< T(mu_min), every contact at mu_min
