@@ -51,6 +51,7 @@ wham_plan_options wham_plan_options_default(void) {
   o.max_travel = 2.0 * WHAM_PI;
   o.caging = true;
   o.v_torque_share = 0.0;
+  o.goal_share = 1.0;
   o.progress = NULL;
   o.progress_user = NULL;
   return o;
@@ -63,6 +64,7 @@ wham_plan_options wham_plan_options_from_scene(const wham_scene *s) {
   o.max_iterations = s->planner.max_iterations;
   o.mu = s->friction.nominal;
   o.f_min = s->statics.f_min;
+  o.goal_share = s->planner.goal_share;
   return o;
 }
 
@@ -128,7 +130,7 @@ static wham_status add_subgoal(wham_planner *p, const wham_subgoal *g, int *id) 
   int i = p->n++;
   p->sg[i] = *g;
   p->sg[i].id = i;
-  p->sg[i].at_goal = wham_plan_at_goal(&p->scene, &g->q);
+  p->sg[i].at_goal = wham_plan_goal_distance(&p->scene, &g->q) <= p->opt.goal_share;
   p->used[i] = 0;
   if (g->kind == WHAM_SUBGOAL_Y) {
     p->used[i] = impossible_choices(p, &p->sg[i]);
@@ -205,7 +207,7 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
   wham_plan_options o = opt ? *opt : wham_plan_options_from_scene(s);
   if (o.max_iterations < 0 || o.max_subgoals < 1 || !(o.mu >= 0.0) || !(o.f_min > 0.0) ||
       !(o.step > 0.0) || !(o.angle_tol > 0.0) || !(o.gap_tol > 0.0) || !(o.rcond_min >= 0.0) ||
-      !(o.max_travel > 0.0))
+      !(o.max_travel > 0.0) || !(o.goal_share > 0.0 && o.goal_share <= 1.0))
     return WHAM_ERR_INVALID_ARG;
   wham_planner *p = wham_calloc(1, sizeof *p);
   if (!p) return WHAM_ERR_NO_MEMORY;

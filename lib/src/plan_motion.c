@@ -366,7 +366,7 @@ static probe classify(const plan_motion_ctx *m, const wham_config *q, const wham
       return p;
     }
   }
-  if (m->check_goal && wham_plan_at_goal(s, q)) p.event = WHAM_EVENT_GOAL;
+  if (m->check_goal && wham_plan_goal_distance(s, q) <= m->opt->goal_share) p.event = WHAM_EVENT_GOAL;
   return p;
 }
 

@@ -48,7 +48,7 @@ enum field {
   F_GOAL_POSE, F_GOAL_TOL,
   F_MU_BOUNDS, F_MU_NOMINAL,
   F_F_MIN,
-  F_SEED, F_MAX_ITER, F_JOINT_SPEED,
+  F_SEED, F_MAX_ITER, F_JOINT_SPEED, F_GOAL_SHARE,
   F_TAU_MARGIN, F_TAU_CAGING, F_SEG_TIME, F_TRAJ_DT,
   F_PLANT_DT, F_KP, F_KD,
   F_COUNT
@@ -494,7 +494,7 @@ static const char *const object_keys[] = {"polygon", "mass", "pose", "inertia", 
 static const char *const goal_keys[] = {"pose", "tolerance", NULL};
 static const char *const friction_keys[] = {"bounds", "nominal", NULL};
 static const char *const statics_keys[] = {"f_min", NULL};
-static const char *const planner_keys[] = {"seed", "max_iterations", "joint_speed", NULL};
+static const char *const planner_keys[] = {"seed", "max_iterations", "joint_speed", "goal_share", NULL};
 static const char *const trajectory_keys[] = {"tau_margin", "tau_caging", "segment_time", "dt", NULL};
 static const char *const plant_keys[] = {"dt", "kp", "kd", NULL};
 
@@ -680,6 +680,7 @@ static wham_status read_scene(ctx *c, const node *root, wham_scene *s) {
       s->planner.max_iterations = (int)it;
     }
     if ((st = opt_num(c, n, "planner", "joint_speed", F_JOINT_SPEED, &s->planner.joint_speed))) return st;
+    if ((st = opt_num(c, n, "planner", "goal_share", F_GOAL_SHARE, &s->planner.goal_share))) return st;
   }
   if ((n = map_get(root, "trajectory"))) {
     if ((st = check_map(c, n, "trajectory", trajectory_keys))) return st;
@@ -865,6 +866,10 @@ static wham_status validate(ctx *c, const wham_scene *s) {
     return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_MAX_ITER), "planner.max_iterations: must be positive, found %d",
                 s->planner.max_iterations);
   if ((st = check_positive(c, s->planner.joint_speed, "planner.joint_speed", "rad/s", LINE(F_JOINT_SPEED)))) return st;
+  if (!isfinite(s->planner.goal_share) || !(s->planner.goal_share > 0.0) || s->planner.goal_share > 1.0)
+    return fail(c, WHAM_ERR_INVALID_SCENE, LINE(F_GOAL_SHARE),
+                "planner.goal_share: must lie in (0, 1] (a share of the goal tolerance), found %g",
+                s->planner.goal_share);
   if ((st = check_non_negative(c, s->trajectory.tau_margin, "trajectory.tau_margin", "N m", LINE(F_TAU_MARGIN))))
     return st;
   if ((st = check_non_negative(c, s->trajectory.tau_caging, "trajectory.tau_caging", "N m", LINE(F_TAU_CAGING))))
@@ -915,6 +920,7 @@ wham_scene wham_scene_default(void) {
   s.planner.seed = 1;
   s.planner.max_iterations = 500;
   s.planner.joint_speed = 0.5;
+  s.planner.goal_share = 1.0;
   s.trajectory.tau_margin = 2.0;
   s.trajectory.tau_caging = 0.5;
   s.trajectory.segment_time = 0.5;

@@ -85,6 +85,8 @@ typedef struct wham_plan_options {
   double rcond_min;       ///< eq. (4) counts as singular below this reciprocal condition; default 1e-7
   double max_travel;      ///< most a velocity finger turns in one NEW_SUBGOAL [rad]; default 2 pi
   bool caging;            ///< allow caging where quasi-static equilibrium fails; default true
+  double goal_share;      ///< the search ends where wham_plan_goal_distance <= goal_share, in (0, 1];
+                          ///< default 1 (scene: planner.goal_share)
   double v_torque_share;  ///< quasi-static feasibility also asks that the velocity-controlled finger's
                           ///< own equilibrium torque stay within this share of its torque_limit for
                           ///< some torque of T(mu*) (the paper's velocity finger is ideal; a real one
@@ -112,7 +114,7 @@ typedef struct wham_subgoal {
   int edge_contacts[4];      ///< which of the parent's contacts the edge kept (indices into parent->contacts)
   double travel;             ///< how far the velocity finger turned along the edge [rad]
   wham_motion_event event;   ///< what produced this subgoal (X_THROUGH, Y_NEW or GOAL; NONE for the initial)
-  bool at_goal;              ///< the object pose is within the goal tolerance
+  bool at_goal;              ///< the object pose is within the goal tolerance (its goal_share of it)
 } wham_subgoal;
 
 /// What a planning run found.

@@ -94,6 +94,9 @@ typedef struct wham_scene {
     uint64_t seed;          ///< random seed, default 1
     int max_iterations;     ///< default 500
     double joint_speed;     ///< velocity-finger speed in Phase 1 [rad/s], default 0.5
+    double goal_share;      ///< a plan ends where the object is within this share of the goal
+                            ///< tolerance, in (0, 1]; default 1 (the whole tolerance); less
+                            ///< leaves the executed run a margin
   } planner;                ///< Phase 1 settings (key `planner`)
 
   struct {
