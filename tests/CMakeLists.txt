@@ -143,8 +143,11 @@ add_test(NAME cli_planner_regular_hexagon
 # with the velocity finger's own torque limit the paper scene's tipping
 # edges are infeasible and no path is left (README, "What does not work yet")
 add_test(NAME cli_planner_velocity_finger_limited
-         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/traj/hexagon_far_slide.yaml
                  "-DARGS=--v-torque-share 0.8" -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal" -P ${_pe})
+add_test(NAME cli_planner_velocity_finger_limited_paper
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--v-torque-share 0.8" -DEXPECT_RC=0 -P ${_pe})
 add_test(NAME cli_planner_bad_v_torque_share
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--v-torque-share -1" -DEXPECT_RC=2 "-DEXPECT_ERR=--v-torque-share" -P ${_pe})
@@ -156,15 +159,17 @@ add_test(NAME cli_planner_missing_scene
                  -DINPUT=${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.yaml "-DEXPECT_TEXT=No such file"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
 
-# Phase 2. traj_execute is the decisive test of issue 7 (the plant executes
-# the paper scene's trajectory for 5 friction values and 20 draws); it is
-# registered disabled while it fails, see the traj module's report.
+# Phase 2. traj_execute is the decisive test: the plant executes the paper
+# scene's trajectory for 5 friction values and 20 per-contact draws, and
+# every run must reach the goal.
 wham_add_suite(traj test_traj.c)
 add_test(NAME traj_execute COMMAND test_traj)
-set_tests_properties(traj_execute PROPERTIES ENVIRONMENT WHAM_TRAJ_EXECUTE=1 DISABLED TRUE)
+set_tests_properties(traj_execute PROPERTIES ENVIRONMENT WHAM_TRAJ_EXECUTE=1)
 # wham-trajectory: bad input exits 2 with one message; no path exits 1 with
-# the reason; the paper scene prints its timeline beside the paper's, and
-# exits 1 naming the dynamic interval no torque verifies; JSON keys.
+# the reason; the paper scene prints its timeline beside the paper's and
+# exits 0, and with --execute every run reaches the goal; the first design of
+# the paper scene exits 1 naming the dynamic interval no torque verifies;
+# JSON keys.
 add_test(NAME cli_trajectory_bad_scene
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/bad_negative_mass.yaml
                  -DEXPECT_LINE=15 "-DEXPECT_TEXT=object.mass" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
@@ -182,14 +187,25 @@ add_test(NAME cli_trajectory_unreachable
 if(NOT WHAM_SANITIZE)
 add_test(NAME cli_trajectory_paper
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 -DEXPECT_RC=0 "-DARGS=--execute"
+                 "-DEXPECT_OUT_REGEX=trajectory ok.*mode timeline:.*quasi-static.*dynamic.*caging.*goal at [0-9.]+ s.*paper [(]Fig. 7[)].*execution: 25 of 25 runs reached the goal"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
+add_test(NAME cli_trajectory_far_slide
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/traj/hexagon_far_slide.yaml
                  -DEXPECT_RC=1 "-DEXPECT_ERR=no trajectory for the plan"
-                 "-DEXPECT_OUT_REGEX=mode timeline:.*quasi-static.*dynamic.*caging.*goal at [0-9.]+ s.*paper [(]Fig. 7[)]"
+                 "-DEXPECT_OUT_REGEX=mode timeline:.*quasi-static.*dynamic.*NOT verified.*caging"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
 add_test(NAME cli_trajectory_json_keys
-         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DEXPECT_RC=1
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DEXPECT_RC=0
                  "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml --json --samples"
                  "-DKEYS=outcome;duration;samples;segments.0.vel_finger;intervals.0.mode;intervals.1.tau;trajectory.0.theta_v;trajectory.0.tau_t;trajectory.0.mu_min;trajectory.0.mu_max;trajectory.0.intersection"
-                 "-DEQUALS=intervals.0.mode=quasi-static;outcome=unverified"
+                 "-DEQUALS=intervals.0.mode=quasi-static;intervals.1.mode=dynamic;intervals.2.mode=caging;outcome=ok"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
+add_test(NAME cli_trajectory_json_unverified
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DEXPECT_RC=1
+                 "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/data/traj/hexagon_far_slide.yaml --json"
+                 "-DKEYS=outcome;intervals.1.tau"
+                 "-DEQUALS=intervals.1.mode=dynamic;outcome=unverified"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
 endif()
 wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)

@@ -42,6 +42,7 @@
 #include "wham_channels.h"
 #include "wham_convert.h"
 #include "wham_msg.h"
+#include "run_fixture.h"
 #include "wham_node.h"
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
@@ -207,6 +208,12 @@ static wham_scene load_scene(void) {
   return s;
 }
 
+/* The length of a whole run of the paper scene, in plant ticks. */
+static int64_t run_fixture_ticks_of_scene(void) {
+  wham_scene sc = load_scene();
+  return run_fixture_ticks(&sc);
+}
+
 /* The state after `ticks` steps of the paper scene, planned with the scene's
  * seed, at the nominal friction: exactly what the processes compute. */
 static void library_run(int64_t ticks, double q[5]) {
@@ -287,14 +294,14 @@ START_TEST(reorder_duplicate) {
   for (int i = 0; i < 4; i++) wait_for(&ps[i], 10, ctl.lcm);
   listen_for(&ctl, 0.1);
   double want[5];
-  library_run(2500, want);
+  library_run(run_fixture_ticks_of_scene(), want);
   assert_all_gone(ps, 4);
   char *terr = slurp(ps[2].err), *perr = slurp(ps[1].err), *rerr = slurp(ps[0].err);
   ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, terr);
   ck_assert_int_eq(ps[1].code, 0);
   ck_assert_int_eq(ps[0].code, 0);
   /* the run over the faulty link ends where the library does, bit for bit */
-  ck_assert_int_eq(ctl.h.tick, 2500);
+  ck_assert_int_eq(ctl.h.tick, run_fixture_ticks_of_scene());
   assert_same_state("over a reordering, duplicating link", ctl.h.q, want);
   /* the relay did disturb the link: the plant saw every delivered command and
    * applied exactly one per tick, every other one a stale copy */
@@ -307,7 +314,7 @@ START_TEST(reorder_duplicate) {
   ck_assert_int_gt(dup, 100);
   ck_assert_int_gt(reo, 100);
   ck_assert_int_gt(behind, 100);
-  ck_assert_int_eq(ticks, 2500);
+  ck_assert_int_eq(ticks, run_fixture_ticks_of_scene());
   ck_assert_int_eq(wrong, 0);
   ck_assert_int_eq(ticks + stale, delivered);
   free(terr);
@@ -463,19 +470,19 @@ static void plan_twice(uint64_t seed2, bool same) {
   for (int i = 0; i < 3; i++) wait_for(&ps[i], 10, b.lcm);
   listen_for(&b, 0.1);
   double want[5];
-  library_run(2500, want);
+  library_run(run_fixture_ticks_of_scene(), want);
   char *terr = slurp(ps[1].err);
   fprintf(stderr, "plan_twice (%s): published again at tick %lld; %s", same ? "same" : "different", (long long)at, terr);
   if (same) {
     ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, terr);
     ck_assert_int_ge(number_before(terr, "repeated plans ignored"), 3);
-    ck_assert_int_eq(b.h.tick, 2500);
+    ck_assert_int_eq(b.h.tick, run_fixture_ticks_of_scene());
     assert_same_state("with the plan published twice", b.h.q, want);
   } else {
     ck_assert_msg(tc == 1, "wham-trajectory exit %d: %s", tc, terr);
     ck_assert_msg(strstr(terr, "run aborted: a second, different plan on WHAM_PLAN") != NULL, "%s", terr);
     ck_assert_msg(strstr(terr, "seed 2") != NULL, "%s", terr);
-    ck_assert_int_lt(b.h.tick, 2500); /* stopped mid-run */
+    ck_assert_int_lt(b.h.tick, run_fixture_ticks_of_scene()); /* stopped mid-run */
   }
   ck_assert_int_eq(ps[0].code, 0); /* the plant stopped at the end of the run */
   ck_assert_msg(ps[2].code == 0, "wham-planner exit %d: %s", ps[2].code, slurp(ps[2].err));
@@ -513,7 +520,7 @@ START_TEST(logger_late) {
   int tc = wait_for(&ps[1], 30, b.lcm);
   for (int i = 0; i < 4; i++) wait_for(&ps[i], 10, b.lcm);
   double want[5];
-  library_run(2500, want);
+  library_run(run_fixture_ticks_of_scene(), want);
   ck_assert_msg(tc == expected_code(want), "wham-trajectory exit %d: %s", tc, slurp(ps[1].err));
   ck_assert_msg(ps[3].code == 0, "wham-logger exit %d: %s", ps[3].code, slurp(ps[3].err));
 
@@ -554,7 +561,7 @@ START_TEST(logger_late) {
   ck_assert_int_ge(trajs, 1);
   /* asked for by the logger's heartbeat, not only the periodic re-publication (1 s = 1000 paced ticks) */
   ck_assert_int_lt(traj_by_tick, first_tick + 200);
-  ck_assert_int_eq(last_tick, 2500);
+  ck_assert_int_eq(last_tick, run_fixture_ticks_of_scene());
   assert_same_state("the late log's last state", q, want);
 
   /* wham-replay reads it and says where it starts; re-simulated from there (without the plant's
@@ -568,7 +575,8 @@ START_TEST(logger_late) {
   ck_assert_msg(rc == 0, "wham-replay exit %d: %s%s", rc, rerr, rout);
   ck_assert_msg(strstr(rerr, from) != NULL, "%s", rerr);
   ck_assert_msg(strstr(rerr, "no WHAM_") == NULL, "%s", rerr);
-  ck_assert_msg(strstr(rout, "scene: paper-hexagon") && strstr(rout, "plan: found") && strstr(rout, "trajectory: 2001 samples"),
+  ck_assert_msg(strstr(rout, "scene: paper-hexagon") && strstr(rout, "plan: found") && strstr(rout, "trajectory: ") &&
+                    strstr(rout, " samples"),
                 "%s", rout);
   free(rout);
   free(rerr);

@@ -786,6 +786,7 @@ static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, doubl
   for (int k = 0; k < O->n; k++) {
     double dx = O->v[k].x - F->joint.x, dy = O->v[k].y - F->joint.y, rr = sqrt(dx * dx + dy * dy);
     double th = f == WHAM_LEFT ? atan2(dy, dx) + asin(t / rr) : atan2(dy, dx) - asin(t / rr);
+    if (f == WHAM_RIGHT && th < 0.0) th += 2.0 * WHAM_PI; /* a vertex below the right joint, to its left */
     bool better = f == WHAM_LEFT ? th > best : th < best;
     if (better) { second = best; best = th; sbest = sqrt(rr * rr - t * t); }
     else if (f == WHAM_LEFT ? th > second : th < second) second = th;
@@ -796,18 +797,23 @@ static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, doubl
   return true;
 }
 
-/* The paper's hand and palm with object P (about its centroid, edge 0 at
- * the bottom) resting on edge 0 at x0 on the palm, each link lowered onto
- * it as in the shipped scenes, and their goal: turned counter-clockwise
- * about vertex 0 until the last edge lies on the palm, vertex 0 slid 1 cm
- * to the right. false when the placement does not give four contacts. */
+/* The hand and palm of regular_hexagon.yaml (a palm 17 cm wide level with
+ * the joints: the paper scene's first design) with object P of 353 g (about
+ * its centroid, edge 0 at the bottom) resting on edge 0 at x0 on the palm,
+ * each link lowered onto it as in the shipped scenes, and their goal: turned
+ * counter-clockwise about vertex 0 until the last edge lies on the palm,
+ * vertex 0 slid 1 cm to the right. false when the placement does not give
+ * four contacts. */
 static bool place_scene(const wham_polygon *P, double x0, wham_scene *out) {
-  wham_scene s = load("paper_hexagon.yaml");
+  wham_scene s = load("regular_hexagon.yaml");
+  s.object.mass = 0.353;
   int n = P->n;
+  double top = -INFINITY; /* the palm's top face */
+  for (int k = 0; k < s.palm[0].n; k++) top = fmax(top, s.palm[0].v[k].y);
   s.object.polygon = *P;
   s.object.frame_offset = wham_v2(0.0, 0.0);
   s.object.inertia = wham_polygon_inertia(P, s.object.mass);
-  s.object.pose = (wham_pose){x0, -P->v[0].y, 0.0};
+  s.object.pose = (wham_pose){x0, top - P->v[0].y, 0.0};
   wham_polygon W = wham_polygon_transform(P, s.object.pose);
   double tl, tr;
   if (!touch_angle(&s, &W, WHAM_LEFT, &tl) || !touch_angle(&s, &W, WHAM_RIGHT, &tr)) return false;

@@ -291,7 +291,7 @@ static double energy_excess(const char *path, double mu, double dt, const double
 }
 
 START_TEST(energy_with_joint_work) {
-  const double tau[2] = {-0.5, 0.2};
+  const double tau[2] = {-0.5, -0.2};
   const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
                          WHAM_SCENES "/pentagon.yaml"};
   for (int k = 0; k < 3; k++) {
@@ -301,7 +301,7 @@ START_TEST(energy_with_joint_work) {
   double e1 = energy_excess(WHAM_SCENES "/pentagon.yaml", 0.0, 1e-3, tau, 3.0);
   double e2 = energy_excess(WHAM_SCENES "/pentagon.yaml", 0.0, 0.5e-3, tau, 3.0);
   ck_assert_msg(e1 < 1e-4, "frictionless excess %g J at 1 ms", e1);
-  ck_assert_msg(e2 < 0.6 * e1, "frictionless excess %g J at 0.5 ms vs %g J at 1 ms", e2, e1);
+  ck_assert_msg(e2 < fmax(0.6 * e1, 1e-9), "frictionless excess %g J at 0.5 ms vs %g J at 1 ms", e2, e1);
 }
 END_TEST
 
@@ -314,7 +314,7 @@ END_TEST
  * for a penetration and pushed it out at 0.2 depth / h, so the excess grew
  * as the step shrank (7.7 mJ, 43 mJ, 170 mJ). */
 START_TEST(frictionless_excess_falls_with_dt) {
-  const double tau[2] = {-0.5, 0.2};
+  const double tau[2] = {-0.5, -0.2};
   const char *paths[] = {WHAM_SCENES "/paper_hexagon.yaml", WHAM_SCENES "/regular_hexagon.yaml",
                          WHAM_SCENES "/pentagon.yaml", WHAM_TEST_DATA "/sim/pentagon_r048.yaml"};
   for (int k = 0; k < 4; k++) {

@@ -29,6 +29,7 @@
 #include "wham_convert.h"
 #include "wham_msg.h"
 #include "wham_node.h"
+#include "run_fixture.h"
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
 
@@ -245,9 +246,8 @@ START_TEST(full_run_through_processes) {
   ck_assert_int_eq(L.n_undecodable, 0);
   const log_state *f = last_state(&L);
   ck_assert_ptr_nonnull(f);
-  /* about 2500 ticks: 2 s of trajectory and 0.5 s of settling at 1 ms */
-  ck_assert_int_ge(f->tick, 2400);
-  ck_assert_int_le(f->tick, 2600);
+  /* the trajectory's duration and 0.5 s of settling */
+  ck_assert_int_eq(f->tick, run_fixture_ticks(&sc));
   ck_assert_int_ge(L.n_commands, f->tick);
   ck_assert_double_eq_tol(f->t, (double)f->tick * sc.plant.dt, 1e-9);
   double err[3];
@@ -291,7 +291,10 @@ START_TEST(logplayer_replay_yields_every_state_in_order) {
   char path[600];
   snprintf(path, sizeof path, "%s/run.lcmlog", dir);
   log_summary L = read_log(path);
-  ck_assert_int_gt(L.n_states, 2000);
+  wham_scene sc;
+  wham_error se;
+  ck_assert_int_eq(wham_scene_load(SCENE, &sc, &se), WHAM_OK);
+  ck_assert_int_gt(L.n_states, run_fixture_ticks(&sc)); /* every tick's state, and the first one twice or more */
 
   char url[160];
   ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
@@ -535,6 +538,10 @@ START_TEST(plan_from_log_gives_the_same_run) {
   if (pcode < 0) {
     kill(pp, SIGKILL);
     waitpid(pp, NULL, 0);
+  }
+  /* the plant's last states may still wait in the socket (this process lags
+   * behind the plant on a loaded machine): read until 0.3 s pass in silence */
+  while (lcm_handle_timeout(lcm, 300) > 0) {
   }
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);

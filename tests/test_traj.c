@@ -15,14 +15,20 @@
 #include "wham/sim.h"
 #include "wham/traj.h"
 
-static wham_scene load(const char *name) {
+static wham_scene load_from(const char *dir, const char *name) {
   char path[512];
-  snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, name);
+  snprintf(path, sizeof path, "%s/%s", dir, name);
   wham_scene s;
   wham_error e;
   ck_assert_int_eq(wham_scene_load(path, &s, &e), WHAM_OK);
   return s;
 }
+
+/* a shipped scene */
+static wham_scene load(const char *name) { return load_from(WHAM_SCENES, name); }
+
+/* a scene of tests/data */
+static wham_scene load_data(const char *name) { return load_from(WHAM_TEST_DATA, name); }
 
 /* ---- quintic ------------------------------------------------------------- */
 
@@ -251,8 +257,8 @@ END_TEST
 
 /* ---- the paper scene end to end ------------------------------------------- */
 
-static wham_traj *paper_traj(wham_scene *s, wham_traj_report *rep, uint64_t seed) {
-  *s = load("paper_hexagon.yaml");
+/* Phase 1 and Phase 2 on the scene in *s */
+static wham_traj *scene_traj(wham_scene *s, wham_traj_report *rep, uint64_t seed) {
   wham_plan_options po = wham_plan_options_from_scene(s);
   po.seed = seed;
   wham_planner *p = NULL;
@@ -265,6 +271,11 @@ static wham_traj *paper_traj(wham_scene *s, wham_traj_report *rep, uint64_t seed
   wham_planner_destroy(p);
   ck_assert_ptr_nonnull(tr);
   return tr;
+}
+
+static wham_traj *paper_traj(wham_scene *s, wham_traj_report *rep, uint64_t seed) {
+  *s = load("paper_hexagon.yaml");
+  return scene_traj(s, rep, seed);
 }
 
 START_TEST(paper_scene_trajectory) {
@@ -443,13 +454,14 @@ START_TEST(bad_input) {
 }
 END_TEST
 
-/* The paper scene's tipping edge (the object leaves the palm's corner and
- * turns about its left palm vertex) is quasi-static at mu* = 0 only for an
- * ideal velocity finger: judged with the velocity finger's own torque limit
+/* The first design of the paper scene (tests/data/traj/hexagon_far_slide.yaml):
+ * its tipping edge (the object leaves the palm's corner and turns about its
+ * left palm vertex) is quasi-static at mu* = 0 only for an ideal velocity
+ * finger: judged with the velocity finger's own torque limit
  * (wham_plan_options.v_torque_share) the same motion is infeasible from its
  * first step, and no path is left. */
 START_TEST(tipping_needs_more_than_the_velocity_finger_has) {
-  wham_scene s = load("paper_hexagon.yaml");
+  wham_scene s = load_data("traj/hexagon_far_slide.yaml");
   wham_plan_options po = wham_plan_options_from_scene(&s);
   ck_assert(po.v_torque_share == 0.0);
   wham_planner *p = NULL;
@@ -508,14 +520,25 @@ static void track_fn(void *user, const wham_sim_state *st, const wham_traj_sampl
 }
 
 /* The quasi-static motion before the first dynamic interval is followed by
- * the plant at every friction coefficient of the bounds: the velocity
- * finger's torque cap is judged at the worse bound, so the finger does not
- * saturate at mu_max and fall behind (it did by 7.2 mm at mu = 0.075 when
- * the cap was judged at the mid friction). */
+ * the plant at every friction coefficient of the bounds. On the first design
+ * of the paper scene (a long slide along the palm) within half the goal's
+ * position tolerance: the velocity finger's torque cap is judged at the
+ * worse bound, so the finger does not saturate at mu_max and fall behind (it
+ * did by 7.2 mm at mu = 0.075 when the cap was judged at the mid friction).
+ * On the paper scene within the whole tolerance: there the tipping that
+ * precedes the dynamic interval starts up to 40 ms late at mu = 0.1 (6.7 mm
+ * behind at the worst) and the plant catches up in the caging that follows. */
 START_TEST(quasi_static_tracked_at_every_mu) {
   wham_scene s;
   wham_traj_report rep;
-  wham_traj *tr = paper_traj(&s, &rep, 1);
+  static const struct {
+    const char *name;
+    bool data;
+    double share;
+  } cases[2] = {{"traj/hexagon_far_slide.yaml", true, 0.5}, {"paper_hexagon.yaml", false, 1.0}};
+  int c = _i;
+  s = cases[c].data ? load_data(cases[c].name) : load(cases[c].name);
+  wham_traj *tr = scene_traj(&s, &rep, 1);
   double t_dyn = -1.0;
   for (int k = 0; k < wham_traj_interval_count(tr); k++)
     if (wham_traj_interval_at(tr, k)->mode == WHAM_TRAJ_DYNAMIC) {
@@ -529,9 +552,9 @@ START_TEST(quasi_static_tracked_at_every_mu) {
     track_dev d = {t_dyn, 0.0};
     wham_traj_exec_report er;
     ck_assert_int_eq(wham_traj_execute(tr, &s, &so, 0.0, track_fn, &d, &er), WHAM_OK);
-    printf("mu %.3f: largest deviation before %.3f s: %.2f mm\n", so.mu, t_dyn, 1e3 * d.dev);
-    ck_assert_msg(d.dev < 0.5 * s.goal.tolerance[0], "mu %.3f: the plant left the plan by %.4f m before %.3f s",
-                  so.mu, d.dev, t_dyn);
+    printf("%s, mu %.3f: largest deviation before %.3f s: %.2f mm\n", cases[c].name, so.mu, t_dyn, 1e3 * d.dev);
+    ck_assert_msg(d.dev < cases[c].share * s.goal.tolerance[0],
+                  "%s, mu %.3f: the plant left the plan by %.4f m before %.3f s", cases[c].name, so.mu, d.dev, t_dyn);
   }
   wham_traj_destroy(tr);
 }
@@ -585,7 +608,7 @@ int main(void) {
   tcase_add_test(tp, determinism);
   tcase_add_test(tp, controller_pd_law);
   tcase_add_test(tp, bad_input);
-  tcase_add_test(tp, quasi_static_tracked_at_every_mu);
+  tcase_add_loop_test(tp, quasi_static_tracked_at_every_mu, 0, 2);
   tcase_add_test(tp, tipping_needs_more_than_the_velocity_finger_has);
   suite_add_tcase(s, tp);
   /* The decisive test runs when WHAM_TRAJ_EXECUTE is set (see the

@@ -1,5 +1,12 @@
-# The paper's first experiment: an asymmetric hexagon of 353 g turned onto another edge
-name: paper-hexagon
+# The first design of the paper scene (an asymmetric hexagon of 353 g, 11 cm
+# wide, on a palm 17 cm wide level with the joints), kept as the case whose
+# plan Phase 2 cannot execute: its path slides the object 5.8 cm right, off
+# the palm's corner, and tips it about its left palm vertex while its lower
+# right edge climbs the right link near the joint. That tipping is
+# quasi-static at mu* = 0 only for an ideal velocity finger (it needs about
+# 14 N m of the left finger, twice its limit); in the plant no tau_dyn makes
+# it happen at every mu (tests/test_traj.c).
+name: hexagon-far-slide
 gravity: 9.81            # m/s^2
 tilt_deg: 15             # support plane tilted 15 deg from vertical: in-plane g = 9.81 cos 15
 palm:                    # fixed palm, CCW, narrower than the 0.20 m joint spacing
