@@ -443,6 +443,13 @@ START_TEST(bad_arguments) {
   opt.step = -1.0;
   ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_ERR_INVALID_ARG);
   ck_assert_ptr_null(p);
+  opt = wham_plan_options_default();
+  const double bad_share[] = {0.0, -0.5, 1.5, NAN};
+  for (int k = 0; k < 4; k++) {
+    opt.goal_share = bad_share[k];
+    ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_ERR_INVALID_ARG);
+    ck_assert_ptr_null(p);
+  }
   /* an initial configuration with three contacts is refused */
   wham_scene t = s;
   t.finger[WHAM_LEFT].angle += 0.1;
@@ -503,6 +510,12 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
   const wham_subgoal *last = wham_planner_subgoal(p, path[n - 1]);
   ck_assert(at_goal(s, &last->q));
   ck_assert(last->at_goal);
+  /* and within the scene's share of the tolerance (planner.goal_share) */
+  double share = fmax(fabs(last->q.x - s->goal.pose.x) / s->goal.tolerance[0],
+                      fabs(last->q.y - s->goal.pose.y) / s->goal.tolerance[1]);
+  share = fmax(share, fabs(remainder(last->q.phi - s->goal.pose.phi, 2.0 * WHAM_PI)) / s->goal.tolerance[2]);
+  ck_assert_msg(share <= s->planner.goal_share + 1e-6, "%s: the path ends at %.6f of the tolerance, goal_share %.3f",
+                s->name, share, s->planner.goal_share);
   wham_plan_options opt = wham_plan_options_from_scene(s);
   for (int i = 1; i < n; i++) {
     const wham_subgoal *g = wham_planner_subgoal(p, path[i]);

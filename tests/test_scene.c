@@ -90,6 +90,7 @@ START_TEST(full_scene_values) {
   ck_assert_uint_eq(s.planner.seed, 42);
   ck_assert_int_eq(s.planner.max_iterations, 300);
   ck_assert_double_eq_tol(s.planner.joint_speed, 0.4, 1e-15);
+  ck_assert_double_eq(s.planner.goal_share, 0.75);
   ck_assert_double_eq_tol(s.trajectory.tau_margin, 1.5, 1e-15);
   ck_assert_double_eq_tol(s.trajectory.tau_caging, 0.4, 1e-15);
   ck_assert_double_eq_tol(s.trajectory.segment_time, 0.6, 1e-15);
@@ -127,6 +128,7 @@ START_TEST(minimal_scene_defaults) {
   ck_assert_uint_eq(s.planner.seed, 1);
   ck_assert_int_eq(s.planner.max_iterations, 500);
   ck_assert_double_eq(s.planner.joint_speed, 0.5);
+  ck_assert_double_eq(s.planner.goal_share, 1.0);
   ck_assert_double_eq(s.trajectory.tau_margin, 2.0);
   ck_assert_double_eq(s.trajectory.tau_caging, 0.5);
   ck_assert_double_eq(s.trajectory.segment_time, 0.5);

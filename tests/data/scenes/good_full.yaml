@@ -40,7 +40,7 @@ friction:
   bounds: [0.02, 0.1]
   nominal: 0.05
 statics: { f_min: 0.002 }
-planner: { seed: 42, max_iterations: 300, joint_speed: 0.4 }
+planner: { seed: 42, max_iterations: 300, joint_speed: 0.4, goal_share: 0.75 }
 trajectory: { tau_margin: 1.5, tau_caging: 0.4, segment_time: 0.6, dt: 0.002 }
 plant:
   dt: 0.0005
