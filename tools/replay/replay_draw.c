@@ -106,6 +106,13 @@ wham_status wham_replay_draw_run(const wham_replay *r, wham_draw_run *run,
   } else if (r->n_commands > 0) {
     run->velocity_finger = finger_of(r->commands[0].vel_finger);
   }
+  /* a trajectory whose segments change the velocity-controlled finger (the
+   * commands say which finger each tick moves) has no single one to name */
+  for (int i = 1; i < r->n_commands; i++)
+    if (r->commands[i].vel_finger != r->commands[0].vel_finger) {
+      run->velocity_finger = -1;
+      break;
+    }
 
   if (r->n_states > 0) {
     store->states = calloc((size_t)r->n_states, sizeof *store->states);
