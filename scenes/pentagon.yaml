@@ -1,6 +1,6 @@
 # A regular pentagon of 250 g (circumradius 6 cm) turned by one edge, on the
 # hand of paper_hexagon.yaml. The size and placement were chosen by executing
-# Phase 2 in the plant (README, "Scenes"): seeds 1-8 all give a verified
+# Phase 2 in the plant (README, "Scenes"): seeds 1-12 all give a verified
 # trajectory that reaches the goal at every mu of the bounds.
 name: pentagon
 gravity: 9.81            # m/s^2

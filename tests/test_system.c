@@ -257,6 +257,9 @@ START_TEST(full_run_through_processes) {
   /* wham-run's verdict and summary agree with the log */
   ck_assert_int_eq(code, reached ? 0 : 1);
   ck_assert_ptr_nonnull(strstr(out, reached ? "goal: reached" : "goal: NOT reached"));
+  /* and the paper scene's run does reach its goal, within the tolerance by the log's own last state */
+  ck_assert_msg(reached, "the full run missed the goal: error %.4f m %.4f m %.4f rad", err[0], err[1], err[2]);
+  ck_assert_int_eq(code, 0);
   ck_assert_ptr_nonnull(strstr(out, "plan: found"));
   ck_assert_ptr_nonnull(strstr(out, "mode timeline"));
   char want[128];
