@@ -134,10 +134,10 @@ add_test(NAME cli_planner_unreachable
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/unreachable.yaml
                  "-DARGS=--json" -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal"
                  "-DEXPECT_OUT_REGEX=^[{]\"found\":false," -P ${_pe})
-# the regular hexagon has no path: exit 1, and the closest approach is named
-# with what stopped it (README, "What does not work yet")
-add_test(NAME cli_planner_regular_hexagon
-         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/regular_hexagon.yaml
+# the regular hexagon's first design has no path: exit 1, and the closest
+# approach is named with what stopped it (README, "Scenes")
+add_test(NAME cli_planner_regular_hexagon_level_palm
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/regular_hexagon_level_palm.yaml
                  -DEXPECT_RC=1 "-DEXPECT_ERR=phi 0.423390 rad (goal x -0.040000, y 0.043301, phi 1.047195; 12.48 tolerances away), where the right finger turning ccw from subgoal 7 stopped: no compressive equilibrium at mu* within the torque limit, and no caging"
                  -P ${_pe})
 # with the velocity finger's own torque limit the paper scene's tipping

@@ -631,9 +631,10 @@ END_TEST
  * scratch and ending within the goal tolerance, and at least min_found
  * paths. The counts were measured (tools: bench_plan SCENE): paper_hexagon
  * 100/100, pentagon 100/100, hexagon_wide 100/100, pentagon_r050 100/100
- * at the default 500 iterations. regular_hexagon finds none (see
- * regular_hexagon_is_blocked); its row checks that its networks are sound
- * and that every run ends by exhausting the network, not at the limit. */
+ * at the default 500 iterations. The regular hexagon's first design
+ * (regular_hexagon_level_palm) finds none (see regular_hexagon_is_blocked);
+ * its row checks that its networks are sound and that every run ends by
+ * exhausting the network, not at the limit. */
 typedef struct sweep_row {
   const char *scene;
   int seeds, max_iterations, min_found;
@@ -645,7 +646,8 @@ static const sweep_row SWEEPS[] = {
     {"pentagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
     {"hexagon_wide.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
     {"pentagon_r050.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
-    {"regular_hexagon.yaml", VARIANT_SEEDS, 0, 0, true},
+    {"regular_hexagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
+    {"regular_hexagon_level_palm.yaml", VARIANT_SEEDS, 0, 0, true},
 };
 #define N_SWEEPS ((int)(sizeof SWEEPS / sizeof SWEEPS[0]))
 
@@ -702,7 +704,7 @@ static double furthest_turn(const wham_scene *s, int seeds, wham_plan_report *ou
   return best;
 }
 
-/* Why the regular hexagon has no path (README, "What does not work yet"):
+/* Why the regular hexagon of the first design has no path (README, "Scenes"):
  * the turn stops at about 24 degrees, short of the 30 degrees at which its
  * centre of gravity crosses the pivot (vertex 0 on the palm) and caging
  * could take over, because the torque the torque finger needs grows without
@@ -717,7 +719,7 @@ static bool place_scene(const wham_polygon *P, double x0, wham_scene *out);
 static wham_polygon regular_polygon(int n, double R);
 
 START_TEST(regular_hexagon_is_blocked) {
-  wham_scene s = load("regular_hexagon.yaml");
+  wham_scene s = load("regular_hexagon_level_palm.yaml");
   wham_plan_report r;
   double phi = furthest_turn(&s, BLOCKED_SEEDS, &r);
   ck_assert_int_eq(r.closest_event, WHAM_EVENT_INFEASIBLE);
@@ -810,15 +812,15 @@ static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, doubl
   return true;
 }
 
-/* The hand and palm of regular_hexagon.yaml (a palm 17 cm wide level with
- * the joints: the paper scene's first design) with object P of 353 g (about
+/* The hand and palm of tests/data/plan/regular_hexagon_level_palm.yaml (a
+ * palm 17 cm wide level with the joints: the paper scene's first design) with object P of 353 g (about
  * its centroid, edge 0 at the bottom) resting on edge 0 at x0 on the palm,
  * each link lowered onto it as in the shipped scenes, and their goal: turned
  * counter-clockwise about vertex 0 until the last edge lies on the palm,
  * vertex 0 slid 1 cm to the right. false when the placement does not give
  * four contacts. */
 static bool place_scene(const wham_polygon *P, double x0, wham_scene *out) {
-  wham_scene s = load("regular_hexagon.yaml");
+  wham_scene s = load("regular_hexagon_level_palm.yaml");
   s.object.mass = 0.353;
   int n = P->n;
   double top = -INFINITY; /* the palm's top face */
