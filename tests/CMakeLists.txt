@@ -148,6 +148,13 @@ add_test(NAME cli_planner_velocity_finger_limited
 add_test(NAME cli_planner_velocity_finger_limited_paper
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--v-torque-share 0.8" -DEXPECT_RC=0 -P ${_pe})
+add_test(NAME cli_planner_bad_goal_share
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--goal-share 1.5" -DEXPECT_RC=2 "-DEXPECT_ERR=--goal-share" -P ${_pe})
+# the whole tolerance instead of the scene's half: a path still, ending further from the goal
+add_test(NAME cli_planner_goal_share
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
+                 "-DARGS=--goal-share 1" -DEXPECT_RC=0 -P ${_pe})
 add_test(NAME cli_planner_bad_v_torque_share
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-planner> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  "-DARGS=--v-torque-share -1" -DEXPECT_RC=2 "-DEXPECT_ERR=--v-torque-share" -P ${_pe})

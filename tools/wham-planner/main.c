@@ -7,8 +7,8 @@
 #include "planner_tool.h"
 
 static void usage(FILE *f) {
-  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--v-torque-share S] [--once]\n"
-        "       [--network] [--json]\n"
+  fputs("usage: wham-planner SCENE [--seed N] [--max-iterations N] [--v-torque-share S]\n"
+        "       [--goal-share S] [--once] [--network] [--json]\n"
         "  Builds the subgoal network of Phase 1 for SCENE (YAML) at the nominal friction\n"
         "  mu* and prints the path from the initial configuration to the goal.\n"
         "  --seed N            random seed (default: the scene's planner.seed)\n"
@@ -16,6 +16,8 @@ static void usage(FILE *f) {
         "  --v-torque-share S  also ask that the velocity-controlled finger's own equilibrium\n"
         "                      torque stay within S times its torque_limit (0, the default:\n"
         "                      an ideal velocity finger, as in the paper)\n"
+        "  --goal-share S      end the plan within S times the goal tolerance, S in (0, 1]\n"
+        "                      (default: the scene's planner.goal_share, else 1)\n"
         "  --once              as a process: exit once wham-trajectory has the plan, instead\n"
         "                      of serving it (to every wham-trajectory that starts) until the\n"
         "                      run's end_of_run status or a signal; offline it always plans once\n"
@@ -71,6 +73,12 @@ int main(int argc, char **argv) {
         fprintf(stderr, "wham-planner: --v-torque-share wants a number in [0, 100], got '%s'\n", argv[i]);
         return WHAM_EXIT_BAD_INPUT;
       }
+    } else if (!strcmp(arg, "--goal-share") && i + 1 < argc) {
+      if (!wham_cli_parse_double(argv[++i], &a.goal_share) || !(a.goal_share > 0.0) || !(a.goal_share <= 1.0)) {
+        fprintf(stderr, "wham-planner: --goal-share wants a number in (0, 1], got '%s'\n", argv[i]);
+        return WHAM_EXIT_BAD_INPUT;
+      }
+      a.have_goal_share = true;
     } else {
       int rc = wham_cli_scene_arg("wham-planner", arg, &a.scene_path, usage);
       if (rc) return rc;

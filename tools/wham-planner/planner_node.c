@@ -177,6 +177,7 @@ int planner_node_main(const planner_args *a, const char *url) {
   if (a->have_seed) opt.plan.seed = a->seed;
   if (a->have_max_iterations) opt.plan.max_iterations = a->max_iterations;
   opt.plan.v_torque_share = a->v_torque_share;
+  if (a->have_goal_share) opt.plan.goal_share = a->goal_share;
   if (wham_node_signals_install() != WHAM_OK) {
     wham_node_log("cannot install signal handlers");
     return 1;

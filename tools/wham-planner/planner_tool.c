@@ -139,6 +139,7 @@ int planner_tool_run(const planner_args *a, FILE *out, FILE *err) {
   if (a->have_seed) opt.seed = a->seed;
   if (a->have_max_iterations) opt.max_iterations = a->max_iterations;
   opt.v_torque_share = a->v_torque_share;
+  if (a->have_goal_share) opt.goal_share = a->goal_share;
   progress_state ps = {err, 0.0, 0.0, false};
   if (a->progress) {
     opt.progress = on_progress;

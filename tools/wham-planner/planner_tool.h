@@ -13,6 +13,8 @@ typedef struct planner_args {
   bool have_max_iterations;
   int max_iterations;     /* --max-iterations, else the scene's planner.max_iterations */
   double v_torque_share;  /* --v-torque-share, 0 (off) by default */
+  bool have_goal_share;
+  double goal_share;      /* --goal-share, else the scene's planner.goal_share */
   bool once;              /* process mode: exit at the acknowledgement instead of serving the plan
                            * until the end of the run; offline the tool always plans once */
   bool network;           /* text output lists the whole network, not only the path */
