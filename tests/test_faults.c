@@ -218,31 +218,8 @@ static int64_t run_fixture_ticks_of_scene(void) {
  * seed, at the nominal friction: exactly what the processes compute. */
 static void library_run(int64_t ticks, double q[5]) {
   wham_scene sc = load_scene();
-  wham_planner *p = NULL;
-  ck_assert_int_eq(wham_planner_create(&sc, NULL, &p), WHAM_OK);
-  wham_plan_report pr;
-  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
-  ck_assert_int_eq(pr.outcome, WHAM_PLAN_FOUND);
-  wham_traj *tr = NULL;
-  wham_traj_report trr;
-  ck_assert_int_eq(wham_traj_generate_from_planner(&sc, p, NULL, &tr, &trr), WHAM_OK);
-  ck_assert_ptr_nonnull(tr);
-  wham_status st;
   wham_sim_options so = wham_sim_options_default(&sc);
-  wham_sim *sim = wham_sim_create(&sc, &so, &st);
-  ck_assert_ptr_nonnull(sim);
-  for (int64_t k = 0; k < ticks; k++) {
-    wham_sim_state s = wham_sim_get_state(sim);
-    wham_traj_command c;
-    ck_assert_int_eq(wham_traj_control(tr, &sc, s.t, s.q.theta, s.theta_dot, &c), WHAM_OK);
-    ck_assert_int_eq(wham_sim_step(sim, c.tau), WHAM_OK);
-  }
-  wham_sim_state s = wham_sim_get_state(sim);
-  double v[5] = {s.q.x, s.q.y, s.q.phi, s.q.theta[0], s.q.theta[1]};
-  memcpy(q, v, sizeof v);
-  wham_sim_destroy(sim);
-  wham_traj_destroy(tr);
-  wham_planner_destroy(p);
+  run_fixture_library_run(&sc, &so, ticks, q);
 }
 
 /* wham-trajectory's exit code for a run that ends in q: 0 within the goal, 1 not. */

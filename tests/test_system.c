@@ -418,33 +418,6 @@ END_TEST
 
 /* ---- the processes against the library alone ---- */
 
-static void library_run(const wham_scene *sc, const wham_sim_options *so, int64_t ticks, double q[5]) {
-  wham_planner *p = NULL;
-  ck_assert_int_eq(wham_planner_create(sc, NULL, &p), WHAM_OK);
-  wham_plan_report pr;
-  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
-  ck_assert_int_eq(pr.outcome, WHAM_PLAN_FOUND);
-  wham_traj *tr = NULL;
-  wham_traj_report trr;
-  ck_assert_int_eq(wham_traj_generate_from_planner(sc, p, NULL, &tr, &trr), WHAM_OK);
-  ck_assert_ptr_nonnull(tr);
-  wham_status st;
-  wham_sim *sim = wham_sim_create(sc, so, &st);
-  ck_assert_ptr_nonnull(sim);
-  for (int64_t k = 0; k < ticks; k++) {
-    wham_sim_state s = wham_sim_get_state(sim);
-    wham_traj_command c;
-    ck_assert_int_eq(wham_traj_control(tr, sc, s.t, s.q.theta, s.theta_dot, &c), WHAM_OK);
-    ck_assert_int_eq(wham_sim_step(sim, c.tau), WHAM_OK);
-  }
-  wham_sim_state s = wham_sim_get_state(sim);
-  double v[5] = {s.q.x, s.q.y, s.q.phi, s.q.theta[0], s.q.theta[1]};
-  memcpy(q, v, sizeof v);
-  wham_sim_destroy(sim);
-  wham_traj_destroy(tr);
-  wham_planner_destroy(p);
-}
-
 static void compare_with_library(const char *tag, const char *mu) {
   char own[128];
   const char *dir = clean_dir;
@@ -468,7 +441,7 @@ static void compare_with_library(const char *tag, const char *mu) {
     so.mu = atof(mu);
   }
   double q[5];
-  library_run(&sc, &so, f->tick, q);
+  run_fixture_library_run(&sc, &so, f->tick, q);
   for (int i = 0; i < 5; i++)
     ck_assert_msg(q[i] == f->q[i], "%s: q[%d] through the processes %.17g, library alone %.17g", tag, i, f->q[i], q[i]);
   free(L.states);
