@@ -503,6 +503,49 @@ START_TEST(tipping_needs_more_than_the_velocity_finger_has) {
 }
 END_TEST
 
+/* Seed 2's plan of the paper scene has quasi-static steps where Check_Static
+ * fails at every torque of the intersection (a contact would roll at some
+ * friction sample). Phase 2 makes each such stretch dynamic manipulation
+ * (case 3) and verifies it like the others: the trajectory is verified, the
+ * stretch is a verified dynamic interval, and the plant reaches the goal at
+ * both friction bounds. */
+START_TEST(check_static_failure_becomes_dynamic) {
+  wham_scene s;
+  wham_traj_report rep;
+  wham_traj *tr = paper_traj(&s, &rep, 2);
+  ck_assert_int_gt(rep.static_rescued, 0);
+  ck_assert_int_eq(rep.static_failures, 0);
+  ck_assert_int_eq(rep.dyn_unverified, 0);
+  ck_assert_int_eq(rep.outcome, WHAM_TRAJ_OK);
+  int case3 = 0, steps = 0;
+  for (int k = 0; k < wham_traj_interval_count(tr); k++) {
+    const wham_traj_interval *v = wham_traj_interval_at(tr, k);
+    if (v->mode != WHAM_TRAJ_DYNAMIC || v->dyn_case != 3) continue;
+    case3++;
+    ck_assert(v->verified);
+    ck_assert_double_le(fabs(v->tau), s.finger[1 - wham_traj_sample_at(tr, v->first)->vel_finger].torque_limit);
+    for (int i = v->first; i <= v->last; i++) {
+      const wham_traj_sample *sm = wham_traj_sample_at(tr, i);
+      ck_assert_int_eq(sm->mode, WHAM_TRAJ_DYNAMIC);
+      ck_assert(sm->static_ok);
+      ck_assert_double_eq(sm->tau_t, v->tau);
+      steps++;
+    }
+  }
+  ck_assert_int_ge(case3, 1);
+  ck_assert_int_eq(steps, rep.static_rescued);
+  for (int m = 0; m < 2; m++) {
+    wham_sim_options so = wham_sim_options_default(&s);
+    so.mu = m ? s.friction.mu_max : s.friction.mu_min;
+    wham_traj_exec_report er;
+    ck_assert_int_eq(wham_traj_execute(tr, &s, &so, 0.5, NULL, NULL, &er), WHAM_OK);
+    ck_assert_msg(er.reached, "seed 2 at mu %.3f: final error %.4f m %.4f m %.4f rad", so.mu, er.goal_error[0],
+                  er.goal_error[1], er.goal_error[2]);
+  }
+  wham_traj_destroy(tr);
+}
+END_TEST
+
 /* ---- execution in the plant (the decisive test) ---------------------------- */
 
 /* Largest position deviation of the plant from the plan before time t_end. */
@@ -610,6 +653,7 @@ int main(void) {
   tcase_add_test(tp, bad_input);
   tcase_add_loop_test(tp, quasi_static_tracked_at_every_mu, 0, 2);
   tcase_add_test(tp, tipping_needs_more_than_the_velocity_finger_has);
+  tcase_add_test(tp, check_static_failure_becomes_dynamic);
   suite_add_tcase(s, tp);
   /* The decisive test runs when WHAM_TRAJ_EXECUTE is set (see the
    * registration in tests/CMakeLists.txt). */

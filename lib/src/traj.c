@@ -1063,6 +1063,62 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
       if (!iv[v].verified) rep->dyn_unverified++;
     }
   }
+  /* case 3: a stretch of quasi-static steps where Check_Static fails at every
+   * torque of the intersection (a contact would roll at some friction
+   * sample) is not feasible quasi-statically either; try it as dynamic
+   * manipulation, verified like the others, and keep it quasi-static (and
+   * failing) when no torque passes */
+  for (int a = 0; a < n && o->check_static;) {
+    if (tr->samples[a].mode != WHAM_TRAJ_QUASI_STATIC || tr->samples[a].static_ok) {
+      a++;
+      continue;
+    }
+    int b = a;
+    while (b + 1 < n && tr->samples[b + 1].mode == WHAM_TRAJ_QUASI_STATIC && !tr->samples[b + 1].static_ok &&
+           tr->samples[b + 1].segment == tr->samples[a].segment)
+      b++;
+    if (n_iv == max_iv) break;
+    wham_traj_interval c;
+    memset(&c, 0, sizeof c);
+    c.mode = WHAM_TRAJ_DYNAMIC;
+    c.first = a;
+    c.last = b;
+    c.dyn_case = 3;
+    double *keep = wham_malloc((size_t)(b - a + 1) * sizeof *keep);
+    if (!keep) {
+      st = WHAM_ERR_NO_MEMORY;
+      goto out;
+    }
+    for (int i = a; i <= b; i++) {
+      keep[i - a] = tr->samples[i].tau_t;
+      tr->samples[i].mode = WHAM_TRAJ_DYNAMIC;
+      sample_ff(tr, i);
+    }
+    st = search_dyn(tr, sims, ws, &c, rep);
+    if (st != WHAM_OK) {
+      wham_free(keep);
+      goto out;
+    }
+    if (c.verified) {
+      rep->static_failures -= b - a + 1;
+      rep->static_rescued += b - a + 1;
+      for (int i = a; i <= b; i++) tr->samples[i].static_ok = true;
+      int at = n_iv++;
+      while (at > 0 && iv[at - 1].first > a) {
+        iv[at] = iv[at - 1];
+        at--;
+      }
+      iv[at] = c;
+    } else {
+      for (int i = a; i <= b; i++) {
+        tr->samples[i].mode = WHAM_TRAJ_QUASI_STATIC;
+        tr->samples[i].tau_t = keep[i - a];
+        sample_ff(tr, i);
+      }
+    }
+    wham_free(keep);
+    a = b + 1;
+  }
   /* the mode intervals of the timeline */
   tr->n_intervals = 0;
   {

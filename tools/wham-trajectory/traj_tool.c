@@ -57,9 +57,9 @@ static void print_text(FILE *out, const wham_scene *s, const wham_traj *tr, cons
   }
   fprintf(out, "  goal at %.3f s\n", r->duration);
   fprintf(out, "paper (Fig. 7): %s\n", paper_timeline);
-  fprintf(out, "checks: %d quasi-static steps failed Check_Static, %d raised to pass, %d dynamic intervals "
-               "unverified, %d forward-dynamics steps of verification%s\n",
-          r->static_failures, r->static_raised, r->dyn_unverified, r->sim_steps,
+  fprintf(out, "checks: %d quasi-static steps failed Check_Static, %d raised to pass, %d made dynamic (case 3), "
+               "%d dynamic intervals unverified, %d forward-dynamics steps of verification%s\n",
+          r->static_failures, r->static_raised, r->static_rescued, r->dyn_unverified, r->sim_steps,
           r->assignment_fallback ? "; the assigned fingers failed, the planner's were used" : "");
 }
 
@@ -128,6 +128,8 @@ static void print_json(FILE *out, const wham_traj *tr, const wham_traj_report *r
   wham_json_end_array(&j);
   wham_json_key(&j, "static_failures");
   wham_json_int(&j, r->static_failures);
+  wham_json_key(&j, "static_rescued");
+  wham_json_int(&j, r->static_rescued);
   wham_json_key(&j, "dyn_unverified");
   wham_json_int(&j, r->dyn_unverified);
   wham_json_key(&j, "ms");

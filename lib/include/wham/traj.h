@@ -187,7 +187,8 @@ typedef struct wham_traj_interval {
   int last;                  ///< last sample (inclusive)
   double t0;                 ///< start time [s]
   double t1;                 ///< end time [s] (time of the last sample plus dt)
-  int dyn_case;              ///< dynamic: 1 split, 2 vanished; 0 otherwise
+  int dyn_case;              ///< dynamic: 1 split, 2 vanished, 3 quasi-static steps whose
+                             ///< Check_Static failed at every torque tried; 0 otherwise
   double tau;                ///< dynamic: tau_dyn; caging: tau_caging [N m]
   double tau_pass_lo;        ///< dynamic: smallest passing torque of the chosen run [N m]
   double tau_pass_hi;        ///< dynamic: largest passing torque of the chosen run [N m]
@@ -224,6 +225,8 @@ typedef struct wham_traj_report {
   double duration;             ///< total duration [s]
   int static_failures;         ///< quasi-static steps whose Check_Static failed at every torque tried
   int static_raised;           ///< quasi-static steps whose torque was raised to pass Check_Static
+  int static_rescued;          ///< steps whose Check_Static failed at every torque of the intersection,
+                               ///< made dynamic manipulation (case 3) and verified as such
   int v_limited;               ///< quasi-static steps whose margin was lowered for the velocity finger's limit
   int dyn_unverified;          ///< dynamic intervals with no passing torque
   int sim_steps;               ///< forward-dynamics steps (dynamics.h or the plant) spent verifying dynamic intervals
