@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "tmpdir.h"
 #include "draw.h"
 #include "wham/contact.h"
 #include "wham/scene.h"
@@ -32,37 +33,16 @@ const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"
 
 static char tmpdir[256];
 
-static void make_tmpdir(void) {
-  snprintf(tmpdir, sizeof tmpdir, "/tmp/wham_draw_XXXXXX");
-  ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
+static void make_tmpdir(void) { ck_assert_ptr_nonnull(tmpdir_make(tmpdir, sizeof tmpdir, "wham_draw", "case")); }
 
 /* Remove dir and the files in it (two levels: the pictures and frames/),
  * unless WHAM_TEST_KEEP is set (to look at the pictures). */
-static void remove_tree(const char *dir, int levels) {
-  DIR *d = opendir(dir);
-  if (!d) return;
-  struct dirent *e;
-  char p[1024];
-  while ((e = readdir(d))) {
-    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-    snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-    struct stat sb;
-    if (stat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-      if (levels > 0) remove_tree(p, levels - 1);
-    } else {
-      unlink(p);
-    }
-  }
-  closedir(d);
-  rmdir(dir);
-}
 
 static void drop_tmpdir(void) {
   if (getenv("WHAM_TEST_KEEP"))
     fprintf(stderr, "pictures kept in %s\n", tmpdir);
   else
-    remove_tree(tmpdir, 1);
+    tmpdir_remove_tree(tmpdir);
 }
 
 static const char *in_tmp(const char *name) {
@@ -599,7 +579,7 @@ START_TEST(everything_into_a_directory) {
   if (getenv("WHAM_TEST_KEEP")) {
     fprintf(stderr, "pictures kept in %s/out\n", tmpdir);
   } else {
-    remove_tree(dir, 1);
+    tmpdir_remove_tree(dir);
     drop_tmpdir();
   }
 }
@@ -654,7 +634,7 @@ START_TEST(empty_run_says_no_data) {
     snprintf(out, sizeof out, "%s/odd%d", tmpdir, sign + 1);
     ck_assert_int_eq(wham_draw_all(&odd, &opt, out, &rep), WHAM_OK);
     ck_assert_int_eq(rep.frames, 0);
-    remove_tree(out, 1);
+    tmpdir_remove_tree(out);
   }
   /* a scene alone: the goal is the scene's object pose */
   wham_draw_run run = empty;

@@ -43,6 +43,7 @@
 #include "wham_convert.h"
 #include "wham_msg.h"
 #include "run_fixture.h"
+#include "tmpdir.h"
 #include "wham_node.h"
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
@@ -63,8 +64,7 @@ typedef struct proc {
 } proc;
 
 static void make_tmpdir(char *buf, size_t n, const char *tag) {
-  snprintf(buf, n, "/tmp/wham_test_faults_%s_XXXXXX", tag);
-  ck_assert_ptr_nonnull(mkdtemp(buf));
+  ck_assert_ptr_nonnull(tmpdir_make(buf, n, "wham_test_faults", tag));
 }
 
 /* fork + exec argv (argv[0] a path) with stdout and stderr into dir/name.out, .err. */

@@ -20,6 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "tmpdir.h"
 #include "wham_channels.h"
 #include "wham_logger.h"
 #include "wham_msg.h"
@@ -175,10 +176,7 @@ static log_check check_log(const char *path, const sent_list *l, int exact, int 
 
 static char tmpdir[64];
 
-static void make_tmpdir(void) {
-  snprintf(tmpdir, sizeof tmpdir, "/tmp/wham-test-logger-XXXXXX");
-  ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
+static void make_tmpdir(void) { ck_assert_ptr_nonnull(tmpdir_make(tmpdir, sizeof tmpdir, "wham_test_logger", "case")); }
 
 static void remove_tmpdir(const char *file) {
   if (file) unlink(file);

@@ -26,6 +26,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "tmpdir.h"
 #include "replay.h"
 #include "wham/contact.h"
 #include "wham/scene.h"
@@ -286,35 +287,14 @@ static int write_log(const char *path, const log_edits *ed) {
 
 static char tmpdir[256];
 
-static void make_tmpdir(void) {
-  snprintf(tmpdir, sizeof tmpdir, "/tmp/wham_replay_XXXXXX");
-  ck_assert_ptr_nonnull(mkdtemp(tmpdir));
-}
+static void make_tmpdir(void) { ck_assert_ptr_nonnull(tmpdir_make(tmpdir, sizeof tmpdir, "wham_replay", "case")); }
 
-static void remove_tree(const char *dir, int levels) {
-  DIR *d = opendir(dir);
-  if (!d) return;
-  struct dirent *e;
-  char p[1024];
-  while ((e = readdir(d))) {
-    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-    snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-    struct stat sb;
-    if (stat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-      if (levels > 0) remove_tree(p, levels - 1);
-    } else {
-      unlink(p);
-    }
-  }
-  closedir(d);
-  rmdir(dir);
-}
 
 static void drop_tmpdir(void) {
   if (getenv("WHAM_TEST_KEEP"))
     fprintf(stderr, "replay outputs kept in %s\n", tmpdir);
   else
-    remove_tree(tmpdir, 2);
+    tmpdir_remove_tree(tmpdir);
 }
 
 static const char *in_tmp(const char *name) {

@@ -30,6 +30,7 @@
 #include "wham_msg.h"
 #include "wham_node.h"
 #include "run_fixture.h"
+#include "tmpdir.h"
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
 
@@ -50,8 +51,7 @@ static int clean_code = -1;
 /* ---- helpers that know nothing of the code under test ---- */
 
 static void make_tmpdir(char *buf, size_t n, const char *tag) {
-  snprintf(buf, n, "/tmp/wham_test_system_%s_XXXXXX", tag);
-  ck_assert_ptr_nonnull(mkdtemp(buf));
+  ck_assert_ptr_nonnull(tmpdir_make(buf, n, "wham_test_system", tag));
 }
 
 /* fork + exec with stdout and stderr into files; -1 when fork fails. (No
@@ -638,8 +638,7 @@ START_TEST(state_and_command_round_trip) {
 END_TEST
 
 int main(void) {
-  snprintf(clean_dir, sizeof clean_dir, "/tmp/wham_test_system_clean_XXXXXX");
-  if (!mkdtemp(clean_dir)) {
+  if (!tmpdir_make(clean_dir, sizeof clean_dir, "wham_test_system", "clean")) {
     perror("test_system: mkdtemp");
     return 1;
   }
