@@ -171,7 +171,7 @@ add_test(NAME cli_planner_missing_scene
 # every run must reach the goal.
 wham_add_suite(traj test_traj.c)
 add_test(NAME traj_execute COMMAND test_traj)
-set_tests_properties(traj_execute PROPERTIES ENVIRONMENT WHAM_TRAJ_EXECUTE=1)
+set_tests_properties(traj_execute PROPERTIES ENVIRONMENT "WHAM_TRAJ_EXECUTE=1;CK_RUN_CASE=execution")
 # wham-trajectory: bad input exits 2 with one message; no path exits 1 with
 # the reason; the paper scene prints its timeline beside the paper's and
 # exits 0, and with --execute every run reaches the goal; the first design of
