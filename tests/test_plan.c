@@ -42,6 +42,16 @@
  * over the 6 of the sanitizer build 2 of 3 and 3 of 3. */
 #define GENERATED_ITERATIONS 2000
 #define GENERATED_MIN_PERCENT 50
+/* The same on the present paper scene's hand, with objects of its shipped
+ * scenes' size (6.5-8 cm) and its goal_share of 0.5: over the 24 of the
+ * normal build 3 of 12 hexagons and 3 of 12 pentagons are solved, each for
+ * both seeds (6 of 24 runs each); 6 of the unsolved hexagons and 2 of the
+ * pentagons turn fully onto their last edge but land outside half the goal
+ * tolerance in x (a tolerance of 3 cm in x would solve 9 of 12 hexagons) */
+#define GENERATED_MIN_PERCENT_PRESENT 20
+
+
+
 
 /* ---- independent geometry ------------------------------------------------ */
 
@@ -715,7 +725,9 @@ static double furthest_turn(const wham_scene *s, int seeds, wham_plan_report *ou
  * not the torque limit; and the same holds for regular hexagons of other
  * sizes and placements on the palm, so it is not the scene's reading of the
  * paper's (unspecified) size and placement. */
-static bool place_scene(const wham_polygon *P, double x0, wham_scene *out);
+typedef struct gen_hand gen_hand;
+static const gen_hand LEVEL_PALM;
+static bool place_scene(const gen_hand *h, const wham_polygon *P, double x0, wham_scene *out);
 static wham_polygon regular_polygon(int n, double R);
 
 START_TEST(regular_hexagon_is_blocked) {
@@ -748,7 +760,7 @@ START_TEST(regular_hexagon_is_blocked) {
       if (BLOCKED_SEEDS == 1 && (i + j) % 2) continue; /* half of them in the sanitizer build */
       wham_polygon P = regular_polygon(6, radius[i]);
       wham_scene v;
-      ck_assert(place_scene(&P, offset[j], &v));
+      ck_assert(place_scene(&LEVEL_PALM, &P, offset[j], &v));
       wham_plan_report rv;
       double pv = furthest_turn(&v, 1, &rv);
       ck_assert_double_lt(pv, WHAM_PI / 6.0);
@@ -758,16 +770,36 @@ END_TEST
 
 /* ---- generated scenes ---------------------------------------------------- */
 
-/* A random convex polygon of n vertices about 5 cm in radius, turned so that
- * one of its edges (at least 3 cm long, with the centroid over its middle
- * three fifths, so that it rests stably) is edge 0 at the bottom, and written
- * about its centroid. false when the draw does not give one. */
-static bool random_object(wham_rng *r, int n, wham_polygon *out) {
+/* The two hands the generated scenes are placed on, with objects of the size
+ * and placement of their shipped scenes: the first design's level palm with
+ * objects of about 5 cm radius within 5 mm of the middle and a goal slid
+ * 1 cm; the present paper scene's hand with objects of 6.5-8 cm radius 1-3 cm
+ * right of the middle, a goal slid 5 mm and the scene's goal_share (0.5).
+ * min_percent: the smallest share of runs, per kind, that must find a path
+ * (measured: see GENERATED_MIN_PERCENT and the README). */
+struct gen_hand {
+  const char *scene;
+  double r_lo, r_hi;  /* vertex radius [m] */
+  double x_lo, x_hi;  /* centroid placement [m] */
+  double slide;       /* the goal's slide of vertex 0 [m] */
+  int min_percent;
+};
+static const gen_hand LEVEL_PALM = {"regular_hexagon_level_palm.yaml", 0.045, 0.055, -0.005, 0.005, 0.01,
+                                    GENERATED_MIN_PERCENT};
+static const gen_hand PRESENT_HAND = {"paper_hexagon.yaml", 0.065, 0.08, 0.01, 0.03, 0.005,
+                                      GENERATED_MIN_PERCENT_PRESENT};
+
+/* A random convex polygon of n vertices of radius r_lo..r_hi, turned so that
+ * one of its edges (at least 3 cm long for 4.5 cm, in proportion, with the
+ * centroid over its middle three fifths, so that it rests stably) is edge 0
+ * at the bottom, and written about its centroid. false when the draw does
+ * not give one. */
+static bool random_object(wham_rng *r, int n, double r_lo, double r_hi, wham_polygon *out) {
   wham_polygon p;
   p.n = n;
   for (int k = 0; k < n; k++) {
     double a = 2.0 * WHAM_PI * (k + 0.5 * (wham_rng_uniform(r) - 0.5)) / n;
-    double rad = 0.045 + 0.01 * wham_rng_uniform(r);
+    double rad = r_lo + (r_hi - r_lo) * wham_rng_uniform(r);
     p.v[k] = wham_v2(rad * cos(a), rad * sin(a));
   }
   if (wham_polygon_check(&p) != WHAM_POLYGON_OK) return false;
@@ -781,7 +813,7 @@ static bool random_object(wham_rng *r, int n, wham_polygon *out) {
     q.n = n;
     for (int k = 0; k < n; k++) q.v[k] = wham_rotate(psi, p.v[(i + k) % n]);
     double len = q.v[1].x - q.v[0].x;
-    if (len < 0.03) continue;
+    if (len < 0.03 * r_lo / 0.045) continue;
     double u = (0.0 - q.v[0].x) / len; /* centroid at the origin */
     if (u < 0.2 || u > 0.8) continue;
     *out = q;
@@ -812,15 +844,15 @@ static bool touch_angle(const wham_scene *s, const wham_polygon *O, int f, doubl
   return true;
 }
 
-/* The hand and palm of tests/data/plan/regular_hexagon_level_palm.yaml (a
- * palm 17 cm wide level with the joints: the paper scene's first design) with object P of 353 g (about
- * its centroid, edge 0 at the bottom) resting on edge 0 at x0 on the palm,
- * each link lowered onto it as in the shipped scenes, and their goal: turned
- * counter-clockwise about vertex 0 until the last edge lies on the palm,
- * vertex 0 slid 1 cm to the right. false when the placement does not give
- * four contacts. */
-static bool place_scene(const wham_polygon *P, double x0, wham_scene *out) {
-  wham_scene s = load("regular_hexagon_level_palm.yaml");
+/* The hand, palm and settings of h's scene (for LEVEL_PALM the 17 cm palm
+ * level with the joints of the paper scene's first design) with object P of
+ * 353 g (about its centroid, edge 0 at the bottom) resting on edge 0 at x0 on
+ * the palm, each link lowered onto it as in the shipped scenes, and their
+ * goal: turned counter-clockwise about vertex 0 until the last edge lies on
+ * the palm, vertex 0 slid h->slide to the right. false when the placement
+ * does not give four contacts. */
+static bool place_scene(const gen_hand *h, const wham_polygon *P, double x0, wham_scene *out) {
+  wham_scene s = load(h->scene);
   s.object.mass = 0.353;
   int n = P->n;
   double top = -INFINITY; /* the palm's top face */
@@ -836,7 +868,7 @@ static bool place_scene(const wham_polygon *P, double x0, wham_scene *out) {
   s.finger[WHAM_RIGHT].angle = tr;
   wham_vec2 d = wham_sub(W.v[0], W.v[n - 1]);
   double beta = -atan2(d.y, d.x);
-  wham_vec2 pivot = wham_add(W.v[0], wham_v2(0.01, 0.0));
+  wham_vec2 pivot = wham_add(W.v[0], wham_v2(h->slide, 0.0));
   wham_vec2 c = wham_add(pivot, wham_rotate(beta, wham_sub(wham_v2(x0, s.object.pose.y), W.v[0])));
   s.goal.pose = (wham_pose){c.x, c.y, beta};
   snprintf(s.name, sizeof s.name, "placed-%d-gon", n);
@@ -862,15 +894,15 @@ static wham_polygon regular_polygon(int n, double R) {
   return p;
 }
 
-/* A random scene: a random convex n-gon placed at a random x within 5 mm
- * of the palm's middle (place_scene); 200 draws at most. */
-static bool random_scene(uint64_t seed, int n, wham_scene *out) {
+/* A random scene on hand h: a random convex n-gon placed at a random x in
+ * h's range (place_scene); 200 draws at most. */
+static bool random_scene(const gen_hand *h, uint64_t seed, int n, wham_scene *out) {
   wham_rng r = wham_rng_make(seed);
   for (int attempt = 0; attempt < 200; attempt++) {
     wham_polygon P;
-    if (!random_object(&r, n, &P)) continue;
-    double x0 = 0.01 * (wham_rng_uniform(&r) - 0.5);
-    if (!place_scene(&P, x0, out)) continue;
+    if (!random_object(&r, n, h->r_lo, h->r_hi, &P)) continue;
+    double x0 = h->x_lo + (h->x_hi - h->x_lo) * wham_rng_uniform(&r);
+    if (!place_scene(h, &P, x0, out)) continue;
     snprintf(out->name, sizeof out->name, "random-%d-gon-%llu", n, (unsigned long long)seed);
     return true;
   }
@@ -878,16 +910,17 @@ static bool random_scene(uint64_t seed, int n, wham_scene *out) {
 }
 
 START_TEST(generated_scenes) {
-  /* random hexagons (even k) and pentagons (odd k), GENERATED_SEEDS seeds
-   * each at GENERATED_ITERATIONS: every network must satisfy the
+  /* random hexagons (even k) and pentagons (odd k) on hand _i, GENERATED_SEEDS
+   * seeds each at GENERATED_ITERATIONS: every network must satisfy the
    * invariants, every path found must re-check and end within the goal
-   * tolerance, and paths must be found in at least GENERATED_MIN_PERCENT of
-   * the runs of each kind (measured: see the figures above the table) */
+   * tolerance, and paths must be found in at least the hand's min_percent
+   * of the runs of each kind (measured: see the figures above the table) */
+  const gen_hand *h = _i ? &PRESENT_HAND : &LEVEL_PALM;
   int scenes = 0, found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0};
   for (int k = 0; k < GENERATED_SCENES; k++) {
     int n = k % 2 ? 5 : 6, kind = k % 2;
     wham_scene s;
-    if (!random_scene(1000 + (uint64_t)k, n, &s)) continue;
+    if (!random_scene(h, 1000 + (uint64_t)k, n, &s)) continue;
     scenes++;
     drawn[kind]++;
     int here = 0;
@@ -917,11 +950,12 @@ START_TEST(generated_scenes) {
     printf("  %s: %d of %d seeds; last run %s, furthest turn %.3f of %.3f rad\n", s.name, here, GENERATED_SEEDS,
            wham_plan_outcome_name(last.outcome), last.closest_q.phi, s.goal.pose.phi);
   }
-  printf("generated scenes: %d of %d drawn; hexagons: paths in %d of %d runs, %d of %d scenes solved; "
-         "pentagons: %d of %d runs, %d of %d scenes\n",
-         scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], found[1], runs[1], solved[1], drawn[1]);
+  printf("generated scenes on %s's hand: %d of %d drawn; hexagons: paths in %d of %d runs, %d of %d scenes "
+         "solved; pentagons: %d of %d runs, %d of %d scenes\n",
+         h->scene, scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], found[1], runs[1], solved[1],
+         drawn[1]);
   ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
-  for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], GENERATED_MIN_PERCENT * runs[kind]);
+  for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], h->min_percent * runs[kind]);
 }
 END_TEST
 
@@ -942,7 +976,7 @@ static Suite *suite(void) {
   tcase_set_timeout(t, 1200);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
-  tcase_add_test(t, generated_scenes);
+  tcase_add_loop_test(t, generated_scenes, 0, 2);
   tcase_add_loop_test(t, seed_sweep, 0, N_SWEEPS);
   tcase_add_test(t, regular_hexagon_is_blocked);
   suite_add_tcase(s, t);
