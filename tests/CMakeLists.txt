@@ -229,6 +229,16 @@ if(Python3_Interpreter_FOUND)
            ${WHAM_LCMTYPES_PYTHON_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_decode.lcmlog
            ${PROJECT_SOURCE_DIR}/lcmtypes)
   set_tests_properties(python_decode PROPERTIES SKIP_RETURN_CODE 77)
+  # the shipped scenes are what tools/scene-design writes from their designs,
+  # and the tool's evaluation of the paper scene sees what wham-trajectory does
+  add_test(NAME scene_designs_match
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene_design_check.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME scene_design_evaluate
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/scene-design/scene_design.py evaluate
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/traj/paper_design.json --trajectory $<TARGET_FILE:wham-trajectory>
+                   --seeds 1 --draws 20)
+  set_tests_properties(scene_design_evaluate PROPERTIES
+                       PASS_REGULAR_EXPRESSION "seed 1: verified, modes caging,dynamic,quasi-static, 25 of 25 runs reached the goal")
 endif()
 # The jar for lcm-spy holds every type.
 if(TARGET wham_lcmtypes_java)
