@@ -37,6 +37,12 @@ wham_add_suite(plan test_plan.c)
 if(WHAM_SANITIZE)
   target_compile_definitions(test_plan PRIVATE WHAM_TEST_SANITIZE)
 endif()
+# its two long cases run as tests of their own, so that ctest -j spreads them
+set_tests_properties(plan PROPERTIES ENVIRONMENT "CK_EXCLUDE_TAGS=generated sweeps")
+add_test(NAME plan_generated COMMAND test_plan)
+set_tests_properties(plan_generated PROPERTIES ENVIRONMENT "CK_INCLUDE_TAGS=generated")
+add_test(NAME plan_sweeps COMMAND test_plan)
+set_tests_properties(plan_sweeps PROPERTIES ENVIRONMENT "CK_INCLUDE_TAGS=sweeps")
 
 add_subdirectory(fuzz)
 # wham-replay: logs written by the suite, the tool run as a process and

@@ -24,6 +24,8 @@
 #define VARIANT_SEEDS 5
 #define VARIANT_MIN_FOUND 5
 #define BLOCKED_SEEDS 1
+#define REGULAR_SEEDS 5
+#define REGULAR_MIN_FOUND 5
 #else
 #define PAPER_SEEDS 100
 #define PAPER_MIN_FOUND 95
@@ -32,6 +34,8 @@
 #define VARIANT_SEEDS 20
 #define VARIANT_MIN_FOUND 19
 #define BLOCKED_SEEDS 3
+#define REGULAR_SEEDS 100
+#define REGULAR_MIN_FOUND 95
 #endif
 /* Iteration limit of the generated scenes and the smallest share of runs,
  * per kind (hexagons, pentagons), that must find a path [%]. Measured with
@@ -656,7 +660,7 @@ static const sweep_row SWEEPS[] = {
     {"pentagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
     {"hexagon_wide.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
     {"pentagon_r050.yaml", VARIANT_SEEDS, 0, VARIANT_MIN_FOUND, false},
-    {"regular_hexagon.yaml", PAPER_SEEDS, 0, PAPER_MIN_FOUND, false},
+    {"regular_hexagon.yaml", REGULAR_SEEDS, 0, REGULAR_MIN_FOUND, false},
     {"regular_hexagon_level_palm.yaml", VARIANT_SEEDS, 0, 0, true},
 };
 #define N_SWEEPS ((int)(sizeof SWEEPS / sizeof SWEEPS[0]))
@@ -976,9 +980,19 @@ static Suite *suite(void) {
   tcase_set_timeout(t, 1200);
   tcase_add_test(t, determinism);
   tcase_add_test(t, unreachable_goal_ends);
-  tcase_add_loop_test(t, generated_scenes, 0, 2);
-  tcase_add_loop_test(t, seed_sweep, 0, N_SWEEPS);
   tcase_add_test(t, regular_hexagon_is_blocked);
+  suite_add_tcase(s, t);
+  /* the two long ones are tagged so that ctest runs them as tests of their
+   * own (plan_generated, plan_sweeps; CK_INCLUDE_TAGS / CK_EXCLUDE_TAGS) */
+  t = tcase_create("generated");
+  tcase_set_tags(t, "generated");
+  tcase_set_timeout(t, 1200);
+  tcase_add_loop_test(t, generated_scenes, 0, 2);
+  suite_add_tcase(s, t);
+  t = tcase_create("sweeps");
+  tcase_set_tags(t, "sweeps");
+  tcase_set_timeout(t, 1200);
+  tcase_add_loop_test(t, seed_sweep, 0, N_SWEEPS);
   suite_add_tcase(s, t);
   return s;
 }
