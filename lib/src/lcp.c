@@ -86,7 +86,7 @@ struct wham_lcp_workspace {
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
   int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
   int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
-  double *LU;   /* dense_cap^2, column-major LU of the basis */
+  double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
   double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
@@ -117,7 +117,11 @@ struct wham_lcp_workspace {
   int refactors;
   int since_refactor;
   double zero_tol;
+  double qscale; /* max(1, max_i |q_i|) of the problem being solved */
   double snap;
+  /* the caller's row-major M while its column-major copy in Mc is not made
+   * yet (a warm start may not need it), else NULL */
+  const double *mc_src;
   int refactor_every;
 };
 
@@ -158,7 +162,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
   ALLOC(ws->unit, nd);
-  ALLOC(ws->LU, nd * nd);
+  ALLOC(ws->LU, nd * nd + nd); /* the warm check keeps its right-hand side as one more column */
   ALLOC(ws->perm, nd);
   ALLOC(ws->Dn, nd);
   ALLOC(ws->Di, nd * nd);
@@ -709,8 +713,7 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   double *xB = ws->xB, *col = ws->col, *rat = ws->rat;
   /* Free variables start basic at positions 0..nf-1 and never leave, so
    * the ratio tests run over positions nf..N-1 only. */
-  double qscale = 1.0;
-  for (int i = 0; i < N; i++) qscale = dmax(qscale, fabs(P->q[i]));
+  double qscale = ws->qscale;
   double feas = ws->zero_tol * qscale;
   ws->snap = SNAP_REL * qscale;
   for (int p = 0; p < N; p++)
@@ -936,56 +939,90 @@ static void report_init(wham_lcp_report *rep) {
   rep->residual = NAN;
 }
 
+/* The column-major copy of a row-major M, made on the first need. */
+static void dense_need_mc(wham_lcp_workspace *ws) {
+  const double *M = ws->mc_src;
+  if (!M) return;
+  int N = ws->P->N;
+  double *Mc = ws->Mc;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = M[(size_t)i * N + j];
+  ws->mc_src = NULL;
+}
+
 /* The warm check of a complementary basis on the dense back end, by its
  * principal block alone: with J the rows whose free or z variable is basic,
  * z_J = -M_JJ^-1 q_J and w = M z + q. Returns 1 when that is the answer
- * (xB, zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3. */
+ * (zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3, and
+ * it reads M where it is: the caller's row-major array before the
+ * column-major copy is made, so that an accepted warm start makes none. */
 static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf;
   int *J = ws->cand, k = 0;
-  for (int p = 0; p < N; p++)
-    if (p < nf || ws->head[p] != p) J[k++] = p;
-  double *A = ws->LU, *b = ws->tmp;
-  double am[2] = {0, 0};
-  for (int c = 0; c < k; c++) {
-    const double *m = P->Mc + (size_t)J[c] * N;
-    for (int r = 0; r < k; r++) {
-      double v = m[J[r]];
-      A[(size_t)c * k + r] = v;
-      am[r & 1] = dmax(am[r & 1], fabs(v));
-    }
+  for (int p = 0; p < N; p++) {
+    J[k] = p; /* branch-free: the slot is kept only for a basic free or z */
+    k += p < nf || ws->head[p] != p;
   }
+  /* entry (i, j) of M is src[i * rs + j * cs] */
+  const double *src = ws->mc_src ? ws->mc_src : P->Mc;
+  size_t rs = ws->mc_src ? (size_t)N : 1, cs = ws->mc_src ? 1 : (size_t)N;
+  double *A = ws->LU;
+  for (int c = 0; c < k; c++) {
+    const double *m = src + (size_t)J[c] * cs;
+    double *ac = A + (size_t)c * k;
+    for (int r = 0; r < k; r++) ac[r] = m[(size_t)J[r] * rs];
+  }
+  double am[4] = {0, 0, 0, 0};
+  int kk = k * k, t2 = 0;
+  for (; t2 + 4 <= kk; t2 += 4) {
+    am[0] = dmax(am[0], fabs(A[t2]));
+    am[1] = dmax(am[1], fabs(A[t2 + 1]));
+    am[2] = dmax(am[2], fabs(A[t2 + 2]));
+    am[3] = dmax(am[3], fabs(A[t2 + 3]));
+  }
+  for (; t2 < kk; t2++) am[0] = dmax(am[0], fabs(A[t2]));
+  double amax = dmax(dmax(am[0], am[1]), dmax(am[2], am[3]));
+  /* b = -q_J as column k of A */
+  double *b = A + (size_t)k * k;
   for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
-  /* Gaussian elimination with partial pivoting, column-major A: the
-   * multipliers stored in column c, then each later column updated as a
-   * contiguous axpy */
-  double amax = dmax(am[0], am[1]);
+  /* Gaussian elimination with partial pivoting on column-major [A b], the
+   * multipliers not kept: each later column updated as a contiguous axpy,
+   * the next column's pivot found during its update */
+  int piv = 0;
+  double big = 0;
+  for (int r = 0; r < k; r++) {
+    double a = fabs(A[r]);
+    piv = a > big ? r : piv;
+    big = a > big ? a : big;
+  }
+  double tiny = 1e-13 * amax;
   for (int c = 0; c < k; c++) {
     double *ac = A + (size_t)c * k;
-    int piv = c;
-    double big = fabs(ac[c]);
-    for (int r = c + 1; r < k; r++) {
-      double a = fabs(ac[r]);
-      piv = a > big ? r : piv;
-      big = a > big ? a : big;
-    }
-    if (!(big > 1e-13 * amax)) return 0;
-    if (piv != c) {
-      for (int t = c; t < k; t++) {
+    if (!(big > tiny)) return 0;
+    if (piv != c)
+      for (int t = c; t <= k; t++) {
         double x = A[(size_t)t * k + c];
         A[(size_t)t * k + c] = A[(size_t)t * k + piv];
         A[(size_t)t * k + piv] = x;
       }
-      double x = b[c]; b[c] = b[piv]; b[piv] = x;
-    }
     double inv = 1.0 / ac[c];
-    for (int r = c + 1; r < k; r++) ac[r] *= inv;
-    double bc = b[c];
-    for (int r = c + 1; r < k; r++) b[r] -= ac[r] * bc;
-    for (int t = c + 1; t < k; t++) {
+    if (c + 1 < k) {
+      double *an = ac + k;
+      double f = an[c] * inv;
+      piv = c + 1;
+      big = 0;
+      for (int r = c + 1; r < k; r++) {
+        double a = an[r] - ac[r] * f;
+        an[r] = a;
+        a = fabs(a);
+        piv = a > big ? r : piv;
+        big = a > big ? a : big;
+      }
+    }
+    for (int t = c + 2; t <= k; t++) {
       double *at = A + (size_t)t * k;
-      double f = at[c];
+      double f = at[c] * inv;
       if (f == 0.0) continue;
       for (int r = c + 1; r < k; r++) at[r] -= ac[r] * f;
     }
@@ -997,30 +1034,61 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
     for (int r = 0; r < c; r++) b[r] -= ac[r] * x;
   }
   /* z on J is the candidate; every other basic value is w = M z + q */
-  double *z = ws->zf;
-  memset(z, 0, sizeof *z * (size_t)N);
-  for (int c = 0; c < k; c++) z[J[c]] = b[c];
-  double qs = 1.0, zmin = 0;
-  for (int p = 0; p < N; p++) qs = dmax(qs, fabs(P->q[p]));
+  double zmin = 0;
   for (int c = 0; c < k; c++)
     if (J[c] >= nf) zmin = dmin(zmin, b[c]);
-  double feas = ws->zero_tol * qs;
+  double feas = ws->zero_tol * ws->qscale;
   if (!(zmin >= -feas)) return 0;
   for (int c = 0; c < k; c++)
-    if (J[c] >= nf) z[J[c]] = dmax(b[c], 0.0);
-  prob_matvec(P, z, ws->wf, ws->absrow);
+    if (J[c] >= nf) b[c] = dmax(b[c], 0.0);
+  double *z = ws->zf, *w = ws->wf;
+  memset(z, 0, sizeof *z * (size_t)N);
+  for (int c = 0; c < k; c++) z[J[c]] = b[c];
+  if (ws->mc_src && 2 * k < N) {
+    for (int i = 0; i < N; i++) {
+      const double *mi = src + (size_t)i * N;
+      double s = P->q[i];
+      for (int c = 0; c < k; c++) s += mi[J[c]] * b[c];
+      w[i] = s;
+    }
+  } else if (ws->mc_src) {
+    /* z is dense enough for whole rows (its zeros add nothing) */
+    for (int i = 0; i < N; i++) {
+      const double *mi = src + (size_t)i * N;
+      double s0 = 0, s1 = 0;
+      int j = 0;
+      for (; j + 2 <= N; j += 2) {
+        s0 += mi[j] * z[j];
+        s1 += mi[j + 1] * z[j + 1];
+      }
+      if (j < N) s0 += mi[j] * z[j];
+      w[i] = P->q[i] + (s0 + s1);
+    }
+  } else {
+    memcpy(w, P->q, sizeof *w * (size_t)N);
+    for (int c = 0; c < k; c++) {
+      const double *m = src + (size_t)J[c] * N;
+      double zc = b[c];
+      for (int i = 0; i < N; i++) w[i] += m[i] * zc;
+    }
+  }
   double wmin = 0;
   for (int p = nf; p < N; p++)
-    if (ws->head[p] == p) wmin = dmin(wmin, ws->wf[p]);
+    if (ws->head[p] == p) wmin = dmin(wmin, w[p]);
   if (!(wmin >= -feas)) return 0;
-  for (int p = 0; p < N; p++) ws->xB[p] = ws->head[p] == p && p >= nf ? ws->wf[p] : z[p];
+  /* each row's residual against the size of its terms, |q_i| + sum_j
+   * |M_ij z_j|, which is summed only for a row whose residual exceeds tol */
   double r = 0;
   int ok = 1;
   for (int i = 0; i < N; i++) {
-    double w = ws->wf[i];
-    double ri = i < nf ? fabs(w) : fabs(dmin(z[i], w));
+    double wi = w[i];
+    double ri = i < nf ? fabs(wi) : fabs(dmin(z[i], wi));
     if (!(ri <= r)) r = ri;
-    ok &= ri <= tol * (1.0 + ws->absrow[i]);
+    if (!(ri <= tol)) {
+      double a = fabs(P->q[i]);
+      for (int c = 0; c < k; c++) a += fabs(src[(size_t)i * rs + (size_t)J[c] * cs] * b[c]);
+      ok &= ri <= tol * (1.0 + a);
+    }
   }
   *res = r;
   return ok;
@@ -1038,6 +1106,9 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
   ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
   ws->eta.count = 0;
+  double qs = 1.0;
+  for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
+  ws->qscale = qs;
   rep->backend_used = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
   int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (50 * N > 5000 ? 50 * N : 5000);
   double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
@@ -1059,6 +1130,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       ws->refactors++;
     } else if (!sparse) {
       /* the check needs only an LU; the inverse only if Lemke continues */
+      dense_need_mc(ws);
       ws->refactors++;
       ws->since_refactor = 0;
       f = dense_lu(ws);
@@ -1072,8 +1144,6 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     }
     if (f < 0) return (wham_status)f;
     if (f == 0 && out != WHAM_LCP_SOLVED) {
-      double qs = 1.0;
-      for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
       double xmin = 0;
       for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
       if (xmin >= -ws->zero_tol * qs) {
@@ -1103,6 +1173,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
    * proves infeasibility only for copositive-plus M) other covering vectors. */
   int retries = opt->ray_retries >= 0 ? opt->ray_retries : 0;
   int do_cold = out < 0, numerics_retry = 0;
+  if (do_cold) dense_need_mc(ws);
   for (int k = 0; do_cold && k <= retries; k++) {
     ws->has_ray = 0;
     set_cold_basis(ws);
@@ -1111,11 +1182,8 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     ws->eta.count = 0;
     int q_feasible = 0;
     if (nf == 0 && k == 0) {
-      double qs = 1.0, qmin = 0;
-      for (int i = 0; i < N; i++) {
-        qs = dmax(qs, fabs(P->q[i]));
-        qmin = dmin(qmin, P->q[i]);
-      }
+      double qmin = 0;
+      for (int i = 0; i < N; i++) qmin = dmin(qmin, P->q[i]);
       q_feasible = qmin >= -ws->zero_tol * qs;
     }
     if (q_feasible) {
@@ -1259,6 +1327,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   wham_lcp_options dflt = wham_lcp_options_default();
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
+  ws->mc_src = NULL;
   if (p->n < 0 || p->nfree < 0 || !p->q || (!p->M && !(p->Mp && p->Mi && p->Mx)) || (p->M && p->Mp)) {
     return WHAM_OK; /* outcome bad_input */
   }
@@ -1269,14 +1338,27 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   long nnz = 0;
   int transposed = 0;
   if (p->M) {
-    /* one pass: finiteness, nonzeros, and (when it fits) the column-major copy */
-    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE;
+    /* one pass: finiteness, nonzeros, and (when it fits) the column-major
+     * copy; a warm start leaves the copy until it needs it */
+    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE && !basis_in;
     /* v - v is 0 for every finite v and NaN otherwise; four sums of them
      * check every entry without a branch. The nonzeros matter only where
      * the back end depends on the density. */
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
                 (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
     double pr[4] = {0, 0, 0, 0};
+    if (!fits && !count) {
+      /* the check alone, over M as one flat array */
+      size_t NN = (size_t)N * (size_t)N, t = 0;
+      const double *m = p->M;
+      for (; t + 4 <= NN; t += 4) {
+        pr[0] += m[t] - m[t];
+        pr[1] += m[t + 1] - m[t + 1];
+        pr[2] += m[t + 2] - m[t + 2];
+        pr[3] += m[t + 3] - m[t + 3];
+      }
+      for (; t < NN; t++) pr[0] += m[t] - m[t];
+    } else
     for (int i = 0; i < N; i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
@@ -1325,9 +1407,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (!sparse) {
     double *Mc = ws->Mc;
     if (p->M) {
-      if (!transposed)
-        for (int i = 0; i < N; i++)
-          for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+      if (!transposed) ws->mc_src = p->M; /* copied by dense_need_mc */
     } else {
       memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
       for (int j = 0; j < N; j++)
@@ -1381,6 +1461,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   wham_lcp_options dflt = wham_lcp_options_default();
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
+  ws->mc_src = NULL;
   int nf = p->nf, n = p->n;
   if (nf < 0 || n < 0) return WHAM_OK;
   if ((nf > 0 && (!p->A || !p->a)) || (n > 0 && (!p->B || !p->b)) || (nf > 0 && n > 0 && (!p->C || !p->D)))

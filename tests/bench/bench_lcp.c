@@ -170,15 +170,17 @@ static void print_row(const char *cls, int n, int nnz, stats *w, stats *s, int h
   if (have_s && s->problems > 0) {
     double st = median(s->t, s->nt);
     snprintf(sok, sizeof sok, "%d/%d", s->ok, s->claimed);
-    snprintf(sus, sizeof sus, "%.1f", st);
-    snprintf(ratio, sizeof ratio, "%.1f", st / wt);
+    snprintf(sus, sizeof sus, st < 10 ? "%.2f" : "%.1f", st);
+    snprintf(ratio, sizeof ratio, "%.2f", st / wt);
   } else {
     snprintf(sok, sizeof sok, "not run");
     snprintf(sus, sizeof sus, "-");
     snprintf(ratio, sizeof ratio, "-");
   }
-  printf("%-22s %6d %8d %5d | %-7s %6d %5d %9.1f | %-14s %9s | %7s\n", cls, n, nnz, w->problems, wok, w->rays,
-         w->runs ? w->pivots_sum / w->runs : 0, wt, sok, sus, ratio);
+  char wus[32];
+  snprintf(wus, sizeof wus, wt < 10 ? "%.2f" : "%.1f", wt);
+  printf("%-22s %6d %8d %5d | %-7s %6d %5d %9s | %-14s %9s | %7s\n", cls, n, nnz, w->problems, wok, w->rays,
+         w->runs ? w->pivots_sum / w->runs : 0, wus, sok, sus, ratio);
   fflush(stdout);
 }
 
