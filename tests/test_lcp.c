@@ -640,6 +640,51 @@ START_TEST(bad_inputs) {
 }
 END_TEST
 
+/* A NaN or Inf anywhere in M is bad input for a warm start too (an Inf
+ * times a positive z_j would pass a check of w alone), whichever
+ * rows the given basis makes basic (the dense warm check reads all of M
+ * only when half the rows or more are basic), and z is left as it was. */
+START_TEST(warm_bad_input) {
+  static const double M0[16] = {2, 1, 0, 0, 1, 2, 0, 0, 0, 0, 2, 1, 0, 0, 1, 2};
+  static const double q[4] = {-1, -1, 1, -1};
+  static const int bases[4][4] = {{1, 1, 0, 1}, {1, 0, 0, 0}, {0, 0, 0, 0}, {1, 1, 1, 1}};
+  const double bad[3] = {NAN, INFINITY, -INFINITY};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
+  wham_lcp_options o = wham_lcp_options_default();
+  wham_lcp_report r;
+  double M[16], z[4];
+  int basis[4];
+  wham_lcp p = {4, 0, M, NULL, NULL, NULL, q};
+  memcpy(M, M0, sizeof M);
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, basis, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(basis[0] + basis[1] + basis[2] + basis[3], 3);
+  for (int be = 0; be < 2; be++) {
+    o.backend = be ? WHAM_LCP_BACKEND_DENSE : WHAM_LCP_BACKEND_AUTO;
+    for (int b = 0; b < 4; b++) {
+      /* the clean problem from this basis is solved */
+      memcpy(M, M0, sizeof M);
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, bases[b], z, NULL, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+      ck_assert_double_eq_tol(z[0], 1.0 / 3.0, 1e-12);
+      ck_assert_double_eq_tol(z[3], 0.5, 1e-12);
+      for (int e = 0; e < 16; e++)
+        for (int v = 0; v < 3; v++) {
+          memcpy(M, M0, sizeof M);
+          M[e] = bad[v];
+          for (int i = 0; i < 4; i++) z[i] = 7.0;
+          ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, bases[b], z, NULL, NULL, &r), WHAM_OK);
+          ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "backend %d basis %d entry %d value %g: %s", be, b, e,
+                        bad[v], wham_lcp_outcome_name(r.outcome));
+          ck_assert(isnan(r.residual));
+          for (int i = 0; i < 4; i++) ck_assert_double_eq(z[i], 7.0);
+        }
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
 START_TEST(outcome_names) {
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_SOLVED), "solved");
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_RAY_TERMINATION), "ray");
@@ -849,6 +894,7 @@ static Suite *lcp_suite(void) {
   CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
   CASE(siconos_block_equals_dense, 3, 10);
   CASE(bad_inputs, 10, 10);
+  CASE(warm_bad_input, 1, 30);
   CASE(outcome_names, 1, 10);
   CASE(pivot_limit, 1, 10);
   CASE(mixed_random_pd, 40, 20);

@@ -122,6 +122,10 @@ struct wham_lcp_workspace {
   /* the caller's row-major M while its column-major copy in Mc is not made
    * yet (a warm start may not need it), else NULL */
   const double *mc_src;
+  /* 1 while the finiteness of the caller's M is not checked yet: an accepted
+   * warm start proves it (every entry enters w = M z + q), a rejected one
+   * checks it before anything else */
+  int m_unchecked;
   int refactor_every;
 };
 
@@ -939,6 +943,23 @@ static void report_init(wham_lcp_report *rep) {
   rep->residual = NAN;
 }
 
+/* 1 when every one of the cnt numbers is finite. v - v is 0 for every
+ * finite v and NaN otherwise; four sums of them check every entry without a
+ * branch. */
+static int all_finite_flat(const double *m, size_t cnt) {
+  double pr[4] = {0, 0, 0, 0};
+  size_t t = 0;
+  for (; t + 4 <= cnt; t += 4) {
+    pr[0] += m[t] - m[t];
+    pr[1] += m[t + 1] - m[t + 1];
+    pr[2] += m[t + 2] - m[t + 2];
+    pr[3] += m[t + 3] - m[t + 3];
+  }
+  for (; t < cnt; t++) pr[0] += m[t] - m[t];
+  double s = pr[0] + pr[1] + pr[2] + pr[3];
+  return s == 0.0;
+}
+
 /* The column-major copy of a row-major M, made on the first need. */
 static void dense_need_mc(wham_lcp_workspace *ws) {
   const double *M = ws->mc_src;
@@ -1044,6 +1065,7 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   double *z = ws->zf, *w = ws->wf;
   memset(z, 0, sizeof *z * (size_t)N);
   for (int c = 0; c < k; c++) z[J[c]] = b[c];
+  int all_entries = 0; /* every entry of M entered w (0 * Inf is NaN) */
   if (ws->mc_src && 2 * k < N) {
     for (int i = 0; i < N; i++) {
       const double *mi = src + (size_t)i * N;
@@ -1052,6 +1074,7 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
       w[i] = s;
     }
   } else if (ws->mc_src) {
+    all_entries = 1;
     /* z is dense enough for whole rows (its zeros add nothing) */
     for (int i = 0; i < N; i++) {
       const double *mi = src + (size_t)i * N;
@@ -1078,10 +1101,11 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   if (!(wmin >= -feas)) return 0;
   /* each row's residual against the size of its terms, |q_i| + sum_j
    * |M_ij z_j|, which is summed only for a row whose residual exceeds tol */
-  double r = 0;
+  double r = 0, fin = 0;
   int ok = 1;
   for (int i = 0; i < N; i++) {
     double wi = w[i];
+    fin += wi - wi; /* NaN once some w_i is not finite */
     double ri = i < nf ? fabs(wi) : fabs(dmin(z[i], wi));
     if (!(ri <= r)) r = ri;
     if (!(ri <= tol)) {
@@ -1091,10 +1115,19 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
     }
   }
   *res = r;
+  ok &= fin == 0.0;
+  /* with every entry of M in a finite w, M is finite: an Inf or NaN times
+   * z_j, zero or not, is not */
+  if (ok && ws->m_unchecked && !all_entries) ok = all_finite_flat(ws->mc_src, (size_t)N * (size_t)N);
+  if (ok) ws->m_unchecked = 0;
   return ok;
 }
 
-/* The solve on the internal problem P (already validated). */
+/* solve_prob's answer when a deferred check finds a NaN or Inf in M */
+#define LATE_BAD_INPUT ((wham_status)1)
+
+/* The solve on the internal problem P (validated, but for M's finiteness
+ * while ws->m_unchecked). */
 static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                               const int *basis_in, wham_lcp_report *rep) {
   int N = P->N, nf = P->nf, n = P->n;
@@ -1129,6 +1162,10 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       f = 1; /* skip the general check below */
       ws->refactors++;
     } else if (!sparse) {
+      if (ws->m_unchecked) {
+        if (!all_finite_flat(ws->mc_src, (size_t)N * (size_t)N)) return LATE_BAD_INPUT;
+        ws->m_unchecked = 0;
+      }
       /* the check needs only an LU; the inverse only if Lemke continues */
       dense_need_mc(ws);
       ws->refactors++;
@@ -1328,6 +1365,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
   ws->mc_src = NULL;
+  ws->m_unchecked = 0;
   if (p->n < 0 || p->nfree < 0 || !p->q || (!p->M && !(p->Mp && p->Mi && p->Mx)) || (p->M && p->Mp)) {
     return WHAM_OK; /* outcome bad_input */
   }
@@ -1348,16 +1386,9 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
                 (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
     double pr[4] = {0, 0, 0, 0};
     if (!fits && !count) {
-      /* the check alone, over M as one flat array */
-      size_t NN = (size_t)N * (size_t)N, t = 0;
-      const double *m = p->M;
-      for (; t + 4 <= NN; t += 4) {
-        pr[0] += m[t] - m[t];
-        pr[1] += m[t + 1] - m[t + 1];
-        pr[2] += m[t + 2] - m[t + 2];
-        pr[3] += m[t + 3] - m[t + 3];
-      }
-      for (; t < NN; t++) pr[0] += m[t] - m[t];
+      /* a warm start on the dense back end: checked by the solve (see
+       * m_unchecked) */
+      ws->m_unchecked = 1;
     } else
     for (int i = 0; i < N; i++) {
       const double *row = p->M + (size_t)i * N;
@@ -1443,6 +1474,10 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     P.Mx = ws->Sx;
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
+  if (st == LATE_BAD_INPUT) {
+    report_init(rep);
+    return WHAM_OK; /* outcome bad_input */
+  }
   if (st != WHAM_OK) {
     rep->outcome = WHAM_LCP_SINGULAR_BASIS;
     copy_out(ws, &P, z, w, basis_out, 0);
@@ -1462,6 +1497,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
   ws->mc_src = NULL;
+  ws->m_unchecked = 0;
   int nf = p->nf, n = p->n;
   if (nf < 0 || n < 0) return WHAM_OK;
   if ((nf > 0 && (!p->A || !p->a)) || (n > 0 && (!p->B || !p->b)) || (nf > 0 && n > 0 && (!p->C || !p->D)))
