@@ -943,6 +943,11 @@ static void report_init(wham_lcp_report *rep) {
   rep->residual = NAN;
 }
 
+/* y -= a x over n entries (distinct arrays) */
+static inline void axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
+  for (int i = 0; i < n; i++) y[i] -= x[i] * a;
+}
+
 /* 1 when every one of the cnt numbers is finite. v - v is 0 for every
  * finite v and NaN otherwise; four sums of them check every entry without a
  * branch. */
@@ -1029,30 +1034,42 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
       }
     double inv = 1.0 / ac[c];
     if (c + 1 < k) {
+      /* two independent maxima keep the search off the update's path; the
+       * pivot is the first row that attains their maximum */
       double *an = ac + k;
-      double f = an[c] * inv;
-      piv = c + 1;
-      big = 0;
-      for (int r = c + 1; r < k; r++) {
-        double a = an[r] - ac[r] * f;
-        an[r] = a;
-        a = fabs(a);
-        piv = a > big ? r : piv;
-        big = a > big ? a : big;
+      double f = an[c] * inv, b0 = 0, b1 = 0;
+      int r = c + 1;
+      for (; r + 2 <= k; r += 2) {
+        double a0 = an[r] - ac[r] * f, a1 = an[r + 1] - ac[r + 1] * f;
+        an[r] = a0;
+        an[r + 1] = a1;
+        b0 = dmax(b0, fabs(a0));
+        b1 = dmax(b1, fabs(a1));
       }
+      if (r < k) {
+        double a0 = an[r] - ac[r] * f;
+        an[r] = a0;
+        b0 = dmax(b0, fabs(a0));
+      }
+      big = dmax(b0, b1);
+      piv = c + 1;
+      for (r = c + 1; r < k; r++)
+        if (fabs(an[r]) == big) {
+          piv = r;
+          break;
+        }
     }
     for (int t = c + 2; t <= k; t++) {
       double *at = A + (size_t)t * k;
       double f = at[c] * inv;
       if (f == 0.0) continue;
-      for (int r = c + 1; r < k; r++) at[r] -= ac[r] * f;
+      axpy_neg(at + c + 1, ac + c + 1, f, k - c - 1);
     }
   }
   for (int c = k - 1; c >= 0; c--) {
     double x = b[c] / A[(size_t)c * k + c];
     b[c] = x;
-    const double *ac = A + (size_t)c * k;
-    for (int r = 0; r < c; r++) b[r] -= ac[r] * x;
+    axpy_neg(b, A + (size_t)c * k, x, c);
   }
   /* z on J is the candidate; every other basic value is w = M z + q */
   double zmin = 0;
