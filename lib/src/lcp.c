@@ -994,21 +994,28 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   const double *src = ws->mc_src ? ws->mc_src : P->Mc;
   size_t rs = ws->mc_src ? (size_t)N : 1, cs = ws->mc_src ? 1 : (size_t)N;
   double *A = ws->LU;
+  /* the block and its largest magnitude, from the rows' offsets in src */
+  int *off = ws->perm;
+  for (int r = 0; r < k; r++) off[r] = J[r] * (int)rs;
+  double am0 = 0, am1 = 0;
   for (int c = 0; c < k; c++) {
     const double *m = src + (size_t)J[c] * cs;
     double *ac = A + (size_t)c * k;
-    for (int r = 0; r < k; r++) ac[r] = m[(size_t)J[r] * rs];
+    int r = 0;
+    for (; r + 2 <= k; r += 2) {
+      double v0 = m[off[r]], v1 = m[off[r + 1]];
+      ac[r] = v0;
+      ac[r + 1] = v1;
+      am0 = dmax(am0, fabs(v0));
+      am1 = dmax(am1, fabs(v1));
+    }
+    if (r < k) {
+      double v0 = m[off[r]];
+      ac[r] = v0;
+      am0 = dmax(am0, fabs(v0));
+    }
   }
-  double am[4] = {0, 0, 0, 0};
-  int kk = k * k, t2 = 0;
-  for (; t2 + 4 <= kk; t2 += 4) {
-    am[0] = dmax(am[0], fabs(A[t2]));
-    am[1] = dmax(am[1], fabs(A[t2 + 1]));
-    am[2] = dmax(am[2], fabs(A[t2 + 2]));
-    am[3] = dmax(am[3], fabs(A[t2 + 3]));
-  }
-  for (; t2 < kk; t2++) am[0] = dmax(am[0], fabs(A[t2]));
-  double amax = dmax(dmax(am[0], am[1]), dmax(am[2], am[3]));
+  double amax = dmax(am0, am1);
   /* b = -q_J as column k of A */
   double *b = A + (size_t)k * k;
   for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
