@@ -1163,9 +1163,16 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
   ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
   ws->eta.count = 0;
-  double qs = 1.0;
-  for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
-  ws->qscale = qs;
+  double qm[4] = {1.0, 1.0, 1.0, 1.0};
+  int i4 = 0;
+  for (; i4 + 4 <= N; i4 += 4) {
+    qm[0] = dmax(qm[0], fabs(P->q[i4]));
+    qm[1] = dmax(qm[1], fabs(P->q[i4 + 1]));
+    qm[2] = dmax(qm[2], fabs(P->q[i4 + 2]));
+    qm[3] = dmax(qm[3], fabs(P->q[i4 + 3]));
+  }
+  for (; i4 < N; i4++) qm[0] = dmax(qm[0], fabs(P->q[i4]));
+  ws->qscale = dmax(dmax(qm[0], qm[1]), dmax(qm[2], qm[3]));
   rep->backend_used = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
   int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (50 * N > 5000 ? 50 * N : 5000);
   double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
@@ -1207,7 +1214,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (f == 0 && out != WHAM_LCP_SOLVED) {
       double xmin = 0;
       for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
-      if (xmin >= -ws->zero_tol * qs) {
+      if (xmin >= -ws->zero_tol * ws->qscale) {
         double rel;
         res = extract(ws, &rel);
         if (rel <= tol) out = WHAM_LCP_SOLVED;
@@ -1245,7 +1252,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     if (nf == 0 && k == 0) {
       double qmin = 0;
       for (int i = 0; i < N; i++) qmin = dmin(qmin, P->q[i]);
-      q_feasible = qmin >= -ws->zero_tol * qs;
+      q_feasible = qmin >= -ws->zero_tol * ws->qscale;
     }
     if (q_feasible) {
       /* q >= 0: z = 0 is the answer, no factorization needed */
@@ -1395,7 +1402,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   }
   int N = p->n + p->nfree;
   if (N > ws->n_max) return WHAM_ERR_LIMIT;
-  if (!all_finite(p->q, (size_t)N)) return WHAM_OK;
+  if (!all_finite_flat(p->q, (size_t)N)) return WHAM_OK;
   if (p->Mp && !csc_ok(N, p->Mp, p->Mi, p->Mx)) return WHAM_OK;
   long nnz = 0;
   int transposed = 0;
