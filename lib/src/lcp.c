@@ -1030,6 +1030,7 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
     big = a > big ? a : big;
   }
   double tiny = 1e-13 * amax;
+  double *dinv = ws->row2; /* the pivots' reciprocals: the back substitution multiplies */
   for (int c = 0; c < k; c++) {
     double *ac = A + (size_t)c * k;
     if (!(big > tiny)) return 0;
@@ -1040,6 +1041,7 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
         A[(size_t)t * k + piv] = x;
       }
     double inv = 1.0 / ac[c];
+    dinv[c] = inv;
     if (c + 1 < k) {
       /* two independent maxima keep the search off the update's path; the
        * pivot is the first row that attains their maximum */
@@ -1074,7 +1076,7 @@ static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
     }
   }
   for (int c = k - 1; c >= 0; c--) {
-    double x = b[c] / A[(size_t)c * k + c];
+    double x = b[c] * dinv[c];
     b[c] = x;
     axpy_neg(b, A + (size_t)c * k, x, c);
   }
