@@ -11,7 +11,8 @@
  * when FC2D_DIR holds Siconos' granular-flow files, those steps turned into
  * Stewart-Trinkle LCPs. Every answer of either solver is checked here with
  * the natural-map residual; "ok" counts answers that pass, "claimed" the
- * ones a solver reported as solved. Times are medians in microseconds. */
+ * ones a solver reported as solved. Times are medians in microseconds, each
+ * call's time less the clock's own cost (the median empty interval). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +36,10 @@ static double now_us(void) {
   return 1e6 * (double)t.tv_sec + 1e-3 * (double)t.tv_nsec;
 }
 
+/* The clock's own cost in one timed interval (microseconds): the median of
+ * empty intervals, taken off every timed call of either solver. */
+static double clock_cost;
+
 static int cmpd(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -44,6 +49,22 @@ static double median(double *v, int k) {
   if (k <= 0) return NAN;
   qsort(v, (size_t)k, sizeof *v, cmpd);
   return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+static void measure_clock_cost(void) {
+  enum { K = 10001 };
+  static double t[K];
+  for (int k = 0; k < K; k++) {
+    double t0 = now_us();
+    t[k] = now_us() - t0;
+  }
+  clock_cost = median(t, K);
+}
+
+/* A timed interval less the clock's cost, never below zero. */
+static double net_us(double t0) {
+  double d = now_us() - t0 - clock_cost;
+  return d > 0 ? d : 0;
 }
 
 /* A problem in both storages. */
@@ -116,7 +137,7 @@ static wham_lcp_outcome run_wham(wham_lcp_workspace *ws, const prob *p, wham_lcp
   for (int k = 0; k < reps; k++) {
     double t0 = now_us();
     wham_lcp_solve(ws, &lp, &o, basis_in, z, NULL, basis_out, &r);
-    t[k] = now_us() - t0;
+    t[k] = net_us(t0);
   }
   *us = median(t, reps);
   free(t);
@@ -142,7 +163,7 @@ static int run_siconos(const prob *p, double *z, int reps, double *us) {
     memset(z, 0, sizeof *z * (size_t)n);
     double t0 = now_us();
     lcp_lexicolemke(&lcp, z, w, &info, opt);
-    t[k] = now_us() - t0;
+    t[k] = net_us(t0);
   }
   *us = median(t, reps);
   free(t);
@@ -577,6 +598,9 @@ int main(int argc, char **argv) {
     else fc2d = argv[a];
   }
   int reps = quick ? 5 : 21;
+  measure_clock_cost();
+  printf("times are net of the clock's own cost, %.1f ns per timed call (the median of 10,001 empty intervals)\n",
+         1e3 * clock_cost);
   print_header();
   if (fc2d && only_fc2d) {
     bench_fc2d(fc2d, quick ? 100 : 3000);
