@@ -52,6 +52,14 @@
 
 #define DENSE_CAP 1024
 
+/* A hot function starts on a cache line of its own, so that its loops'
+ * alignment (and speed) does not move with the code before it. */
+#if defined(__GNUC__)
+#define HOT_ALIGN __attribute__((aligned(64)))
+#else
+#define HOT_ALIGN
+#endif
+
 
 /* max and min without libm's NaN rules, which keep them from inlining */
 static inline double dmax(double a, double b) { return a > b ? a : b; }
@@ -252,22 +260,19 @@ static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
   }
 }
 
-/* w = M z + q, and absrow_i = sum_j |M_ij z_j| + |q_i| (for the tolerance). */
+/* w = M z + q, and (sparse M only; NULL for dense) absrow_i = sum_j
+ * |M_ij z_j| + |q_i| (for the tolerance). */
 static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
   int N = P->N;
-  for (int i = 0; i < N; i++) {
-    w[i] = P->q[i];
-    absrow[i] = fabs(P->q[i]);
-  }
+  memcpy(w, P->q, sizeof *w * (size_t)N);
+  if (absrow)
+    for (int i = 0; i < N; i++) absrow[i] = fabs(P->q[i]);
   for (int j = 0; j < N; j++) {
     double zj = z[j];
     if (zj == 0.0) continue;
     if (P->Mc) {
       const double *m = P->Mc + (size_t)j * N;
-      for (int i = 0; i < N; i++) {
-        w[i] += m[i] * zj;
-        absrow[i] += fabs(m[i] * zj);
-      }
+      for (int i = 0; i < N; i++) w[i] += m[i] * zj;
     } else {
       for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) {
         w[P->Mi[k]] += P->Mx[k] * zj;
@@ -835,8 +840,11 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
 
 /* z (N) from the basic solution; w = M z + q; the residual. */
 /* Returns the residual; *rel_out receives the worst row residual relative
- * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms. */
-static double extract(wham_lcp_workspace *ws, double *rel_out) {
+ * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms, among the
+ * rows whose residual exceeds tol (a row within tol is within it relative
+ * to its terms too, so rel <= tol either way; on a dense M the terms are
+ * summed for those rows only). */
+static double extract(wham_lcp_workspace *ws, double tol, double *rel_out) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   double *z = ws->zf;
@@ -846,13 +854,23 @@ static double extract(wham_lcp_workspace *ws, double *rel_out) {
     if (v < nf) z[v] = ws->xB[p];
     else if (v >= nf + n && v < nf + 2 * n) z[v - n] = dmax(ws->xB[p], 0.0);
   }
-  prob_matvec(P, z, ws->wf, ws->absrow);
+  int dense = P->Mc != NULL;
+  prob_matvec(P, z, ws->wf, dense ? NULL : ws->absrow);
   double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
     double w = ws->wf[i];
     double r = i < nf ? fabs(w) : fabs(dmin(z[i], w));
     if (!(r <= res)) res = r; /* NaN propagates */
-    double ri = r / (1.0 + ws->absrow[i]);
+    if (r <= tol) continue;
+    double a;
+    if (dense) {
+      a = fabs(P->q[i]);
+      for (int j = 0; j < N; j++)
+        if (z[j] != 0.0) a += fabs(P->Mc[(size_t)j * N + i] * z[j]);
+    } else {
+      a = ws->absrow[i];
+    }
+    double ri = r / (1.0 + a);
     if (!(ri <= rel)) rel = ri;
   }
   if (rel_out) *rel_out = rel;
@@ -919,13 +937,13 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
   if (out < 0) return out;
   if (out != WHAM_LCP_SOLVED) return out;
   double rel;
-  double res = extract(ws, &rel);
+  double res = extract(ws, tol, &rel);
   if (ws->perturbed || !(rel <= tol)) {
     int f = refine(ws);
     if (f < 0) return f;
     *refined = 1;
     if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
-    res = extract(ws, &rel);
+    res = extract(ws, tol, &rel);
   }
   *res_out = res;
   return rel <= tol ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
@@ -982,7 +1000,7 @@ static void dense_need_mc(wham_lcp_workspace *ws) {
  * (zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3, and
  * it reads M where it is: the caller's row-major array before the
  * column-major copy is made, so that an accepted warm start makes none. */
-static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf;
   int *J = ws->cand, k = 0;
@@ -1218,7 +1236,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
       if (xmin >= -ws->zero_tol * ws->qscale) {
         double rel;
-        res = extract(ws, &rel);
+        res = extract(ws, tol, &rel);
         if (rel <= tol) out = WHAM_LCP_SOLVED;
       }
       if (out != WHAM_LCP_SOLVED) {
@@ -1352,9 +1370,15 @@ static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
   if (Mp[0] != 0) return 0;
   for (int j = 0; j < N; j++)
     if (Mp[j + 1] < Mp[j]) return 0;
-  for (int k = 0; k < Mp[N]; k++)
-    if (Mi[k] < 0 || Mi[k] >= N || !isfinite(Mx[k])) return 0;
-  return 1;
+  /* without branches: an index out of range sets bad, a NaN or Inf value
+   * makes fin NaN */
+  unsigned bad = 0;
+  double fin = 0;
+  for (int k = 0; k < Mp[N]; k++) {
+    bad |= (unsigned)Mi[k] >= (unsigned)N;
+    fin += Mx[k] - Mx[k];
+  }
+  return !bad && fin == 0.0;
 }
 
 /* Forget the column patterns of ws->Mc (a new matrix). */
