@@ -523,7 +523,7 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
 }
 
 /* col = B^-1 a_v */
-static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
+HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const prob *P = ws->P;
   int N = P->N;
   if (ws->sparse) {
@@ -646,7 +646,7 @@ static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const doubl
 }
 
 /* Pivot the entering variable v in at position r with column col. */
-static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
+HOT_ALIGN static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
   int N = ws->P->N;
   double t = ws->xB[r] / col[r];
   double *x = ws->xB;
@@ -715,7 +715,7 @@ static void perturb(wham_lcp_workspace *ws, double scale) {
 
 /* Run Lemke from the current factored basis with xB computed. Returns an
  * outcome (>= 0) or a negative status. */
-static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
+HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   int z0 = nf + 2 * n;
@@ -1370,15 +1370,9 @@ static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
   if (Mp[0] != 0) return 0;
   for (int j = 0; j < N; j++)
     if (Mp[j + 1] < Mp[j]) return 0;
-  /* without branches: an index out of range sets bad, a NaN or Inf value
-   * makes fin NaN */
-  unsigned bad = 0;
-  double fin = 0;
-  for (int k = 0; k < Mp[N]; k++) {
-    bad |= (unsigned)Mi[k] >= (unsigned)N;
-    fin += Mx[k] - Mx[k];
-  }
-  return !bad && fin == 0.0;
+  for (int k = 0; k < Mp[N]; k++)
+    if (Mi[k] < 0 || Mi[k] >= N || !isfinite(Mx[k])) return 0;
+  return 1;
 }
 
 /* Forget the column patterns of ws->Mc (a new matrix). */
