@@ -3,7 +3,8 @@
  *
  *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small]
  *
- * --small runs only the classes with n <= 20 (one polygon, the sliding box).
+ * --small runs only the classes with n <= 20 (one polygon, the sliding box,
+ * the stack and the chain of one box).
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
@@ -609,7 +610,12 @@ int main(int argc, char **argv) {
   bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_slide(quick ? 200 : 1000, reps);
-  if (small) return 0;
+  if (small) {
+    /* the other n = 16 classes: one box of the stacks and chains */
+    bench_class("stack K=1", gen_stack, 1, 20, reps, WHAM_LCP_BACKEND_AUTO, 1600);
+    bench_class("chain K=1", gen_chain, 1, 20, reps, WHAM_LCP_BACKEND_AUTO, 1600);
+    return 0;
+  }
   static const int Ks[] = {1, 10, 100, 1000};
   for (int i = 0; i < 4; i++) {
     int K = Ks[i];
