@@ -326,6 +326,53 @@ START_TEST(contact_polygon_5) {
 }
 END_TEST
 
+/* A cold start on the dense back end reads compressed columns as they are:
+ * the same outcome as from the dense matrix, a right answer, also when
+ * every entry is given as two parts in reverse row order (repeated rows
+ * add up). */
+START_TEST(csc_dense_cold) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon(_i / 2, 4 + _i % 2, &g), 0);
+  int n = g.n, nnz = g.Mp[n];
+  double *M = lcpgen_dense(&g);
+  int *Mp2 = malloc(sizeof(int) * (n + 1)), *Mi2 = malloc(sizeof(int) * 2 * nnz);
+  double *Mx2 = malloc(sizeof(double) * 2 * nnz);
+  int k = 0;
+  for (int j = 0; j < n; j++) {
+    Mp2[j] = k;
+    for (int t = g.Mp[j + 1] - 1; t >= g.Mp[j]; t--) {
+      Mi2[k] = g.Mi[t];
+      Mx2[k++] = 0.25 * g.Mx[t];
+      Mi2[k] = g.Mi[t];
+      Mx2[k++] = 0.75 * g.Mx[t];
+    }
+  }
+  Mp2[n] = k;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  double z[20];
+  wham_lcp_report rd, rc;
+  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, g.q};
+  ck_assert_int_eq(wham_lcp_solve(ws, &pd, &o, NULL, z, NULL, NULL, &rd), WHAM_OK);
+  for (int form = 0; form < 2; form++) {
+    wham_lcp pc = {n, 0, NULL, form ? Mp2 : g.Mp, form ? Mi2 : g.Mi, form ? Mx2 : g.Mx, g.q};
+    for (int i = 0; i < n; i++) z[i] = -1.0;
+    ck_assert_int_eq(wham_lcp_solve(ws, &pc, &o, NULL, z, NULL, NULL, &rc), WHAM_OK);
+    ck_assert_int_eq(rc.backend_used, WHAM_LCP_BACKEND_DENSE);
+    ck_assert_msg(rc.outcome == rd.outcome, "case %d form %d: compressed %s, dense %s", _i, form,
+                  wham_lcp_outcome_name(rc.outcome), wham_lcp_outcome_name(rd.outcome));
+    if (rc.outcome == WHAM_LCP_SOLVED) {
+      double v = check_answer(n, 0, M, g.q, z);
+      ck_assert_msg(v < 1e-9, "case %d form %d: answer violates the LCP by %g", _i, form, v);
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(Mp2); free(Mi2); free(Mx2); free(M);
+  lcpgen_free(&g);
+}
+END_TEST
+
 START_TEST(contact_stack_chain) {
   int K = _i < 4 ? 1 + _i : 10;
   lcpgen_problem g;
@@ -895,6 +942,7 @@ static Suite *lcp_suite(void) {
   CASE(siconos_block_equals_dense, 3, 10);
   CASE(bad_inputs, 10, 10);
   CASE(warm_bad_input, 1, 30);
+  CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);
   CASE(pivot_limit, 1, 10);
   CASE(mixed_random_pd, 40, 20);

@@ -533,7 +533,22 @@ HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col
   }
   int c = var_mcol(P, v);
   const double *Bi = ws->Binv;
-  if (c >= 0) {
+  if (c >= 0 && !P->Mc) {
+    /* M in compressed columns (a cold start needs no dense copy): its
+     * entries, repeated rows adding up as they should */
+    memset(col, 0, sizeof *col * (size_t)N);
+    const unsigned char *unit = ws->unit;
+    for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) {
+      int k = P->Mi[t];
+      double mk = -P->Mx[t];
+      if (unit[k]) {
+        col[k] += mk;
+        continue;
+      }
+      const double *b = Bi + (size_t)k * N;
+      for (int p = 0; p < N; p++) col[p] += b[p] * mk;
+    }
+  } else if (c >= 0) {
     int cnt;
     const int *di = dense_col_pattern(ws, c, &cnt);
     const double *m = P->Mc + (size_t)c * N;
@@ -1436,12 +1451,10 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
                 (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
     double pr[4] = {0, 0, 0, 0};
-    if (!fits && !count) {
-      /* a warm start on the dense back end: checked by the solve (see
-       * m_unchecked) */
-      ws->m_unchecked = 1;
-    } else
-    for (int i = 0; i < N; i++) {
+    /* a warm start on the dense back end leaves the check to the solve
+     * (see m_unchecked) */
+    if (!fits && !count) ws->m_unchecked = 1;
+    for (int i = 0; i < N && !ws->m_unchecked; i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
       if (fits) {
@@ -1490,12 +1503,18 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     double *Mc = ws->Mc;
     if (p->M) {
       if (!transposed) ws->mc_src = p->M; /* copied by dense_need_mc */
+      P.Mc = Mc;
+    } else if (!basis_in) {
+      /* a cold start reads compressed columns as they are */
+      P.Mp = p->Mp;
+      P.Mi = p->Mi;
+      P.Mx = p->Mx;
     } else {
       memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
       for (int j = 0; j < N; j++)
         for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
+      P.Mc = Mc;
     }
-    P.Mc = Mc;
     dense_pattern_reset(ws, N); /* each column's is made on its first use */
   } else if (p->Mp) {
     P.Mp = p->Mp;
