@@ -326,6 +326,53 @@ START_TEST(contact_polygon_5) {
 }
 END_TEST
 
+/* A cold start on the dense back end reads compressed columns as they are:
+ * the same outcome as from the dense matrix, a right answer, also when
+ * every entry is given as two parts in reverse row order (repeated rows
+ * add up). */
+START_TEST(csc_dense_cold) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon(_i / 2, 4 + _i % 2, &g), 0);
+  int n = g.n, nnz = g.Mp[n];
+  double *M = lcpgen_dense(&g);
+  int *Mp2 = malloc(sizeof(int) * (n + 1)), *Mi2 = malloc(sizeof(int) * 2 * nnz);
+  double *Mx2 = malloc(sizeof(double) * 2 * nnz);
+  int k = 0;
+  for (int j = 0; j < n; j++) {
+    Mp2[j] = k;
+    for (int t = g.Mp[j + 1] - 1; t >= g.Mp[j]; t--) {
+      Mi2[k] = g.Mi[t];
+      Mx2[k++] = 0.25 * g.Mx[t];
+      Mi2[k] = g.Mi[t];
+      Mx2[k++] = 0.75 * g.Mx[t];
+    }
+  }
+  Mp2[n] = k;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  double z[20];
+  wham_lcp_report rd, rc;
+  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, g.q};
+  ck_assert_int_eq(wham_lcp_solve(ws, &pd, &o, NULL, z, NULL, NULL, &rd), WHAM_OK);
+  for (int form = 0; form < 2; form++) {
+    wham_lcp pc = {n, 0, NULL, form ? Mp2 : g.Mp, form ? Mi2 : g.Mi, form ? Mx2 : g.Mx, g.q};
+    for (int i = 0; i < n; i++) z[i] = -1.0;
+    ck_assert_int_eq(wham_lcp_solve(ws, &pc, &o, NULL, z, NULL, NULL, &rc), WHAM_OK);
+    ck_assert_int_eq(rc.backend_used, WHAM_LCP_BACKEND_DENSE);
+    ck_assert_msg(rc.outcome == rd.outcome, "case %d form %d: compressed %s, dense %s", _i, form,
+                  wham_lcp_outcome_name(rc.outcome), wham_lcp_outcome_name(rd.outcome));
+    if (rc.outcome == WHAM_LCP_SOLVED) {
+      double v = check_answer(n, 0, M, g.q, z);
+      ck_assert_msg(v < 1e-9, "case %d form %d: answer violates the LCP by %g", _i, form, v);
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(Mp2); free(Mi2); free(Mx2); free(M);
+  lcpgen_free(&g);
+}
+END_TEST
+
 START_TEST(contact_stack_chain) {
   int K = _i < 4 ? 1 + _i : 10;
   lcpgen_problem g;
@@ -640,6 +687,51 @@ START_TEST(bad_inputs) {
 }
 END_TEST
 
+/* A NaN or Inf anywhere in M is bad input for a warm start too (an Inf
+ * times a positive z_j would pass a check of w alone), whichever
+ * rows the given basis makes basic (the dense warm check reads all of M
+ * only when half the rows or more are basic), and z is left as it was. */
+START_TEST(warm_bad_input) {
+  static const double M0[16] = {2, 1, 0, 0, 1, 2, 0, 0, 0, 0, 2, 1, 0, 0, 1, 2};
+  static const double q[4] = {-1, -1, 1, -1};
+  static const int bases[4][4] = {{1, 1, 0, 1}, {1, 0, 0, 0}, {0, 0, 0, 0}, {1, 1, 1, 1}};
+  const double bad[3] = {NAN, INFINITY, -INFINITY};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
+  wham_lcp_options o = wham_lcp_options_default();
+  wham_lcp_report r;
+  double M[16], z[4];
+  int basis[4];
+  wham_lcp p = {4, 0, M, NULL, NULL, NULL, q};
+  memcpy(M, M0, sizeof M);
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, basis, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(basis[0] + basis[1] + basis[2] + basis[3], 3);
+  for (int be = 0; be < 2; be++) {
+    o.backend = be ? WHAM_LCP_BACKEND_DENSE : WHAM_LCP_BACKEND_AUTO;
+    for (int b = 0; b < 4; b++) {
+      /* the clean problem from this basis is solved */
+      memcpy(M, M0, sizeof M);
+      ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, bases[b], z, NULL, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+      ck_assert_double_eq_tol(z[0], 1.0 / 3.0, 1e-12);
+      ck_assert_double_eq_tol(z[3], 0.5, 1e-12);
+      for (int e = 0; e < 16; e++)
+        for (int v = 0; v < 3; v++) {
+          memcpy(M, M0, sizeof M);
+          M[e] = bad[v];
+          for (int i = 0; i < 4; i++) z[i] = 7.0;
+          ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, bases[b], z, NULL, NULL, &r), WHAM_OK);
+          ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "backend %d basis %d entry %d value %g: %s", be, b, e,
+                        bad[v], wham_lcp_outcome_name(r.outcome));
+          ck_assert(isnan(r.residual));
+          for (int i = 0; i < 4; i++) ck_assert_double_eq(z[i], 7.0);
+        }
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
 START_TEST(outcome_names) {
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_SOLVED), "solved");
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_RAY_TERMINATION), "ray");
@@ -849,6 +941,8 @@ static Suite *lcp_suite(void) {
   CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
   CASE(siconos_block_equals_dense, 3, 10);
   CASE(bad_inputs, 10, 10);
+  CASE(warm_bad_input, 1, 30);
+  CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);
   CASE(pivot_limit, 1, 10);
   CASE(mixed_random_pd, 40, 20);

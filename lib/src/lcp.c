@@ -52,6 +52,14 @@
 
 #define DENSE_CAP 1024
 
+/* A hot function starts on a cache line of its own, so that its loops'
+ * alignment (and speed) does not move with the code before it. */
+#if defined(__GNUC__)
+#define HOT_ALIGN __attribute__((aligned(64)))
+#else
+#define HOT_ALIGN
+#endif
+
 
 /* max and min without libm's NaN rules, which keep them from inlining */
 static inline double dmax(double a, double b) { return a > b ? a : b; }
@@ -86,7 +94,7 @@ struct wham_lcp_workspace {
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
   int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
   int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
-  double *LU;   /* dense_cap^2, column-major LU of the basis */
+  double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
   double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
@@ -117,7 +125,15 @@ struct wham_lcp_workspace {
   int refactors;
   int since_refactor;
   double zero_tol;
+  double qscale; /* max(1, max_i |q_i|) of the problem being solved */
   double snap;
+  /* the caller's row-major M while its column-major copy in Mc is not made
+   * yet (a warm start may not need it), else NULL */
+  const double *mc_src;
+  /* 1 while the finiteness of the caller's M is not checked yet: an accepted
+   * warm start proves it (every entry enters w = M z + q), a rejected one
+   * checks it before anything else */
+  int m_unchecked;
   int refactor_every;
 };
 
@@ -158,7 +174,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
   ALLOC(ws->unit, nd);
-  ALLOC(ws->LU, nd * nd);
+  ALLOC(ws->LU, nd * nd + nd); /* the warm check keeps its right-hand side as one more column */
   ALLOC(ws->perm, nd);
   ALLOC(ws->Dn, nd);
   ALLOC(ws->Di, nd * nd);
@@ -244,22 +260,19 @@ static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
   }
 }
 
-/* w = M z + q, and absrow_i = sum_j |M_ij z_j| + |q_i| (for the tolerance). */
+/* w = M z + q, and (sparse M only; NULL for dense) absrow_i = sum_j
+ * |M_ij z_j| + |q_i| (for the tolerance). */
 static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
   int N = P->N;
-  for (int i = 0; i < N; i++) {
-    w[i] = P->q[i];
-    absrow[i] = fabs(P->q[i]);
-  }
+  memcpy(w, P->q, sizeof *w * (size_t)N);
+  if (absrow)
+    for (int i = 0; i < N; i++) absrow[i] = fabs(P->q[i]);
   for (int j = 0; j < N; j++) {
     double zj = z[j];
     if (zj == 0.0) continue;
     if (P->Mc) {
       const double *m = P->Mc + (size_t)j * N;
-      for (int i = 0; i < N; i++) {
-        w[i] += m[i] * zj;
-        absrow[i] += fabs(m[i] * zj);
-      }
+      for (int i = 0; i < N; i++) w[i] += m[i] * zj;
     } else {
       for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) {
         w[P->Mi[k]] += P->Mx[k] * zj;
@@ -510,7 +523,7 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
 }
 
 /* col = B^-1 a_v */
-static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
+HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const prob *P = ws->P;
   int N = P->N;
   if (ws->sparse) {
@@ -520,7 +533,22 @@ static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   }
   int c = var_mcol(P, v);
   const double *Bi = ws->Binv;
-  if (c >= 0) {
+  if (c >= 0 && !P->Mc) {
+    /* M in compressed columns (a cold start needs no dense copy): its
+     * entries, repeated rows adding up as they should */
+    memset(col, 0, sizeof *col * (size_t)N);
+    const unsigned char *unit = ws->unit;
+    for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) {
+      int k = P->Mi[t];
+      double mk = -P->Mx[t];
+      if (unit[k]) {
+        col[k] += mk;
+        continue;
+      }
+      const double *b = Bi + (size_t)k * N;
+      for (int p = 0; p < N; p++) col[p] += b[p] * mk;
+    }
+  } else if (c >= 0) {
     int cnt;
     const int *di = dense_col_pattern(ws, c, &cnt);
     const double *m = P->Mc + (size_t)c * N;
@@ -633,7 +661,7 @@ static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const doubl
 }
 
 /* Pivot the entering variable v in at position r with column col. */
-static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
+HOT_ALIGN static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
   int N = ws->P->N;
   double t = ws->xB[r] / col[r];
   double *x = ws->xB;
@@ -702,15 +730,14 @@ static void perturb(wham_lcp_workspace *ws, double scale) {
 
 /* Run Lemke from the current factored basis with xB computed. Returns an
  * outcome (>= 0) or a negative status. */
-static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
+HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   int z0 = nf + 2 * n;
   double *xB = ws->xB, *col = ws->col, *rat = ws->rat;
   /* Free variables start basic at positions 0..nf-1 and never leave, so
    * the ratio tests run over positions nf..N-1 only. */
-  double qscale = 1.0;
-  for (int i = 0; i < N; i++) qscale = dmax(qscale, fabs(P->q[i]));
+  double qscale = ws->qscale;
   double feas = ws->zero_tol * qscale;
   ws->snap = SNAP_REL * qscale;
   for (int p = 0; p < N; p++)
@@ -828,8 +855,11 @@ static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
 
 /* z (N) from the basic solution; w = M z + q; the residual. */
 /* Returns the residual; *rel_out receives the worst row residual relative
- * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms. */
-static double extract(wham_lcp_workspace *ws, double *rel_out) {
+ * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms, among the
+ * rows whose residual exceeds tol (a row within tol is within it relative
+ * to its terms too, so rel <= tol either way; on a dense M the terms are
+ * summed for those rows only). */
+static double extract(wham_lcp_workspace *ws, double tol, double *rel_out) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   double *z = ws->zf;
@@ -839,13 +869,23 @@ static double extract(wham_lcp_workspace *ws, double *rel_out) {
     if (v < nf) z[v] = ws->xB[p];
     else if (v >= nf + n && v < nf + 2 * n) z[v - n] = dmax(ws->xB[p], 0.0);
   }
-  prob_matvec(P, z, ws->wf, ws->absrow);
+  int dense = P->Mc != NULL;
+  prob_matvec(P, z, ws->wf, dense ? NULL : ws->absrow);
   double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
     double w = ws->wf[i];
     double r = i < nf ? fabs(w) : fabs(dmin(z[i], w));
     if (!(r <= res)) res = r; /* NaN propagates */
-    double ri = r / (1.0 + ws->absrow[i]);
+    if (r <= tol) continue;
+    double a;
+    if (dense) {
+      a = fabs(P->q[i]);
+      for (int j = 0; j < N; j++)
+        if (z[j] != 0.0) a += fabs(P->Mc[(size_t)j * N + i] * z[j]);
+    } else {
+      a = ws->absrow[i];
+    }
+    double ri = r / (1.0 + a);
     if (!(ri <= rel)) rel = ri;
   }
   if (rel_out) *rel_out = rel;
@@ -912,13 +952,13 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
   if (out < 0) return out;
   if (out != WHAM_LCP_SOLVED) return out;
   double rel;
-  double res = extract(ws, &rel);
+  double res = extract(ws, tol, &rel);
   if (ws->perturbed || !(rel <= tol)) {
     int f = refine(ws);
     if (f < 0) return f;
     *refined = 1;
     if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
-    res = extract(ws, &rel);
+    res = extract(ws, tol, &rel);
   }
   *res_out = res;
   return rel <= tol ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
@@ -936,97 +976,217 @@ static void report_init(wham_lcp_report *rep) {
   rep->residual = NAN;
 }
 
+/* y -= a x over n entries (distinct arrays) */
+static inline void axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
+  for (int i = 0; i < n; i++) y[i] -= x[i] * a;
+}
+
+/* 1 when every one of the cnt numbers is finite. v - v is 0 for every
+ * finite v and NaN otherwise; four sums of them check every entry without a
+ * branch. */
+static int all_finite_flat(const double *m, size_t cnt) {
+  double pr[4] = {0, 0, 0, 0};
+  size_t t = 0;
+  for (; t + 4 <= cnt; t += 4) {
+    pr[0] += m[t] - m[t];
+    pr[1] += m[t + 1] - m[t + 1];
+    pr[2] += m[t + 2] - m[t + 2];
+    pr[3] += m[t + 3] - m[t + 3];
+  }
+  for (; t < cnt; t++) pr[0] += m[t] - m[t];
+  double s = pr[0] + pr[1] + pr[2] + pr[3];
+  return s == 0.0;
+}
+
+/* The column-major copy of a row-major M, made on the first need. */
+static void dense_need_mc(wham_lcp_workspace *ws) {
+  const double *M = ws->mc_src;
+  if (!M) return;
+  int N = ws->P->N;
+  double *Mc = ws->Mc;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = M[(size_t)i * N + j];
+  ws->mc_src = NULL;
+}
+
 /* The warm check of a complementary basis on the dense back end, by its
  * principal block alone: with J the rows whose free or z variable is basic,
  * z_J = -M_JJ^-1 q_J and w = M z + q. Returns 1 when that is the answer
- * (xB, zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3. */
-static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+ * (zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3, and
+ * it reads M where it is: the caller's row-major array before the
+ * column-major copy is made, so that an accepted warm start makes none. */
+HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf;
   int *J = ws->cand, k = 0;
-  for (int p = 0; p < N; p++)
-    if (p < nf || ws->head[p] != p) J[k++] = p;
-  double *A = ws->LU, *b = ws->tmp;
-  double am[2] = {0, 0};
+  for (int p = 0; p < N; p++) {
+    J[k] = p; /* branch-free: the slot is kept only for a basic free or z */
+    k += p < nf || ws->head[p] != p;
+  }
+  /* entry (i, j) of M is src[i * rs + j * cs] */
+  const double *src = ws->mc_src ? ws->mc_src : P->Mc;
+  size_t rs = ws->mc_src ? (size_t)N : 1, cs = ws->mc_src ? 1 : (size_t)N;
+  double *A = ws->LU;
+  /* the block and its largest magnitude, from the rows' offsets in src */
+  int *off = ws->perm;
+  for (int r = 0; r < k; r++) off[r] = J[r] * (int)rs;
+  double am0 = 0, am1 = 0;
   for (int c = 0; c < k; c++) {
-    const double *m = P->Mc + (size_t)J[c] * N;
-    for (int r = 0; r < k; r++) {
-      double v = m[J[r]];
-      A[(size_t)c * k + r] = v;
-      am[r & 1] = dmax(am[r & 1], fabs(v));
+    const double *m = src + (size_t)J[c] * cs;
+    double *ac = A + (size_t)c * k;
+    int r = 0;
+    for (; r + 2 <= k; r += 2) {
+      double v0 = m[off[r]], v1 = m[off[r + 1]];
+      ac[r] = v0;
+      ac[r + 1] = v1;
+      am0 = dmax(am0, fabs(v0));
+      am1 = dmax(am1, fabs(v1));
+    }
+    if (r < k) {
+      double v0 = m[off[r]];
+      ac[r] = v0;
+      am0 = dmax(am0, fabs(v0));
     }
   }
+  double amax = dmax(am0, am1);
+  /* b = -q_J as column k of A */
+  double *b = A + (size_t)k * k;
   for (int r = 0; r < k; r++) b[r] = -P->q[J[r]];
-  /* Gaussian elimination with partial pivoting, column-major A: the
-   * multipliers stored in column c, then each later column updated as a
-   * contiguous axpy */
-  double amax = dmax(am[0], am[1]);
+  /* Gaussian elimination with partial pivoting on column-major [A b], the
+   * multipliers not kept: each later column updated as a contiguous axpy,
+   * the next column's pivot found during its update */
+  int piv = 0;
+  double big = 0;
+  for (int r = 0; r < k; r++) {
+    double a = fabs(A[r]);
+    piv = a > big ? r : piv;
+    big = a > big ? a : big;
+  }
+  double tiny = 1e-13 * amax;
+  double *dinv = ws->row2; /* the pivots' reciprocals: the back substitution multiplies */
   for (int c = 0; c < k; c++) {
     double *ac = A + (size_t)c * k;
-    int piv = c;
-    double big = fabs(ac[c]);
-    for (int r = c + 1; r < k; r++) {
-      double a = fabs(ac[r]);
-      piv = a > big ? r : piv;
-      big = a > big ? a : big;
-    }
-    if (!(big > 1e-13 * amax)) return 0;
-    if (piv != c) {
-      for (int t = c; t < k; t++) {
+    if (!(big > tiny)) return 0;
+    if (piv != c)
+      for (int t = c; t <= k; t++) {
         double x = A[(size_t)t * k + c];
         A[(size_t)t * k + c] = A[(size_t)t * k + piv];
         A[(size_t)t * k + piv] = x;
       }
-      double x = b[c]; b[c] = b[piv]; b[piv] = x;
-    }
     double inv = 1.0 / ac[c];
-    for (int r = c + 1; r < k; r++) ac[r] *= inv;
-    double bc = b[c];
-    for (int r = c + 1; r < k; r++) b[r] -= ac[r] * bc;
-    for (int t = c + 1; t < k; t++) {
+    dinv[c] = inv;
+    if (c + 1 < k) {
+      /* two independent maxima keep the search off the update's path; the
+       * pivot is the first row that attains their maximum */
+      double *an = ac + k;
+      double f = an[c] * inv, b0 = 0, b1 = 0;
+      int r = c + 1;
+      for (; r + 2 <= k; r += 2) {
+        double a0 = an[r] - ac[r] * f, a1 = an[r + 1] - ac[r + 1] * f;
+        an[r] = a0;
+        an[r + 1] = a1;
+        b0 = dmax(b0, fabs(a0));
+        b1 = dmax(b1, fabs(a1));
+      }
+      if (r < k) {
+        double a0 = an[r] - ac[r] * f;
+        an[r] = a0;
+        b0 = dmax(b0, fabs(a0));
+      }
+      big = dmax(b0, b1);
+      piv = c + 1;
+      for (r = c + 1; r < k; r++)
+        if (fabs(an[r]) == big) {
+          piv = r;
+          break;
+        }
+    }
+    for (int t = c + 2; t <= k; t++) {
       double *at = A + (size_t)t * k;
-      double f = at[c];
+      double f = at[c] * inv;
       if (f == 0.0) continue;
-      for (int r = c + 1; r < k; r++) at[r] -= ac[r] * f;
+      axpy_neg(at + c + 1, ac + c + 1, f, k - c - 1);
     }
   }
   for (int c = k - 1; c >= 0; c--) {
-    double x = b[c] / A[(size_t)c * k + c];
+    double x = b[c] * dinv[c];
     b[c] = x;
-    const double *ac = A + (size_t)c * k;
-    for (int r = 0; r < c; r++) b[r] -= ac[r] * x;
+    axpy_neg(b, A + (size_t)c * k, x, c);
   }
   /* z on J is the candidate; every other basic value is w = M z + q */
-  double *z = ws->zf;
-  memset(z, 0, sizeof *z * (size_t)N);
-  for (int c = 0; c < k; c++) z[J[c]] = b[c];
-  double qs = 1.0, zmin = 0;
-  for (int p = 0; p < N; p++) qs = dmax(qs, fabs(P->q[p]));
+  double zmin = 0;
   for (int c = 0; c < k; c++)
     if (J[c] >= nf) zmin = dmin(zmin, b[c]);
-  double feas = ws->zero_tol * qs;
+  double feas = ws->zero_tol * ws->qscale;
   if (!(zmin >= -feas)) return 0;
   for (int c = 0; c < k; c++)
-    if (J[c] >= nf) z[J[c]] = dmax(b[c], 0.0);
-  prob_matvec(P, z, ws->wf, ws->absrow);
+    if (J[c] >= nf) b[c] = dmax(b[c], 0.0);
+  double *z = ws->zf, *w = ws->wf;
+  memset(z, 0, sizeof *z * (size_t)N);
+  for (int c = 0; c < k; c++) z[J[c]] = b[c];
+  int all_entries = 0; /* every entry of M entered w (0 * Inf is NaN) */
+  if (ws->mc_src && 2 * k < N) {
+    for (int i = 0; i < N; i++) {
+      const double *mi = src + (size_t)i * N;
+      double s = P->q[i];
+      for (int c = 0; c < k; c++) s += mi[J[c]] * b[c];
+      w[i] = s;
+    }
+  } else if (ws->mc_src) {
+    all_entries = 1;
+    /* z is dense enough for whole rows (its zeros add nothing) */
+    for (int i = 0; i < N; i++) {
+      const double *mi = src + (size_t)i * N;
+      double s0 = 0, s1 = 0;
+      int j = 0;
+      for (; j + 2 <= N; j += 2) {
+        s0 += mi[j] * z[j];
+        s1 += mi[j + 1] * z[j + 1];
+      }
+      if (j < N) s0 += mi[j] * z[j];
+      w[i] = P->q[i] + (s0 + s1);
+    }
+  } else {
+    memcpy(w, P->q, sizeof *w * (size_t)N);
+    for (int c = 0; c < k; c++) {
+      const double *m = src + (size_t)J[c] * N;
+      double zc = b[c];
+      for (int i = 0; i < N; i++) w[i] += m[i] * zc;
+    }
+  }
   double wmin = 0;
   for (int p = nf; p < N; p++)
-    if (ws->head[p] == p) wmin = dmin(wmin, ws->wf[p]);
+    if (ws->head[p] == p) wmin = dmin(wmin, w[p]);
   if (!(wmin >= -feas)) return 0;
-  for (int p = 0; p < N; p++) ws->xB[p] = ws->head[p] == p && p >= nf ? ws->wf[p] : z[p];
-  double r = 0;
+  /* each row's residual against the size of its terms, |q_i| + sum_j
+   * |M_ij z_j|, which is summed only for a row whose residual exceeds tol */
+  double r = 0, fin = 0;
   int ok = 1;
   for (int i = 0; i < N; i++) {
-    double w = ws->wf[i];
-    double ri = i < nf ? fabs(w) : fabs(dmin(z[i], w));
+    double wi = w[i];
+    fin += wi - wi; /* NaN once some w_i is not finite */
+    double ri = i < nf ? fabs(wi) : fabs(dmin(z[i], wi));
     if (!(ri <= r)) r = ri;
-    ok &= ri <= tol * (1.0 + ws->absrow[i]);
+    if (!(ri <= tol)) {
+      double a = fabs(P->q[i]);
+      for (int c = 0; c < k; c++) a += fabs(src[(size_t)i * rs + (size_t)J[c] * cs] * b[c]);
+      ok &= ri <= tol * (1.0 + a);
+    }
   }
   *res = r;
+  ok &= fin == 0.0;
+  /* with every entry of M in a finite w, M is finite: an Inf or NaN times
+   * z_j, zero or not, is not */
+  if (ok && ws->m_unchecked && !all_entries) ok = all_finite_flat(ws->mc_src, (size_t)N * (size_t)N);
+  if (ok) ws->m_unchecked = 0;
   return ok;
 }
 
-/* The solve on the internal problem P (already validated). */
+/* solve_prob's answer when a deferred check finds a NaN or Inf in M */
+#define LATE_BAD_INPUT ((wham_status)1)
+
+/* The solve on the internal problem P (validated, but for M's finiteness
+ * while ws->m_unchecked). */
 static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                               const int *basis_in, wham_lcp_report *rep) {
   int N = P->N, nf = P->nf, n = P->n;
@@ -1038,6 +1198,16 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
   ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
   ws->eta.count = 0;
+  double qm[4] = {1.0, 1.0, 1.0, 1.0};
+  int i4 = 0;
+  for (; i4 + 4 <= N; i4 += 4) {
+    qm[0] = dmax(qm[0], fabs(P->q[i4]));
+    qm[1] = dmax(qm[1], fabs(P->q[i4 + 1]));
+    qm[2] = dmax(qm[2], fabs(P->q[i4 + 2]));
+    qm[3] = dmax(qm[3], fabs(P->q[i4 + 3]));
+  }
+  for (; i4 < N; i4++) qm[0] = dmax(qm[0], fabs(P->q[i4]));
+  ws->qscale = dmax(dmax(qm[0], qm[1]), dmax(qm[2], qm[3]));
   rep->backend_used = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
   int max_piv = opt->max_pivots > 0 ? opt->max_pivots : (50 * N > 5000 ? 50 * N : 5000);
   double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
@@ -1058,7 +1228,12 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       f = 1; /* skip the general check below */
       ws->refactors++;
     } else if (!sparse) {
+      if (ws->m_unchecked) {
+        if (!all_finite_flat(ws->mc_src, (size_t)N * (size_t)N)) return LATE_BAD_INPUT;
+        ws->m_unchecked = 0;
+      }
       /* the check needs only an LU; the inverse only if Lemke continues */
+      dense_need_mc(ws);
       ws->refactors++;
       ws->since_refactor = 0;
       f = dense_lu(ws);
@@ -1072,13 +1247,11 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     }
     if (f < 0) return (wham_status)f;
     if (f == 0 && out != WHAM_LCP_SOLVED) {
-      double qs = 1.0;
-      for (int i = 0; i < N; i++) qs = dmax(qs, fabs(P->q[i]));
       double xmin = 0;
       for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
-      if (xmin >= -ws->zero_tol * qs) {
+      if (xmin >= -ws->zero_tol * ws->qscale) {
         double rel;
-        res = extract(ws, &rel);
+        res = extract(ws, tol, &rel);
         if (rel <= tol) out = WHAM_LCP_SOLVED;
       }
       if (out != WHAM_LCP_SOLVED) {
@@ -1103,6 +1276,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
    * proves infeasibility only for copositive-plus M) other covering vectors. */
   int retries = opt->ray_retries >= 0 ? opt->ray_retries : 0;
   int do_cold = out < 0, numerics_retry = 0;
+  if (do_cold) dense_need_mc(ws);
   for (int k = 0; do_cold && k <= retries; k++) {
     ws->has_ray = 0;
     set_cold_basis(ws);
@@ -1111,12 +1285,9 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     ws->eta.count = 0;
     int q_feasible = 0;
     if (nf == 0 && k == 0) {
-      double qs = 1.0, qmin = 0;
-      for (int i = 0; i < N; i++) {
-        qs = dmax(qs, fabs(P->q[i]));
-        qmin = dmin(qmin, P->q[i]);
-      }
-      q_feasible = qmin >= -ws->zero_tol * qs;
+      double qmin = 0;
+      for (int i = 0; i < N; i++) qmin = dmin(qmin, P->q[i]);
+      q_feasible = qmin >= -ws->zero_tol * ws->qscale;
     }
     if (q_feasible) {
       /* q >= 0: z = 0 is the answer, no factorization needed */
@@ -1259,25 +1430,31 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   wham_lcp_options dflt = wham_lcp_options_default();
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
+  ws->mc_src = NULL;
+  ws->m_unchecked = 0;
   if (p->n < 0 || p->nfree < 0 || !p->q || (!p->M && !(p->Mp && p->Mi && p->Mx)) || (p->M && p->Mp)) {
     return WHAM_OK; /* outcome bad_input */
   }
   int N = p->n + p->nfree;
   if (N > ws->n_max) return WHAM_ERR_LIMIT;
-  if (!all_finite(p->q, (size_t)N)) return WHAM_OK;
+  if (!all_finite_flat(p->q, (size_t)N)) return WHAM_OK;
   if (p->Mp && !csc_ok(N, p->Mp, p->Mi, p->Mx)) return WHAM_OK;
   long nnz = 0;
   int transposed = 0;
   if (p->M) {
-    /* one pass: finiteness, nonzeros, and (when it fits) the column-major copy */
-    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE;
+    /* one pass: finiteness, nonzeros, and (when it fits) the column-major
+     * copy; a warm start leaves the copy until it needs it */
+    int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE && !basis_in;
     /* v - v is 0 for every finite v and NaN otherwise; four sums of them
      * check every entry without a branch. The nonzeros matter only where
      * the back end depends on the density. */
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
                 (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
     double pr[4] = {0, 0, 0, 0};
-    for (int i = 0; i < N; i++) {
+    /* a warm start on the dense back end leaves the check to the solve
+     * (see m_unchecked) */
+    if (!fits && !count) ws->m_unchecked = 1;
+    for (int i = 0; i < N && !ws->m_unchecked; i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
       if (fits) {
@@ -1325,15 +1502,19 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   if (!sparse) {
     double *Mc = ws->Mc;
     if (p->M) {
-      if (!transposed)
-        for (int i = 0; i < N; i++)
-          for (int j = 0; j < N; j++) Mc[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+      if (!transposed) ws->mc_src = p->M; /* copied by dense_need_mc */
+      P.Mc = Mc;
+    } else if (!basis_in) {
+      /* a cold start reads compressed columns as they are */
+      P.Mp = p->Mp;
+      P.Mi = p->Mi;
+      P.Mx = p->Mx;
     } else {
       memset(Mc, 0, sizeof *Mc * (size_t)N * (size_t)N);
       for (int j = 0; j < N; j++)
         for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) Mc[(size_t)j * N + p->Mi[k]] += p->Mx[k];
+      P.Mc = Mc;
     }
-    P.Mc = Mc;
     dense_pattern_reset(ws, N); /* each column's is made on its first use */
   } else if (p->Mp) {
     P.Mp = p->Mp;
@@ -1363,6 +1544,10 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     P.Mx = ws->Sx;
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
+  if (st == LATE_BAD_INPUT) {
+    report_init(rep);
+    return WHAM_OK; /* outcome bad_input */
+  }
   if (st != WHAM_OK) {
     rep->outcome = WHAM_LCP_SINGULAR_BASIS;
     copy_out(ws, &P, z, w, basis_out, 0);
@@ -1381,6 +1566,8 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   wham_lcp_options dflt = wham_lcp_options_default();
   if (!opt) opt = &dflt;
   ws->has_ray = 0;
+  ws->mc_src = NULL;
+  ws->m_unchecked = 0;
   int nf = p->nf, n = p->n;
   if (nf < 0 || n < 0) return WHAM_OK;
   if ((nf > 0 && (!p->A || !p->a)) || (n > 0 && (!p->B || !p->b)) || (nf > 0 && n > 0 && (!p->C || !p->D)))

@@ -3,7 +3,8 @@
  *
  *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small]
  *
- * --small runs only the classes with n <= 20 (one polygon, the sliding box).
+ * --small runs only the classes with n <= 20 (one polygon, the sliding box,
+ * the stack and the chain of one box).
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
@@ -11,7 +12,8 @@
  * when FC2D_DIR holds Siconos' granular-flow files, those steps turned into
  * Stewart-Trinkle LCPs. Every answer of either solver is checked here with
  * the natural-map residual; "ok" counts answers that pass, "claimed" the
- * ones a solver reported as solved. Times are medians in microseconds. */
+ * ones a solver reported as solved. Times are medians in microseconds, each
+ * call's time less the clock's own cost (the median empty interval). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +37,10 @@ static double now_us(void) {
   return 1e6 * (double)t.tv_sec + 1e-3 * (double)t.tv_nsec;
 }
 
+/* The clock's own cost in one timed interval (microseconds): the median of
+ * empty intervals, taken off every timed call of either solver. */
+static double clock_cost;
+
 static int cmpd(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -44,6 +50,22 @@ static double median(double *v, int k) {
   if (k <= 0) return NAN;
   qsort(v, (size_t)k, sizeof *v, cmpd);
   return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
+
+static void measure_clock_cost(void) {
+  enum { K = 10001 };
+  static double t[K];
+  for (int k = 0; k < K; k++) {
+    double t0 = now_us();
+    t[k] = now_us() - t0;
+  }
+  clock_cost = median(t, K);
+}
+
+/* A timed interval less the clock's cost, never below zero. */
+static double net_us(double t0) {
+  double d = now_us() - t0 - clock_cost;
+  return d > 0 ? d : 0;
 }
 
 /* A problem in both storages. */
@@ -116,7 +138,7 @@ static wham_lcp_outcome run_wham(wham_lcp_workspace *ws, const prob *p, wham_lcp
   for (int k = 0; k < reps; k++) {
     double t0 = now_us();
     wham_lcp_solve(ws, &lp, &o, basis_in, z, NULL, basis_out, &r);
-    t[k] = now_us() - t0;
+    t[k] = net_us(t0);
   }
   *us = median(t, reps);
   free(t);
@@ -142,7 +164,7 @@ static int run_siconos(const prob *p, double *z, int reps, double *us) {
     memset(z, 0, sizeof *z * (size_t)n);
     double t0 = now_us();
     lcp_lexicolemke(&lcp, z, w, &info, opt);
-    t[k] = now_us() - t0;
+    t[k] = net_us(t0);
   }
   *us = median(t, reps);
   free(t);
@@ -170,15 +192,17 @@ static void print_row(const char *cls, int n, int nnz, stats *w, stats *s, int h
   if (have_s && s->problems > 0) {
     double st = median(s->t, s->nt);
     snprintf(sok, sizeof sok, "%d/%d", s->ok, s->claimed);
-    snprintf(sus, sizeof sus, "%.1f", st);
-    snprintf(ratio, sizeof ratio, "%.1f", st / wt);
+    snprintf(sus, sizeof sus, st < 10 ? "%.2f" : "%.1f", st);
+    snprintf(ratio, sizeof ratio, "%.2f", st / wt);
   } else {
     snprintf(sok, sizeof sok, "not run");
     snprintf(sus, sizeof sus, "-");
     snprintf(ratio, sizeof ratio, "-");
   }
-  printf("%-22s %6d %8d %5d | %-7s %6d %5d %9.1f | %-14s %9s | %7s\n", cls, n, nnz, w->problems, wok, w->rays,
-         w->runs ? w->pivots_sum / w->runs : 0, wt, sok, sus, ratio);
+  char wus[32];
+  snprintf(wus, sizeof wus, wt < 10 ? "%.2f" : "%.1f", wt);
+  printf("%-22s %6d %8d %5d | %-7s %6d %5d %9s | %-14s %9s | %7s\n", cls, n, nnz, w->problems, wok, w->rays,
+         w->runs ? w->pivots_sum / w->runs : 0, wus, sok, sus, ratio);
   fflush(stdout);
 }
 
@@ -575,6 +599,9 @@ int main(int argc, char **argv) {
     else fc2d = argv[a];
   }
   int reps = quick ? 5 : 21;
+  measure_clock_cost();
+  printf("times are net of the clock's own cost, %.1f ns per timed call (the median of 10,001 empty intervals)\n",
+         1e3 * clock_cost);
   print_header();
   if (fc2d && only_fc2d) {
     bench_fc2d(fc2d, quick ? 100 : 3000);
@@ -583,7 +610,12 @@ int main(int argc, char **argv) {
   bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_slide(quick ? 200 : 1000, reps);
-  if (small) return 0;
+  if (small) {
+    /* the other n = 16 classes: one box of the stacks and chains */
+    bench_class("stack K=1", gen_stack, 1, 20, reps, WHAM_LCP_BACKEND_AUTO, 1600);
+    bench_class("chain K=1", gen_chain, 1, 20, reps, WHAM_LCP_BACKEND_AUTO, 1600);
+    return 0;
+  }
   static const int Ks[] = {1, 10, 100, 1000};
   for (int i = 0; i < 4; i++) {
     int K = Ks[i];
