@@ -417,7 +417,7 @@ static wham_status get_nums(ctx *c, const node *n, const char *path, int k, cons
     return fail(c, WHAM_ERR_INVALID_SCENE, n->line, "%s: expected a list of %d numbers %s, found %d item%s", path, k,
                 shape, n->n, n->n == 1 ? "" : "s");
   for (int i = 0; i < k; i++) {
-    char sub[96];
+    char sub[128];
     snprintf(sub, sizeof sub, "%s[%d]", path, i);
     wham_status st = get_num(c, n->kid[i], sub, &out[i]);
     if (st) return st;

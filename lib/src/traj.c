@@ -710,7 +710,7 @@ static wham_status search_dyn(wham_traj *tr, wham_sim **sims, wham_dyn_workspace
      * the first contact that rolls there */
     const wham_traj_options *o = &tr->opt;
     for (int m = 0; m < o->mu_samples; m++) {
-      double mu = o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1), err;
+      double mu = o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1), err = INFINITY;
       bool rolled;
       int rs = -1;
       wham_contact rc;

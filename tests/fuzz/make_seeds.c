@@ -59,9 +59,9 @@ static void seed(const wham_msg_type *type, const void *msg) {
   written[i] = 1;
 }
 
-static void put(const char *channel, const wham_msg_type *type, const void *msg) {
-  /* a state seed with contacts covers more of the decoder */
-  if (type != &wham_msg_state || ((const wham_state_t *)msg)->num_contacts > 0) seed(type, msg);
+/* msg into the log, and into the corpus too when as_seed */
+static void put(const char *channel, const wham_msg_type *type, const void *msg, bool as_seed) {
+  if (as_seed) seed(type, msg);
   void *buf;
   size_t len;
   if (wham_msg_encode(type, msg, &buf, &len) != WHAM_OK) die("cannot encode a message");
@@ -96,7 +96,7 @@ int main(int argc, char **argv) {
   if (!out_log) die(path);
 
   wham_scene_t sm = {utime, s.name, (char *)scene_path, text};
-  put(WHAM_CHANNEL_SCENE, &wham_msg_scene, &sm);
+  put(WHAM_CHANNEL_SCENE, &wham_msg_scene, &sm, true);
 
   wham_plan_options po = wham_plan_options_from_scene(&s);
   wham_planner *p = NULL;
@@ -111,7 +111,7 @@ int main(int argc, char **argv) {
     seed(&wham_msg_subgoal, &pm.subgoals[pm.num_subgoals - 1]);
     seed(&wham_msg_config, &pm.subgoals[pm.num_subgoals - 1].config);
   }
-  put(WHAM_CHANNEL_PLAN, &wham_msg_plan, &pm);
+  put(WHAM_CHANNEL_PLAN, &wham_msg_plan, &pm, true);
 
   wham_traj *tr = NULL;
   wham_traj_report trr;
@@ -121,7 +121,7 @@ int main(int argc, char **argv) {
   tm.utime = utime;
   int all = tm.num_samples;
   if (tm.num_samples > TRAJ_SAMPLES) tm.num_samples = TRAJ_SAMPLES;
-  put(WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &tm);
+  put(WHAM_CHANNEL_TRAJECTORY, &wham_msg_trajectory, &tm, true);
   tm.num_samples = all;
   wham_convert_trajectory_release(&tm);
 
@@ -129,7 +129,7 @@ int main(int argc, char **argv) {
   char hello_msg[96];
   snprintf(hello_msg, sizeof hello_msg, "stepping mu=%.17g dt=%.17g", so.mu, so.dt);
   wham_status_t hello = {utime, (char *)"wham-plant", 1, WHAM_STATUS_T_STATE_RUNNING, 0, hello_msg, 0};
-  put(WHAM_CHANNEL_STATUS, &wham_msg_status, &hello);
+  put(WHAM_CHANNEL_STATUS, &wham_msg_status, &hello, true);
   wham_sim *sim = wham_sim_create(&s, &so, NULL);
   if (!sim) die("no plant");
   int k = 0;
@@ -144,7 +144,7 @@ int main(int argc, char **argv) {
     sm2.utime = utime;
     sm2.last_command_tick = k - 1;
     if (nc > 0) seed(&wham_msg_contact, &cm[0]);
-    put(WHAM_CHANNEL_STATE, &wham_msg_state, &sm2);
+    put(WHAM_CHANNEL_STATE, &wham_msg_state, &sm2, sm2.num_contacts > 0); /* a state seed with contacts covers more of the decoder */
     if (k == ticks) break;
     wham_traj_command c;
     if (wham_traj_control(tr, &s, st.t, st.q.theta, st.theta_dot, &c) != WHAM_OK) die("controller");
@@ -152,12 +152,12 @@ int main(int argc, char **argv) {
                           (int8_t)c.vel_finger};
     cmd.theta_ref[c.vel_finger] = c.theta_ref;
     cmd.theta_dot_ref[c.vel_finger] = c.theta_dot_ref;
-    put(WHAM_CHANNEL_COMMAND, &wham_msg_command, &cmd);
+    put(WHAM_CHANNEL_COMMAND, &wham_msg_command, &cmd, true);
     if (wham_sim_step(sim, c.tau) != WHAM_OK) die("plant step");
   }
   wham_sim_destroy(sim);
   wham_status_t bye = {utime, (char *)"wham-trajectory", 1, WHAM_STATUS_T_STATE_DONE, k, (char *)"run over", 1};
-  put(WHAM_CHANNEL_STATUS, &wham_msg_status, &bye);
+  put(WHAM_CHANNEL_STATUS, &wham_msg_status, &bye, true);
   lcm_eventlog_destroy(out_log);
   wham_convert_plan_release(&pm);
   wham_traj_destroy(tr);
