@@ -19,6 +19,7 @@
 #include "wham_channels.h"
 #include "wham_msg.h"
 #include "wham_node.h"
+#include "tmpdir.h"
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
 
@@ -86,106 +87,102 @@ static void slurp_into(const char *path, char *buf, size_t n) {
   fclose(f);
 }
 
-START_TEST(serves_until_end_of_run) {
+/* One wham-planner process on its own private URL, with this test listening
+ * for its plans and its stderr in a temporary directory. */
+typedef struct planner_run {
+  lcm_t *lcm;
+  lcm_subscription_t *sub;
+  heard h;
+  pid_t pid;
+  char dir[128];
+  char err_path[200];
+} planner_run;
+
+static void run_start(planner_run *r, bool once, const char *tag) {
+  memset(r, 0, sizeof *r);
   char url[160];
   ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
   char err[256];
-  lcm_t *lcm = wham_node_lcm_create(url, err, sizeof err);
-  ck_assert_msg(lcm != NULL, "%s", err);
-  heard h = {0, false};
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_PLAN, on_plan, &h);
-  char ep[] = "/tmp/wham_test_planner_node_serve.err";
-  pid_t pid = start_planner(url, false, ep);
-  ck_assert_int_gt(pid, 0);
+  r->lcm = wham_node_lcm_create(url, err, sizeof err);
+  ck_assert_msg(r->lcm != NULL, "%s", err);
+  r->sub = lcm_subscribe(r->lcm, WHAM_CHANNEL_PLAN, on_plan, &r->h);
+  ck_assert_ptr_nonnull(tmpdir_make(r->dir, sizeof r->dir, "wham_test_planner_node", tag));
+  snprintf(r->err_path, sizeof r->err_path, "%s/planner.err", r->dir);
+  r->pid = start_planner(url, once, r->err_path);
+  ck_assert_int_gt(r->pid, 0);
+}
+
+/* Listen up to t seconds for the process to end (killed if it does not);
+ * its stderr into log. Whether it ended by itself; its exit code in *code. */
+static int run_end(planner_run *r, double t, int *code, char *log, size_t n) {
+  int ended = listen_for(r->lcm, r->pid, t, code);
+  if (!ended) {
+    kill(r->pid, SIGKILL);
+    waitpid(r->pid, NULL, 0);
+  }
+  slurp_into(r->err_path, log, n);
+  lcm_unsubscribe(r->lcm, r->sub);
+  lcm_destroy(r->lcm);
+  return ended;
+}
+
+START_TEST(serves_until_end_of_run) {
+  planner_run r;
+  run_start(&r, false, "serve");
+  lcm_t *lcm = r.lcm;
+  heard *h = &r.h;
   /* the plan comes again and again until a trajectory process has it */
-  wait_plans(lcm, &h, 2, 30.0);
-  ck_assert_int_ge(h.plans, 2);
-  ck_assert(h.found);
+  wait_plans(lcm, h, 2, 30.0);
+  ck_assert_int_ge(h->plans, 2);
+  ck_assert(h->found);
   say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
   int code = 0;
   /* acknowledged: it stays, and stops re-sending */
-  ck_assert_int_eq(listen_for(lcm, pid, 0.5, &code), 0);
-  int after_ack = h.plans;
-  ck_assert_int_eq(listen_for(lcm, pid, 0.5, &code), 0);
-  ck_assert_int_eq(h.plans, after_ack);
+  ck_assert_int_eq(listen_for(lcm, r.pid, 0.5, &code), 0);
+  int after_ack = h->plans;
+  ck_assert_int_eq(listen_for(lcm, r.pid, 0.5, &code), 0);
+  ck_assert_int_eq(h->plans, after_ack);
   /* a trajectory process that starts again is sent the plan */
   say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_STARTING, false);
-  wait_plans(lcm, &h, after_ack + 1, 5.0);
-  ck_assert_int_gt(h.plans, after_ack);
+  wait_plans(lcm, h, after_ack + 1, 5.0);
+  ck_assert_int_gt(h->plans, after_ack);
   say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
-  ck_assert_int_eq(listen_for(lcm, pid, 0.3, &code), 0);
+  ck_assert_int_eq(listen_for(lcm, r.pid, 0.3, &code), 0);
   /* the end of the run ends it, with exit 0 */
   say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_DONE, true);
-  int ended = listen_for(lcm, pid, 5.0, &code);
-  if (!ended) {
-    kill(pid, SIGKILL);
-    waitpid(pid, NULL, 0);
-  }
   char log[4096];
-  slurp_into(ep, log, sizeof log);
+  int ended = run_end(&r, 5.0, &code, log, sizeof log);
   ck_assert_msg(ended && code == 0, "ended %d code %d: %s", ended, code, log);
   ck_assert_msg(strstr(log, "served the plan to 1 later start(s)") != NULL, "%s", log);
-  lcm_unsubscribe(lcm, sub);
-  lcm_destroy(lcm);
 }
 END_TEST
 
 START_TEST(once_ends_at_the_acknowledgement) {
-  char url[160];
-  ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
-  char err[256];
-  lcm_t *lcm = wham_node_lcm_create(url, err, sizeof err);
-  ck_assert_msg(lcm != NULL, "%s", err);
-  heard h = {0, false};
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_PLAN, on_plan, &h);
-  char ep[] = "/tmp/wham_test_planner_node_once.err";
-  pid_t pid = start_planner(url, true, ep);
-  ck_assert_int_gt(pid, 0);
-  wait_plans(lcm, &h, 1, 30.0);
-  ck_assert_int_ge(h.plans, 1);
-  say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
+  planner_run r;
+  run_start(&r, true, "once");
+  wait_plans(r.lcm, &r.h, 1, 30.0);
+  ck_assert_int_ge(r.h.plans, 1);
+  say(r.lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
   int code = 0;
-  int ended = listen_for(lcm, pid, 5.0, &code);
-  if (!ended) {
-    kill(pid, SIGKILL);
-    waitpid(pid, NULL, 0);
-  }
   char log[4096];
-  slurp_into(ep, log, sizeof log);
+  int ended = run_end(&r, 5.0, &code, log, sizeof log);
   ck_assert_msg(ended && code == 0, "ended %d code %d: %s", ended, code, log);
   ck_assert_ptr_null(strstr(log, "served the plan"));
-  lcm_unsubscribe(lcm, sub);
-  lcm_destroy(lcm);
 }
 END_TEST
 
 START_TEST(serving_stops_cleanly_on_sigterm) {
-  char url[160];
-  ck_assert_int_eq(wham_node_private_url(url, sizeof url, NULL), WHAM_OK);
-  char err[256];
-  lcm_t *lcm = wham_node_lcm_create(url, err, sizeof err);
-  ck_assert_msg(lcm != NULL, "%s", err);
-  heard h = {0, false};
-  lcm_subscription_t *sub = lcm_subscribe(lcm, WHAM_CHANNEL_PLAN, on_plan, &h);
-  char ep[] = "/tmp/wham_test_planner_node_term.err";
-  pid_t pid = start_planner(url, false, ep);
-  ck_assert_int_gt(pid, 0);
-  wait_plans(lcm, &h, 1, 30.0);
-  say(lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
+  planner_run r;
+  run_start(&r, false, "term");
+  wait_plans(r.lcm, &r.h, 1, 30.0);
+  say(r.lcm, "wham-trajectory", WHAM_STATUS_T_STATE_RUNNING, false);
   int code = 0;
-  ck_assert_int_eq(listen_for(lcm, pid, 0.5, &code), 0);
-  kill(pid, SIGTERM);
-  int ended = listen_for(lcm, pid, 5.0, &code);
-  if (!ended) {
-    kill(pid, SIGKILL);
-    waitpid(pid, NULL, 0);
-  }
+  ck_assert_int_eq(listen_for(r.lcm, r.pid, 0.5, &code), 0);
+  kill(r.pid, SIGTERM);
   char log[4096];
-  slurp_into(ep, log, sizeof log);
+  int ended = run_end(&r, 5.0, &code, log, sizeof log);
   ck_assert_msg(ended && code == 0, "ended %d code %d: %s", ended, code, log);
   ck_assert_msg(strstr(log, "stopped by a signal") != NULL, "%s", log);
-  lcm_unsubscribe(lcm, sub);
-  lcm_destroy(lcm);
 }
 END_TEST
 
