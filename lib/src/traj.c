@@ -916,11 +916,12 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
   wham_traj_step_ranges *in = wham_malloc((size_t)n * sizeof *in);
   wham_traj_mode *mode = wham_malloc((size_t)n * sizeof *mode);
   wham_traj_mode *best_mode = wham_malloc((size_t)n * sizeof *best_mode);
+  double *keep = wham_malloc((size_t)n * sizeof *keep); /* quasi-static torques of a case-3 try */
   int max_iv = 256;
   wham_traj_interval *iv = wham_malloc((size_t)max_iv * sizeof *iv);
   wham_dyn_workspace *ws = wham_dyn_workspace_create();
   wham_sim *sims[16] = {0};
-  if (!in || !mode || !best_mode || !iv || !ws) {
+  if (!in || !mode || !best_mode || !keep || !iv || !ws) {
     st = WHAM_ERR_NO_MEMORY;
     goto out;
   }
@@ -1084,21 +1085,13 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
     c.first = a;
     c.last = b;
     c.dyn_case = 3;
-    double *keep = wham_malloc((size_t)(b - a + 1) * sizeof *keep);
-    if (!keep) {
-      st = WHAM_ERR_NO_MEMORY;
-      goto out;
-    }
     for (int i = a; i <= b; i++) {
-      keep[i - a] = tr->samples[i].tau_t;
+      keep[i] = tr->samples[i].tau_t;
       tr->samples[i].mode = WHAM_TRAJ_DYNAMIC;
       sample_ff(tr, i);
     }
     st = search_dyn(tr, sims, ws, &c, rep);
-    if (st != WHAM_OK) {
-      wham_free(keep);
-      goto out;
-    }
+    if (st != WHAM_OK) goto out;
     if (c.verified) {
       rep->static_failures -= b - a + 1;
       rep->static_rescued += b - a + 1;
@@ -1112,11 +1105,10 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
     } else {
       for (int i = a; i <= b; i++) {
         tr->samples[i].mode = WHAM_TRAJ_QUASI_STATIC;
-        tr->samples[i].tau_t = keep[i - a];
+        tr->samples[i].tau_t = keep[i];
         sample_ff(tr, i);
       }
     }
-    wham_free(keep);
     a = b + 1;
   }
   /* the mode intervals of the timeline */
@@ -1172,6 +1164,7 @@ out:
   wham_free(in);
   wham_free(mode);
   wham_free(best_mode);
+  wham_free(keep);
   wham_free(iv);
   return st;
 }
