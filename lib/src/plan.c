@@ -8,7 +8,18 @@
  * choices are used up is never picked again, and a run ends, at the latest,
  * when no Y has a choice left. NEW_SUBGOAL follows the motion through every
  * X_through (each one a new X subgoal, child of the previous) until a Y_new,
- * the goal or a stopping event. */
+ * the goal or a stopping event.
+ *
+ * The search runs in two passes. The first is the paper's, with every
+ * stretch stopping where eq. (4) gives the statics no sliding direction.
+ * When it has tried every choice without reaching the goal, the choices
+ * whose first stretch stopped singular at its very start are opened again
+ * and, from then on, every stretch takes wham_plan_options.degenerate_start
+ * (a start where the velocity finger acts on no contact to first order,
+ * such as the link's corner at the joint on an object edge flush with the
+ * link, is a second-order motion, not a blocked one). A search that
+ * reaches the goal in the first pass never sees the second, so its network
+ * is the paper's, bit for bit. */
 #include "plan_internal.h"
 
 #include <math.h>
@@ -27,6 +38,9 @@ struct wham_planner {
   wham_rng rng;
   wham_subgoal *sg;
   uint32_t *used;   /* per subgoal: bit k set when choice k is used or impossible */
+  uint32_t *retry;  /* per subgoal: choices whose first stretch stopped singular at its start */
+  wham_plan_options opt_first; /* opt without degenerate_start: the first pass's stretches */
+  bool second;      /* the second pass runs */
   int n, cap;
   int *ys;          /* ids of the Y subgoals */
   int n_ys;
@@ -51,6 +65,7 @@ wham_plan_options wham_plan_options_default(void) {
   o.max_travel = 2.0 * WHAM_PI;
   o.caging = true;
   o.v_torque_share = 0.0;
+  o.degenerate_start = 1e-4;
   o.goal_share = 1.0;
   o.progress = NULL;
   o.progress_user = NULL;
@@ -119,6 +134,9 @@ static wham_status add_subgoal(wham_planner *p, const wham_subgoal *g, int *id) 
     uint32_t *used = wham_realloc(p->used, (size_t)cap * sizeof *used);
     if (!used) return WHAM_ERR_NO_MEMORY;
     p->used = used;
+    uint32_t *retry = wham_realloc(p->retry, (size_t)cap * sizeof *retry);
+    if (!retry) return WHAM_ERR_NO_MEMORY;
+    p->retry = retry;
     int *ys = wham_realloc(p->ys, (size_t)cap * sizeof *ys);
     if (!ys) return WHAM_ERR_NO_MEMORY;
     p->ys = ys;
@@ -132,6 +150,7 @@ static wham_status add_subgoal(wham_planner *p, const wham_subgoal *g, int *id) 
   p->sg[i].id = i;
   p->sg[i].at_goal = wham_plan_goal_distance(&p->scene, &g->q) <= p->opt.goal_share;
   p->used[i] = 0;
+  p->retry[i] = 0;
   if (g->kind == WHAM_SUBGOAL_Y) {
     p->used[i] = impossible_choices(p, &p->sg[i]);
     p->ys[p->n_ys++] = i;
@@ -162,6 +181,7 @@ static void reset(wham_planner *p) {
   p->n_ys = 0;
   p->path_len = 0;
   p->goal_id = -1;
+  p->second = false;
   memset(&p->rep, 0, sizeof p->rep);
   p->rep.outcome = WHAM_PLAN_ITERATION_LIMIT;
   p->rep.closest_distance = INFINITY;
@@ -207,12 +227,14 @@ wham_status wham_planner_create(const wham_scene *s, const wham_plan_options *op
   wham_plan_options o = opt ? *opt : wham_plan_options_from_scene(s);
   if (o.max_iterations < 0 || o.max_subgoals < 1 || !(o.mu >= 0.0) || !(o.f_min > 0.0) ||
       !(o.step > 0.0) || !(o.angle_tol > 0.0) || !(o.gap_tol > 0.0) || !(o.rcond_min >= 0.0) ||
-      !(o.max_travel > 0.0) || !(o.goal_share > 0.0 && o.goal_share <= 1.0))
+      !(o.max_travel > 0.0) || !(o.degenerate_start >= 0.0) || !(o.goal_share > 0.0 && o.goal_share <= 1.0))
     return WHAM_ERR_INVALID_ARG;
   wham_planner *p = wham_calloc(1, sizeof *p);
   if (!p) return WHAM_ERR_NO_MEMORY;
   p->scene = *s;
   p->opt = o;
+  p->opt_first = o;
+  p->opt_first.degenerate_start = 0.0;
   reset(p);
   wham_status st = add_initial(p);
   if (st != WHAM_OK) {
@@ -227,6 +249,7 @@ void wham_planner_destroy(wham_planner *p) {
   if (!p) return;
   wham_free(p->sg);
   wham_free(p->used);
+  wham_free(p->retry);
   wham_free(p->ys);
   wham_free(p->path);
   wham_free(p);
@@ -277,10 +300,14 @@ static wham_status new_subgoal(wham_planner *p, int y, int k, bool *reached) {
   wham_config q = Y->q;
   int parent = y;
   double left = p->opt.max_travel;
+  const wham_plan_options *mopt = p->second ? &p->opt : &p->opt_first;
   for (;;) {
     wham_motion mo;
-    wham_status st = wham_plan_move(&p->scene, &p->opt, &q, c, f, dir, left, true, &mo);
+    wham_status st = wham_plan_move(&p->scene, mopt, &q, c, f, dir, left, true, &mo);
     if (st != WHAM_OK) return st;
+    if (!p->second && parent == y && mo.event == WHAM_EVENT_SINGULAR && mo.travel == 0.0 &&
+        p->opt.degenerate_start > 0.0)
+      p->retry[y] |= 1u << k;
     p->rep.motions++;
     p->rep.steps += mo.steps;
     p->rep.events[mo.event]++;
@@ -344,6 +371,16 @@ wham_status wham_planner_iterate(wham_planner *p, bool *reached) {
   int avail = 0;
   for (int i = 0; i < p->n_ys; i++)
     if (popcount_free(p->used[p->ys[i]]) > 0) avail++;
+  if (avail == 0 && !p->second) {
+    /* the first pass is used up: the second opens its retries */
+    p->second = true;
+    for (int i = 0; i < p->n_ys; i++) {
+      int id = p->ys[i];
+      p->used[id] &= ~p->retry[id];
+      if (popcount_free(p->used[id]) > 0) avail++;
+      for (uint32_t m = p->retry[id]; m; m &= m - 1) p->rep.retried++;
+    }
+  }
   if (avail == 0) {
     p->rep.outcome = WHAM_PLAN_EXHAUSTED;
     return WHAM_OK;

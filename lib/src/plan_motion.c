@@ -454,6 +454,35 @@ static bool successor(const plan_motion_ctx *m, const wham_config *q, const wham
   return false;
 }
 
+/* A start where the velocity finger acts on no contact to first order: eq.
+ * (4) is regular but gives zero rates for every other coordinate (a link
+ * whose contact lies where its rotation only slides it along the object,
+ * e.g. the corner at the joint on an object edge flush with the link's
+ * face), so the statics cannot tell the sliding directions and the start
+ * classifies as singular. The motion is then of second order in theta_V:
+ * the finger turns by h with everything else held, the point is projected
+ * back onto the four contacts, and if it is clean it becomes the start
+ * (*travel = h). false leaves q, c and *p as they were. */
+static bool degenerate_start(const plan_motion_ctx *m, wham_config *q, wham_contact c[4], double h, probe *p,
+                             double *travel) {
+  double dq[5];
+  if (!(h > 0.0)) return false;
+  if (plan_fk(m->scene, q, c, m->finger, m->opt->rcond_min, dq, NULL) != WHAM_OK) return false;
+  int fT = 1 - m->finger;
+  if (fabs(dq[0]) > 1e-9 || fabs(dq[1]) > 1e-9 || fabs(dq[2]) > 1e-9 || fabs(dq[3 + fT]) > 1e-9) return false;
+  dq[0] = dq[1] = dq[2] = dq[3 + fT] = 0.0;
+  wham_config x;
+  wham_contact cx[4];
+  if (!point_at(m, q, dq, c, m->direction * h, &x, cx)) return false;
+  probe px = classify(m, &x, cx);
+  if (px.event != WHAM_EVENT_NONE) return false;
+  *q = x;
+  memcpy(c, cx, sizeof cx);
+  *p = px;
+  *travel = h;
+  return true;
+}
+
 wham_status wham_plan_move(const wham_scene *s, const wham_plan_options *opt,
                            const wham_config *q0, const wham_contact c0[4],
                            int finger, int direction, double max_travel, bool check_goal,
@@ -480,13 +509,19 @@ wham_status wham_plan_move(const wham_scene *s, const wham_plan_options *opt,
   memcpy(out->contacts, c, sizeof c);
   probe p = classify(&m, &q, c);
   out->steps = 1;
+  double travel = 0.0;
+  if (p.event == WHAM_EVENT_SINGULAR && opt->degenerate_start > 0.0 &&
+      degenerate_start(&m, &q, c, fmin(opt->degenerate_start, max_travel), &p, &travel)) {
+    out->steps++;
+    out->q = q;
+    memcpy(out->contacts, c, sizeof c);
+  }
   if (p.event != WHAM_EVENT_NONE) {
     /* nothing to move: the start itself is an event */
     out->event = p.event;
     return WHAM_OK;
   }
   out->caging = p.caging;
-  double travel = 0.0;
   for (;;) {
     if (travel >= max_travel) {
       out->event = WHAM_EVENT_NONE;

@@ -61,6 +61,9 @@ static void print_text(FILE *out, const wham_planner *p, const wham_plan_report 
   for (int e = 0; e <= WHAM_EVENT_NO_SUCCESSOR; e++)
     if (r->events[e]) fprintf(out, " %s %d", wham_motion_event_name((wham_motion_event)e), r->events[e]);
   fputc('\n', out);
+  if (r->retried)
+    fprintf(out, "the paper's search exhausted its network; the second pass retried %d choices that start "
+                 "degenerate\n", r->retried);
   int n = 0;
   const int *path = wham_planner_path(p, &n);
   if (network) {

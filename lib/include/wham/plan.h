@@ -24,6 +24,16 @@
 /// (the object falls the planned way about the pivot, the fingers follow
 /// with the same contact set) and the edge is marked caging.
 ///
+/// The search runs in two passes. The first is the paper's. When it has
+/// tried every choice at every Y without reaching the goal, a second pass
+/// opens again the choices whose first stretch stopped singular at its very
+/// start and lets every stretch from then on begin with degenerate_start:
+/// where the velocity finger acts on no contact to first order (the link's
+/// corner at the joint on an object edge flush with the link), the motion is
+/// of second order in its angle, not blocked. A search that reaches the goal
+/// in the first pass has the paper's network bit for bit (the shipped scenes
+/// do, for every seed the tests sweep).
+///
 /// Everything is deterministic: the one generator is seeded from the
 /// options, and no decision depends on time or on memory addresses.
 #ifndef WHAM_PLAN_H
@@ -91,6 +101,14 @@ typedef struct wham_plan_options {
                           ///< own equilibrium torque stay within this share of its torque_limit for
                           ///< some torque of T(mu*) (the paper's velocity finger is ideal; a real one
                           ///< saturates); 0 turns the test off [1]; default 0 (the paper's ideal finger)
+  double degenerate_start;///< a stretch that starts where the velocity finger acts on no contact to first
+                          ///< order (eq. (4) gives zero rates for every other coordinate, so the statics
+                          ///< find no sliding direction: e.g. the link's corner at the joint on an object
+                          ///< edge flush with the link) first turns the finger by this much with everything
+                          ///< else held and projects, and goes on from there when that point is clean, else
+                          ///< it stops as singular [rad]. wham_plan_move applies it always; the planner only
+                          ///< in its second pass (wham_planner_run), once the paper's search has tried every
+                          ///< choice. 0 turns it off; default 1e-4
   void (*progress)(void *user, int iteration, int subgoals); ///< called after every iteration (optional)
   void *progress_user;    ///< passed to progress
 } wham_plan_options;
@@ -139,6 +157,7 @@ typedef struct wham_plan_report {
   int motions;               ///< motion stretches integrated
   long long steps;           ///< integration steps taken, bisection included
   int events[WHAM_EVENT_NO_SUCCESSOR + 1]; ///< how many stretches each event ended
+  int retried;               ///< choices the second pass opened again (0: it did not run, or had none)
   /// The stretch of motion whose end came closest to the goal, in units of
   /// the goal tolerance (the largest of |dx|/tol_x, |dy|/tol_y, |dphi|/tol_phi;
   /// <= 1 within the tolerance): where it ended, what ended it, and the
