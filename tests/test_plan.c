@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wham/contact.h"
 #include "wham/plan.h"
 #include "wham/rng.h"
 #include "wham/scene.h"
@@ -39,19 +40,28 @@
 #endif
 /* Iteration limit of the generated scenes and the smallest share of runs,
  * per kind (hexagons, pentagons), that must find a path [%]. Measured with
- * 2 seeds per scene: over the first 60 scenes (seeds 1000-1059) 19 of 30
- * hexagons and 19 of 30 pentagons are solved, each for both seeds, and
- * every unsolved one ends with its network exhausted (more iterations
- * would not help); over the 24 of the normal build 7 of 12 and 9 of 12,
- * over the 6 of the sanitizer build 2 of 3 and 3 of 3. */
+ * 2 seeds per scene, each scene solved for both seeds or for neither, and
+ * every unsolved one ending with its network exhausted after both passes
+ * (more iterations would not help): over the 24 of the normal build 9 of 12
+ * hexagons and 8 of 12 pentagons (18 and 16 of 24 runs; the second pass
+ * adds none), over the 6 of the sanitizer build 2 of 3 and 3 of 3. Every
+ * goal window on this hand is open (goal_window_open). */
 #define GENERATED_ITERATIONS 2000
-#define GENERATED_MIN_PERCENT 50
+#define GENERATED_MIN_PERCENT 60
 /* The same on the present paper scene's hand, with objects of its shipped
  * scenes' size (6.5-8 cm) and its goal_share of 0.5: over the 24 of the
- * normal build 3 of 12 hexagons and 3 of 12 pentagons are solved, each for
- * both seeds (6 of 24 runs each); 6 of the unsolved hexagons and 2 of the
- * pentagons turn fully onto their last edge but land outside half the goal
- * tolerance in x (a tolerance of 3 cm in x would solve 9 of 12 hexagons) */
+ * normal build 4 of 12 hexagons (8 of 24 runs; 3 before the second pass,
+ * random-6-gon-1022 is degenerate_start_second_pass) and 3 of 12 pentagons
+ * (6 of 24), over the 6 of the sanitizer build 1 of 3 and 1 of 3. Most goals
+ * cannot be reached at all: for 5 of the hexagons and 9 of the pentagons no
+ * pose within half the goal tolerance leaves the left link an angle clear
+ * of the object (the object turned onto its last edge lies over the left
+ * joint). Of the scenes whose window is open, 4 of 7 hexagons and all 3
+ * pentagons are solved; hexagon 1000 stops 8.7 mm right of the goal with
+ * the left link's corner against it (its window is open only in its right
+ * 0.5 mm), 1016 stops 6.6 mm right with the corner against it, and 1010
+ * stops singular short of the turn (it is solved with rcond_min 1e-12 for
+ * 1e-7: its way passes where eq. (4) is that badly conditioned). */
 #define GENERATED_MIN_PERCENT_PRESENT 20
 
 
@@ -688,6 +698,9 @@ START_TEST(seed_sweep) {
       ck_assert_double_gt(r.closest_distance, 1.0);
     }
     if (row->exhausts) ck_assert_int_eq(r.outcome, WHAM_PLAN_EXHAUSTED);
+    /* a path of the first pass: the network is the paper's search's, which
+     * Phase 2's scene designs were made against (plan.c, the two passes) */
+    if (r.outcome == WHAM_PLAN_FOUND) ck_assert_int_eq(r.retried, 0);
     wham_planner_destroy(p);
   }
   printf("%s: paths found for %d of %d seeds\n", row->scene, found, row->seeds);
@@ -913,6 +926,41 @@ static bool random_scene(const gen_hand *h, uint64_t seed, int n, wham_scene *ou
   return false;
 }
 
+/* Whether the goal can be reached at all: some pose within goal_share of
+ * the goal tolerance (a grid of 11 x 11 x 5 over x, y and phi) that is clear
+ * of the palm and leaves each finger an angle within its limits (every
+ * 1/200 of the range) clear of the object. On the present hand most goals
+ * turned onto the last edge lie over the left finger's joint, which no
+ * angle of the link clears. */
+static bool goal_window_open(const wham_scene *s) {
+  double share = s->planner.goal_share;
+  for (int ix = -5; ix <= 5; ix++)
+    for (int iy = -5; iy <= 5; iy++)
+      for (int ip = -2; ip <= 2; ip++) {
+        wham_config q;
+        q.x = s->goal.pose.x + share * s->goal.tolerance[0] * ix / 5.0;
+        q.y = s->goal.pose.y + share * s->goal.tolerance[1] * iy / 5.0;
+        q.phi = s->goal.pose.phi + share * s->goal.tolerance[2] * ip / 2.0;
+        q.theta[0] = s->finger[0].angle;
+        q.theta[1] = s->finger[1].angle;
+        wham_polygon O = wham_object_world(s, &q);
+        bool clear = true;
+        for (int k = 0; k < s->n_palm && clear; k++) clear = wham_polygon_penetration(&O, &s->palm[k]) <= 1e-9;
+        for (int f = 0; f < 2 && clear; f++) {
+          bool free_angle = false;
+          for (int a = 0; a <= 200 && !free_angle; a++) {
+            wham_config qa = q;
+            qa.theta[f] = s->finger[f].limits[0] + (s->finger[f].limits[1] - s->finger[f].limits[0]) * a / 200.0;
+            wham_polygon L = wham_link_world(s, &qa, f);
+            free_angle = wham_polygon_penetration(&O, &L) <= 0.0;
+          }
+          clear = free_angle;
+        }
+        if (clear) return true;
+      }
+  return false;
+}
+
 START_TEST(generated_scenes) {
   /* random hexagons (even k) and pentagons (odd k) on hand _i, GENERATED_SEEDS
    * seeds each at GENERATED_ITERATIONS: every network must satisfy the
@@ -920,13 +968,15 @@ START_TEST(generated_scenes) {
    * tolerance, and paths must be found in at least the hand's min_percent
    * of the runs of each kind (measured: see the figures above the table) */
   const gen_hand *h = _i ? &PRESENT_HAND : &LEVEL_PALM;
-  int scenes = 0, found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0};
+  int scenes = 0, found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0}, open[2] = {0, 0};
   for (int k = 0; k < GENERATED_SCENES; k++) {
     int n = k % 2 ? 5 : 6, kind = k % 2;
     wham_scene s;
     if (!random_scene(h, 1000 + (uint64_t)k, n, &s)) continue;
     scenes++;
     drawn[kind]++;
+    bool window = goal_window_open(&s);
+    if (window) open[kind]++;
     int here = 0;
     wham_plan_report last;
     for (int seed = 1; seed <= GENERATED_SEEDS; seed++) {
@@ -951,15 +1001,77 @@ START_TEST(generated_scenes) {
       wham_planner_destroy(p);
     }
     if (here) solved[kind]++;
-    printf("  %s: %d of %d seeds; last run %s, furthest turn %.3f of %.3f rad\n", s.name, here, GENERATED_SEEDS,
-           wham_plan_outcome_name(last.outcome), last.closest_q.phi, s.goal.pose.phi);
+    /* a path ends in the goal window, so the window cannot be blocked */
+    ck_assert_msg(window || !here, "%s: a path into a goal window that no finger angle clears", s.name);
+    printf("  %s: %d of %d seeds; last run %s (%d choices retried), furthest turn %.3f of %.3f rad%s\n", s.name,
+           here, GENERATED_SEEDS, wham_plan_outcome_name(last.outcome), last.retried, last.closest_q.phi,
+           s.goal.pose.phi, window ? "" : "; goal window blocked");
   }
   printf("generated scenes on %s's hand: %d of %d drawn; hexagons: paths in %d of %d runs, %d of %d scenes "
-         "solved; pentagons: %d of %d runs, %d of %d scenes\n",
-         h->scene, scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], found[1], runs[1], solved[1],
-         drawn[1]);
+         "solved (%d with an open goal window); pentagons: %d of %d runs, %d of %d scenes (%d open)\n",
+         h->scene, scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], open[0], found[1], runs[1],
+         solved[1], drawn[1], open[1]);
   ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
   for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], h->min_percent * runs[kind]);
+}
+END_TEST
+
+/* The second pass (plan.c): random hexagon 1022 on the present hand turns
+ * onto its last edge 5.7 mm right of the goal with the left link's corner
+ * at the joint on the object's edge, flush with the link, where turning the
+ * link moves nothing to first order. The paper's search exhausts its
+ * network there; the second pass turns the link on by degenerate_start and
+ * slides the object the remaining millimetre. Checked: without the option
+ * no path, with it a path that re-checks (check_path replays every edge),
+ * some of its edges start where the statics find no sliding direction (the
+ * replay without the option stops singular at once) and go on with it. */
+START_TEST(degenerate_start_second_pass) {
+  wham_scene s;
+  ck_assert(random_scene(&PRESENT_HAND, 1022, 6, &s));
+  wham_plan_options opt = wham_plan_options_from_scene(&s);
+  opt.max_iterations = GENERATED_ITERATIONS;
+  wham_plan_options off = opt;
+  off.degenerate_start = 0.0;
+  wham_planner *p = NULL;
+  wham_plan_report r;
+  ck_assert_int_eq(wham_planner_create(&s, &off, &p), WHAM_OK);
+  ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_PLAN_EXHAUSTED);
+  ck_assert_int_eq(r.retried, 0);
+  ck_assert_double_gt(r.closest_distance, s.planner.goal_share);
+  int first_pass_subgoals = r.subgoals;
+  double first_pass_closest = r.closest_distance;
+  wham_planner_destroy(p);
+  ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+  ck_assert_int_eq(wham_planner_run(p, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_PLAN_FOUND);
+  ck_assert_int_gt(r.retried, 0);
+  ck_assert_int_gt(r.subgoals, first_pass_subgoals);
+  check_network(&s, p);
+  check_path(&s, p);
+  int n = 0, degenerate = 0;
+  const int *path = wham_planner_path(p, &n);
+  for (int i = 1; i < n; i++) {
+    const wham_subgoal *g = wham_planner_subgoal(p, path[i]);
+    const wham_subgoal *par = wham_planner_subgoal(p, path[i - 1]);
+    wham_contact c[4];
+    for (int k = 0; k < 4; k++) c[k] = par->contacts[g->edge_contacts[k]];
+    wham_motion m;
+    ck_assert_int_eq(wham_plan_move(&s, &off, &par->q, c, g->finger, g->direction, g->travel, false, &m), WHAM_OK);
+    if (m.event != WHAM_EVENT_SINGULAR || m.travel != 0.0) continue;
+    degenerate++;
+    bool feasible = true;
+    ck_assert_int_eq(wham_plan_quasi_static(&s, &par->q, c, g->finger, g->direction, opt.mu, opt.f_min,
+                                            opt.rcond_min, NULL, NULL, NULL, &feasible),
+                     WHAM_ERR_SINGULAR);
+    ck_assert_double_gt(g->travel, opt.degenerate_start);
+  }
+  ck_assert_int_ge(degenerate, 1);
+  printf("random hexagon 1022, present hand: first pass exhausted at %d subgoals, %.3f of the tolerance; second "
+         "pass: %d choices retried, path of %d subgoals, edges starting degenerate: %d, %d subgoals, %.3f\n",
+         first_pass_subgoals, first_pass_closest, r.retried, n, degenerate, r.subgoals,
+         r.closest_distance);
+  wham_planner_destroy(p);
 }
 END_TEST
 
@@ -988,6 +1100,7 @@ static Suite *suite(void) {
   tcase_set_tags(t, "generated");
   tcase_set_timeout(t, 1200);
   tcase_add_loop_test(t, generated_scenes, 0, 2);
+  tcase_add_test(t, degenerate_start_second_pass);
   suite_add_tcase(s, t);
   t = tcase_create("sweeps");
   tcase_set_tags(t, "sweeps");
