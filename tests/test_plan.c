@@ -911,21 +911,6 @@ static wham_polygon regular_polygon(int n, double R) {
   return p;
 }
 
-/* A random scene on hand h: a random convex n-gon placed at a random x in
- * h's range (place_scene); 200 draws at most. */
-static bool random_scene(const gen_hand *h, uint64_t seed, int n, wham_scene *out) {
-  wham_rng r = wham_rng_make(seed);
-  for (int attempt = 0; attempt < 200; attempt++) {
-    wham_polygon P;
-    if (!random_object(&r, n, h->r_lo, h->r_hi, &P)) continue;
-    double x0 = h->x_lo + (h->x_hi - h->x_lo) * wham_rng_uniform(&r);
-    if (!place_scene(h, &P, x0, out)) continue;
-    snprintf(out->name, sizeof out->name, "random-%d-gon-%llu", n, (unsigned long long)seed);
-    return true;
-  }
-  return false;
-}
-
 /* Whether the goal can be reached at all: some pose within goal_share of
  * the goal tolerance (a grid of 11 x 11 x 5 over x, y and phi) that is clear
  * of the palm and leaves each finger an angle within its limits (every
@@ -961,6 +946,35 @@ static bool goal_window_open(const wham_scene *s) {
   return false;
 }
 
+/* Why random_scene() drew again: the polygon drawn is not convex or has no
+ * edge it rests on stably (random_object), the placement does not give four
+ * contacts (place_scene), or its goal window is closed (goal_window_open). */
+typedef struct gen_rejects {
+  int object, placement, window;
+} gen_rejects;
+
+/* A random scene on hand h: a random convex n-gon placed at a random x in
+ * h's range (place_scene) whose goal some finger configuration can
+ * accommodate (goal_window_open); a draw that does not give one is drawn
+ * again from the same generator, so the scene stays the same for the same
+ * seed. 200 draws at most; the draws rejected are added to *rej (may be
+ * NULL). */
+static bool random_scene(const gen_hand *h, uint64_t seed, int n, wham_scene *out, gen_rejects *rej) {
+  gen_rejects none = {0, 0, 0};
+  if (!rej) rej = &none;
+  wham_rng r = wham_rng_make(seed);
+  for (int attempt = 0; attempt < 200; attempt++) {
+    wham_polygon P;
+    if (!random_object(&r, n, h->r_lo, h->r_hi, &P)) { rej->object++; continue; }
+    double x0 = h->x_lo + (h->x_hi - h->x_lo) * wham_rng_uniform(&r);
+    if (!place_scene(h, &P, x0, out)) { rej->placement++; continue; }
+    if (!goal_window_open(out)) { rej->window++; continue; }
+    snprintf(out->name, sizeof out->name, "random-%d-gon-%llu", n, (unsigned long long)seed);
+    return true;
+  }
+  return false;
+}
+
 START_TEST(generated_scenes) {
   /* random hexagons (even k) and pentagons (odd k) on hand _i, GENERATED_SEEDS
    * seeds each at GENERATED_ITERATIONS: every network must satisfy the
@@ -968,15 +982,18 @@ START_TEST(generated_scenes) {
    * tolerance, and paths must be found in at least the hand's min_percent
    * of the runs of each kind (measured: see the figures above the table) */
   const gen_hand *h = _i ? &PRESENT_HAND : &LEVEL_PALM;
-  int scenes = 0, found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0}, open[2] = {0, 0};
+  int found[2] = {0, 0}, runs[2] = {0, 0}, solved[2] = {0, 0}, drawn[2] = {0, 0};
+  gen_rejects rej[2] = {{0, 0, 0}, {0, 0, 0}};
   for (int k = 0; k < GENERATED_SCENES; k++) {
     int n = k % 2 ? 5 : 6, kind = k % 2;
     wham_scene s;
-    if (!random_scene(h, 1000 + (uint64_t)k, n, &s)) continue;
-    scenes++;
+    gen_rejects here_rej = {0, 0, 0};
+    /* every seed gives a valid scene within its 200 draws */
+    ck_assert_msg(random_scene(h, 1000 + (uint64_t)k, n, &s, &here_rej), "%d-gon %d: no valid draw", n, 1000 + k);
+    rej[kind].object += here_rej.object;
+    rej[kind].placement += here_rej.placement;
+    rej[kind].window += here_rej.window;
     drawn[kind]++;
-    bool window = goal_window_open(&s);
-    if (window) open[kind]++;
     int here = 0;
     wham_plan_report last;
     for (int seed = 1; seed <= GENERATED_SEEDS; seed++) {
@@ -1001,17 +1018,18 @@ START_TEST(generated_scenes) {
       wham_planner_destroy(p);
     }
     if (here) solved[kind]++;
-    /* a path ends in the goal window, so the window cannot be blocked */
-    ck_assert_msg(window || !here, "%s: a path into a goal window that no finger angle clears", s.name);
-    printf("  %s: %d of %d seeds; last run %s (%d choices retried), furthest turn %.3f of %.3f rad%s\n", s.name,
-           here, GENERATED_SEEDS, wham_plan_outcome_name(last.outcome), last.retried, last.closest_q.phi,
-           s.goal.pose.phi, window ? "" : "; goal window blocked");
+    printf("  %s: %d of %d seeds; last run %s (%d choices retried), furthest turn %.3f of %.3f rad, closest %.3f "
+           "tolerances at (%.4f, %.4f) m, goal (%.4f, %.4f) m (%s); draws rejected: %d object, %d placement, %d "
+           "goal window\n",
+           s.name, here, GENERATED_SEEDS, wham_plan_outcome_name(last.outcome), last.retried, last.closest_q.phi,
+           s.goal.pose.phi, last.closest_distance, last.closest_q.x, last.closest_q.y, s.goal.pose.x, s.goal.pose.y,
+           wham_motion_event_name(last.closest_event), here_rej.object, here_rej.placement, here_rej.window);
   }
-  printf("generated scenes on %s's hand: %d of %d drawn; hexagons: paths in %d of %d runs, %d of %d scenes "
-         "solved (%d with an open goal window); pentagons: %d of %d runs, %d of %d scenes (%d open)\n",
-         h->scene, scenes, GENERATED_SCENES, found[0], runs[0], solved[0], drawn[0], open[0], found[1], runs[1],
-         solved[1], drawn[1], open[1]);
-  ck_assert_int_ge(scenes, GENERATED_SCENES - GENERATED_SCENES / 6);
+  printf("generated scenes on %s's hand: hexagons: paths in %d of %d runs, %d of %d scenes solved (draws "
+         "rejected: %d object, %d placement, %d goal window closed); pentagons: %d of %d runs, %d of %d scenes "
+         "(rejected: %d, %d, %d)\n",
+         h->scene, found[0], runs[0], solved[0], drawn[0], rej[0].object, rej[0].placement, rej[0].window,
+         found[1], runs[1], solved[1], drawn[1], rej[1].object, rej[1].placement, rej[1].window);
   for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], h->min_percent * runs[kind]);
 }
 END_TEST
@@ -1027,7 +1045,7 @@ END_TEST
  * replay without the option stops singular at once) and go on with it. */
 START_TEST(degenerate_start_second_pass) {
   wham_scene s;
-  ck_assert(random_scene(&PRESENT_HAND, 1022, 6, &s));
+  ck_assert(random_scene(&PRESENT_HAND, 1022, 6, &s, NULL));
   wham_plan_options opt = wham_plan_options_from_scene(&s);
   opt.max_iterations = GENERATED_ITERATIONS;
   wham_plan_options off = opt;
