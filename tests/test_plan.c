@@ -30,7 +30,7 @@
 #else
 #define PAPER_SEEDS 100
 #define PAPER_MIN_FOUND 95
-#define GENERATED_SCENES 24
+#define GENERATED_SCENES 48 /* valid scenes per hand, half hexagons, half pentagons */
 #define GENERATED_SEEDS 2
 #define VARIANT_SEEDS 20
 #define VARIANT_MIN_FOUND 19
@@ -39,30 +39,28 @@
 #define REGULAR_MIN_FOUND 95
 #endif
 /* Iteration limit of the generated scenes and the smallest share of runs,
- * per kind (hexagons, pentagons), that must find a path [%]. Measured with
- * 2 seeds per scene, each scene solved for both seeds or for neither, and
- * every unsolved one ending with its network exhausted after both passes
- * (more iterations would not help): over the 24 of the normal build 9 of 12
- * hexagons and 8 of 12 pentagons (18 and 16 of 24 runs; the second pass
- * adds none), over the 6 of the sanitizer build 2 of 3 and 3 of 3. Every
- * goal window on this hand is open (goal_window_open). */
+ * per kind (hexagons, pentagons), that must find a path [%]. Every scene is
+ * valid (random_scene draws again while the goal window is closed) and is
+ * planned for 2 seeds; each was solved for both or for neither, and every
+ * unsolved one ends with its network exhausted after both passes (more
+ * iterations would not help). Measured on the first design's level palm
+ * over the 48 of the normal build: 18 of 24 hexagons and 12 of 24
+ * pentagons (36 and 24 of 48 runs; no draw rejected); over the 6 of the
+ * sanitizer build 2 of 3 and 3 of 3. */
 #define GENERATED_ITERATIONS 2000
-#define GENERATED_MIN_PERCENT 60
+#define GENERATED_MIN_PERCENT_HEX 60
+#define GENERATED_MIN_PERCENT_PENT 40
 /* The same on the present paper scene's hand, with objects of its shipped
- * scenes' size (6.5-8 cm) and its goal_share of 0.5: over the 24 of the
- * normal build 4 of 12 hexagons (8 of 24 runs; 3 before the second pass,
- * random-6-gon-1022 is degenerate_start_second_pass) and 3 of 12 pentagons
- * (6 of 24), over the 6 of the sanitizer build 1 of 3 and 1 of 3. Most goals
- * cannot be reached at all: for 5 of the hexagons and 9 of the pentagons no
- * pose within half the goal tolerance leaves the left link an angle clear
- * of the object (the object turned onto its last edge lies over the left
- * joint). Of the scenes whose window is open, 4 of 7 hexagons and all 3
- * pentagons are solved; hexagon 1000 stops 8.7 mm right of the goal with
- * the left link's corner against it (its window is open only in its right
- * 0.5 mm), 1016 stops 6.6 mm right with the corner against it, and 1010
- * stops singular short of the turn (it is solved with rcond_min 1e-12 for
- * 1e-7: its way passes where eq. (4) is that badly conditioned). */
-#define GENERATED_MIN_PERCENT_PRESENT 20
+ * scenes' size (6.5-8 cm) and its goal_share of 0.5: 18 of 24 hexagons (36
+ * of 48 runs; random-6-gon-1022 only by the second pass,
+ * degenerate_start_second_pass) and 22 of 24 pentagons (44 of 48), over
+ * the 6 of the sanitizer build 3 of 3 and 3 of 3. On this hand 16 hexagon
+ * and 28 pentagon draws were rejected for a closed goal window (the object
+ * turned onto its last edge lies over the left joint) and 9 and 4 for a
+ * placement without four contacts. Before the draws were checked, of the
+ * first 24 draws 4 of 12 hexagons and 3 of 12 pentagons were solved. */
+#define GENERATED_MIN_PERCENT_PRESENT_HEX 60
+#define GENERATED_MIN_PERCENT_PRESENT_PENT 75
 
 
 
@@ -792,19 +790,20 @@ END_TEST
  * objects of about 5 cm radius within 5 mm of the middle and a goal slid
  * 1 cm; the present paper scene's hand with objects of 6.5-8 cm radius 1-3 cm
  * right of the middle, a goal slid 5 mm and the scene's goal_share (0.5).
- * min_percent: the smallest share of runs, per kind, that must find a path
- * (measured: see GENERATED_MIN_PERCENT and the README). */
+ * min_percent: the smallest share of runs that must find a path, for
+ * hexagons and for pentagons (measured: see GENERATED_MIN_PERCENT_HEX and
+ * the README). */
 struct gen_hand {
   const char *scene;
   double r_lo, r_hi;  /* vertex radius [m] */
   double x_lo, x_hi;  /* centroid placement [m] */
   double slide;       /* the goal's slide of vertex 0 [m] */
-  int min_percent;
+  int min_percent[2];
 };
 static const gen_hand LEVEL_PALM = {"regular_hexagon_level_palm.yaml", 0.045, 0.055, -0.005, 0.005, 0.01,
-                                    GENERATED_MIN_PERCENT};
+                                    {GENERATED_MIN_PERCENT_HEX, GENERATED_MIN_PERCENT_PENT}};
 static const gen_hand PRESENT_HAND = {"paper_hexagon.yaml", 0.065, 0.08, 0.01, 0.03, 0.005,
-                                      GENERATED_MIN_PERCENT_PRESENT};
+                                      {GENERATED_MIN_PERCENT_PRESENT_HEX, GENERATED_MIN_PERCENT_PRESENT_PENT}};
 
 /* A random convex polygon of n vertices of radius r_lo..r_hi, turned so that
  * one of its edges (at least 3 cm long for 4.5 cm, in proportion, with the
@@ -912,37 +911,45 @@ static wham_polygon regular_polygon(int n, double R) {
 }
 
 /* Whether the goal can be reached at all: some pose within goal_share of
- * the goal tolerance (a grid of 11 x 11 x 5 over x, y and phi) that is clear
- * of the palm and leaves each finger an angle within its limits (every
- * 1/200 of the range) clear of the object. On the present hand most goals
- * turned onto the last edge lie over the left finger's joint, which no
- * angle of the link clears. */
+ * the goal tolerance at which the object rests on the palm (its lowest
+ * vertex on the palm's top face; a grid of 21 x 11 over x and phi, y
+ * following from them and within its share of the tolerance too) and each
+ * finger has an angle within its limits (every 1/200 of the range) clear of
+ * the object. On the present hand many goals turned onto the last edge lie
+ * over the left finger's joint, which no angle of the link clears; a pose
+ * lifted off the palm may clear it (the links could hold the object there,
+ * but it is not the object lying on its last edge, which the goal is). */
 static bool goal_window_open(const wham_scene *s) {
-  double share = s->planner.goal_share;
-  for (int ix = -5; ix <= 5; ix++)
-    for (int iy = -5; iy <= 5; iy++)
-      for (int ip = -2; ip <= 2; ip++) {
-        wham_config q;
-        q.x = s->goal.pose.x + share * s->goal.tolerance[0] * ix / 5.0;
-        q.y = s->goal.pose.y + share * s->goal.tolerance[1] * iy / 5.0;
-        q.phi = s->goal.pose.phi + share * s->goal.tolerance[2] * ip / 2.0;
-        q.theta[0] = s->finger[0].angle;
-        q.theta[1] = s->finger[1].angle;
-        wham_polygon O = wham_object_world(s, &q);
-        bool clear = true;
-        for (int k = 0; k < s->n_palm && clear; k++) clear = wham_polygon_penetration(&O, &s->palm[k]) <= 1e-9;
-        for (int f = 0; f < 2 && clear; f++) {
-          bool free_angle = false;
-          for (int a = 0; a <= 200 && !free_angle; a++) {
-            wham_config qa = q;
-            qa.theta[f] = s->finger[f].limits[0] + (s->finger[f].limits[1] - s->finger[f].limits[0]) * a / 200.0;
-            wham_polygon L = wham_link_world(s, &qa, f);
-            free_angle = wham_polygon_penetration(&O, &L) <= 0.0;
-          }
-          clear = free_angle;
+  double share = s->planner.goal_share, top = -INFINITY;
+  for (int k = 0; k < s->palm[0].n; k++) top = fmax(top, s->palm[0].v[k].y);
+  for (int ix = -10; ix <= 10; ix++)
+    for (int ip = -5; ip <= 5; ip++) {
+      wham_config q;
+      q.x = s->goal.pose.x + share * s->goal.tolerance[0] * ix / 10.0;
+      q.y = s->goal.pose.y;
+      q.phi = s->goal.pose.phi + share * s->goal.tolerance[2] * ip / 5.0;
+      q.theta[0] = s->finger[0].angle;
+      q.theta[1] = s->finger[1].angle;
+      wham_polygon O = wham_object_world(s, &q);
+      double low = INFINITY;
+      for (int k = 0; k < O.n; k++) low = fmin(low, O.v[k].y);
+      q.y += top - low;
+      if (fabs(q.y - s->goal.pose.y) > share * s->goal.tolerance[1]) continue;
+      O = wham_object_world(s, &q);
+      bool clear = true;
+      for (int k = 0; k < s->n_palm && clear; k++) clear = wham_polygon_penetration(&O, &s->palm[k]) <= 1e-9;
+      for (int f = 0; f < 2 && clear; f++) {
+        bool free_angle = false;
+        for (int a = 0; a <= 200 && !free_angle; a++) {
+          wham_config qa = q;
+          qa.theta[f] = s->finger[f].limits[0] + (s->finger[f].limits[1] - s->finger[f].limits[0]) * a / 200.0;
+          wham_polygon L = wham_link_world(s, &qa, f);
+          free_angle = wham_polygon_penetration(&O, &L) <= 0.0;
         }
-        if (clear) return true;
+        clear = free_angle;
       }
+      if (clear) return true;
+    }
   return false;
 }
 
@@ -1024,13 +1031,15 @@ START_TEST(generated_scenes) {
            s.name, here, GENERATED_SEEDS, wham_plan_outcome_name(last.outcome), last.retried, last.closest_q.phi,
            s.goal.pose.phi, last.closest_distance, last.closest_q.x, last.closest_q.y, s.goal.pose.x, s.goal.pose.y,
            wham_motion_event_name(last.closest_event), here_rej.object, here_rej.placement, here_rej.window);
+    fflush(stdout); /* the test runs in a child of its own */
   }
   printf("generated scenes on %s's hand: hexagons: paths in %d of %d runs, %d of %d scenes solved (draws "
          "rejected: %d object, %d placement, %d goal window closed); pentagons: %d of %d runs, %d of %d scenes "
          "(rejected: %d, %d, %d)\n",
          h->scene, found[0], runs[0], solved[0], drawn[0], rej[0].object, rej[0].placement, rej[0].window,
          found[1], runs[1], solved[1], drawn[1], rej[1].object, rej[1].placement, rej[1].window);
-  for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], h->min_percent * runs[kind]);
+  fflush(stdout);
+  for (int kind = 0; kind < 2; kind++) ck_assert_int_ge(100 * found[kind], h->min_percent[kind] * runs[kind]);
 }
 END_TEST
 
