@@ -33,8 +33,18 @@
  *
  * At the end z and w are computed from the final basis, w again directly as
  * M z + q, and the natural-map residual is checked; when it is poor the final
- * basis is factorized afresh and the basic solution refined iteratively
- * before the answer is accepted.
+ * basis is factorized afresh and the basic solution refined iteratively (the
+ * residual of each step summed in long double) before the answer is
+ * accepted. When basic values still come out negative (on large degenerate
+ * problems the values the updates carried as zeros drift), the basis is
+ * polished by principal pivots and checked again (see polish).
+ *
+ * Scaling. The sparse back end works on M C, with C the diagonal of powers
+ * of two that bring each column's largest entry to [1, 2): z = C z' leaves
+ * w and the complementarity as they are, and the pivots too in exact
+ * arithmetic, but puts the tolerances of every variable in the units of q.
+ * Its bases are accepted when KLU's cheap pivot-ratio estimate is above
+ * 1e-14 or the 1-norm condition estimate below 1e13.
  *
  * Warm start. A complementary basis from the caller is factorized and its
  * basic solution checked; when feasible it is the answer. Otherwise Lemke
@@ -98,6 +108,10 @@ struct wham_lcp_workspace {
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
   double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
+  double *cscale;   /* n_max: column scales of the sparse back end (z = c z') */
+  double *Cx;       /* the scaled values of M, C_cap entries */
+  int C_cap;
+  long double *acc; /* n_max: the refinement's residual in extended precision */
   int *head;    /* n_max: variable basic at each position */
   int *pos;     /* 2 n_max + 1: position of each variable or -1 */
   int *cand;    /* n_max */
@@ -190,6 +204,8 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->ray, nv);
   ALLOC(ws->absrow, nv);
   ALLOC(ws->rat, nv);
+  ALLOC(ws->acc, nv);
+  ALLOC(ws->cscale, nv);
   ALLOC(ws->head, nv);
   ALLOC(ws->pos, 2 * nv + 1);
   ALLOC(ws->cand, nv);
@@ -214,7 +230,7 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   sparse_release(ws);
   wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->unit); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
-  wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat);
+  wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
   wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
   wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.idx); wham_free(ws->eta.val);
@@ -422,9 +438,18 @@ static int sparse_factor(wham_lcp_workspace *ws) {
     sparse_release(ws);
     return oom ? WHAM_ERR_NO_MEMORY : 1;
   }
-  if (!klu_rcond(ws->sym, ws->num, &ws->kc) || !(ws->kc.rcond > 1e-14)) {
+  /* KLU's rcond (smallest over largest pivot) is cheap but only a hint: a
+   * basis of columns of very different sizes has a tiny one while being
+   * well conditioned. A small one is settled by the 1-norm estimate. */
+  if (!klu_rcond(ws->sym, ws->num, &ws->kc)) {
     sparse_release(ws);
     return 1;
+  }
+  if (!(ws->kc.rcond > 1e-14)) {
+    if (!klu_condest(ws->Bp, ws->Bx, ws->sym, ws->num, &ws->kc) || !(ws->kc.condest < 1e13)) {
+      sparse_release(ws);
+      return 1;
+    }
   }
   return 0;
 }
@@ -916,6 +941,34 @@ static void basis_mul(wham_lcp_workspace *ws, const double *x, double *out) {
   }
 }
 
+/* r = q - B x with the products and sums in long double, so that the
+ * refinement converges to working precision on an ill-conditioned basis
+ * (the residual of a double-precision product would be rounding noise of
+ * the size of the correction sought). */
+static void basis_residual_ext(wham_lcp_workspace *ws, const double *x, double *r, long double *acc) {
+  const prob *P = ws->P;
+  int N = P->N;
+  for (int k = 0; k < N; k++) acc[k] = P->q[k];
+  for (int p = 0; p < N; p++) {
+    long double xp = x[p];
+    if (xp == 0.0L) continue;
+    int v = ws->head[p], c = var_mcol(P, v);
+    if (c >= 0) {
+      if (P->Mc) {
+        const double *m = P->Mc + (size_t)c * N;
+        for (int k = 0; k < N; k++) acc[k] += (long double)m[k] * xp;
+      } else {
+        for (int k = P->Mp[c]; k < P->Mp[c + 1]; k++) acc[P->Mi[k]] += (long double)P->Mx[k] * xp;
+      }
+    } else if (v == P->nf + 2 * P->n) {
+      for (int k = 0; k < N; k++) acc[k] += (long double)ws->dvec[k] * xp;
+    } else {
+      acc[v] -= xp;
+    }
+  }
+  for (int k = 0; k < N; k++) r[k] = (double)acc[k];
+}
+
 /* Refactor the final basis, re-solve and refine. 0 ok, 1 singular, <0 status. */
 static int refine(wham_lcp_workspace *ws) {
   int N = ws->P->N;
@@ -924,8 +977,7 @@ static int refine(wham_lcp_workspace *ws) {
   basis_xb(ws);
   double *r = ws->col;
   for (int it = 0; it < 3; it++) {
-    basis_mul(ws, ws->xB, r);
-    for (int i = 0; i < N; i++) r[i] = ws->P->q[i] - r[i];
+    basis_residual_ext(ws, ws->xB, r, ws->acc);
     basis_solve(ws, r);
     for (int i = 0; i < N; i++) ws->xB[i] += r[i];
   }
@@ -945,6 +997,53 @@ static void set_cold_basis(wham_lcp_workspace *ws) {
 
 /* One attempt from the basis in head/pos (factored unless identity).
  * Fills rep fields; returns an outcome or a negative status. */
+/* Mend a final basis that Lemke's pivoting reached by a slightly wrong way.
+ * On a large degenerate problem the values the updates carry as zeros can
+ * be wrong by more than the answer may be: factored afresh and refined, a
+ * few hundred basic values of a granular-flow step come out near -1e-8
+ * (in the units of q) though the pivoting had them at zero. Each negative
+ * one, the worst first, changes places with its complement by one principal
+ * pivot, unless the pivot element is a rounded zero (then it is left as it
+ * is); then the basis is factored and refined again. Up to 3 swaps per
+ * negative value at the start, plus 100. 0 done, 1 singular, <0 status;
+ * the caller checks the answer. */
+static int polish(wham_lcp_workspace *ws, int budget, int *pivots) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  double *xB = ws->xB, *col = ws->col;
+  int neg = 0;
+  for (int p = nf; p < N; p++) neg += xB[p] < 0.0;
+  int limit = 3 * neg + 100;
+  ws->snap = 0.0;
+  for (int k = 0; k < limit && budget > 0; k++) {
+    int r = -1;
+    double worst = 0.0;
+    for (int p = nf; p < N; p++)
+      if (xB[p] < worst) { worst = xB[p]; r = p; }
+    if (r < 0) break;
+    int v = ws->head[r];
+    int c = v < nf + n ? v + n : v - n;
+    basis_ftran_var(ws, c, col);
+    double cmax = 0;
+    for (int p = 0; p < N; p++) cmax = dmax(cmax, fabs(col[p]));
+    if (!(fabs(col[r]) > 1e-9 * cmax)) {
+      xB[r] = 0.0; /* left as it is: the refinement below recomputes it */
+      continue;
+    }
+    int leaving;
+    int st = do_pivot(ws, r, c, col, &leaving);
+    if (st) return st;
+    budget--;
+    (*pivots)++;
+    if (ws->since_refactor >= ws->refactor_every) {
+      int f = basis_factor(ws);
+      if (f) return f;
+      basis_xb(ws);
+    }
+  }
+  return refine(ws);
+}
+
 static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots, double *res_out, int *refined) {
   int local = 0;
   int out = lemke_run(ws, max_piv, &local);
@@ -959,6 +1058,12 @@ static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots,
     *refined = 1;
     if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
     res = extract(ws, tol, &rel);
+  }
+  if (!(rel <= tol) && local < max_piv) {
+    /* the pivoting drifted (see polish) */
+    int f = polish(ws, max_piv - local, pivots);
+    if (f < 0) return f;
+    if (f == 0) res = extract(ws, tol, &rel);
   }
   *res_out = res;
   return rel <= tol ? WHAM_LCP_SOLVED : WHAM_LCP_SINGULAR_BASIS;
@@ -1412,6 +1517,53 @@ static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count) {
   return di;
 }
 
+/* Column scaling of the sparse back end: z_j = c_j z'_j with c_j the power
+ * of two that brings column j's largest entry into [1, 2), so that the
+ * tolerances of the pivoting (entries, basic values, zeros) are measured in
+ * the units of q for every variable (a column of 1/m or 1/I of a light body
+ * can be 10^4 times another). Complementarity is unchanged by a positive
+ * scaling of z, and the pivots are the same in exact arithmetic (the
+ * lexicographic comparisons too); powers of two add no rounding. Returns 1
+ * when P now points at the scaled copy, 0 when no column needs it, <0 when
+ * out of memory. */
+static int scale_columns(wham_lcp_workspace *ws, prob *P) {
+  int N = P->N;
+  int need = 0;
+  for (int j = 0; j < N && !need; j++) {
+    double mx = 0;
+    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) mx = dmax(mx, fabs(P->Mx[t]));
+    if (mx > 0 && (mx < 0.5 || mx >= 4.0)) need = 1;
+  }
+  if (!need) return 0;
+  int nnz = P->Mp[N];
+  if (nnz + 1 > ws->C_cap) {
+    double *nx = wham_realloc(ws->Cx, sizeof *nx * (size_t)(nnz + 1));
+    if (!nx) return -1;
+    ws->Cx = nx;
+    ws->C_cap = nnz + 1;
+  }
+  for (int j = 0; j < N; j++) {
+    double mx = 0;
+    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) mx = dmax(mx, fabs(P->Mx[t]));
+    double c = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
+    ws->cscale[j] = c;
+    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) ws->Cx[t] = P->Mx[t] * c;
+  }
+  P->Mx = ws->Cx;
+  return 1;
+}
+
+/* Back to the caller's units after a scaled solve: z_j = c_j z'_j (w is the
+ * same), the ray likewise, and the residual of the answer recomputed from
+ * the caller's problem. */
+static void unscale(wham_lcp_workspace *ws, const prob *P, const wham_lcp *orig, wham_lcp_report *rep) {
+  int N = P->N;
+  for (int j = 0; j < N; j++) ws->zf[j] *= ws->cscale[j];
+  if (ws->has_ray)
+    for (int j = 0; j < N; j++) ws->ray[j] *= ws->cscale[j];
+  if (rep->outcome == WHAM_LCP_SOLVED) rep->residual = wham_lcp_residual(orig, ws->zf);
+}
+
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
@@ -1543,7 +1695,16 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     P.Mi = ws->Si;
     P.Mx = ws->Sx;
   }
+  int scaled = 0;
+  int q_nonneg = p->nfree == 0;
+  for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
+  if (sparse && !q_nonneg) { /* q >= 0 is answered by z = 0 without a pivot */
+    int f = scale_columns(ws, &P);
+    if (f < 0) return WHAM_ERR_NO_MEMORY;
+    scaled = f;
+  }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
+  if (scaled) unscale(ws, &P, p, rep);
   if (st == LATE_BAD_INPUT) {
     report_init(rep);
     return WHAM_OK; /* outcome bad_input */
