@@ -2,6 +2,7 @@
 #include "lcp_gen.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -384,4 +385,115 @@ void lcpgen_free(lcpgen_problem *p) {
   free(p->Mx);
   free(p->q);
   memset(p, 0, sizeof *p);
+}
+
+/* ---- Siconos FC2D files ---------------------------------------------------- */
+
+typedef struct fc2d_raw {
+  int nc;
+  trip W;          /* Delassus matrix, 2 nc x 2 nc, rows/columns [n, t] per contact */
+  double *q, *mu;  /* 2 nc, nc */
+} fc2d_raw;
+
+static void fc2d_raw_free(fc2d_raw *r) {
+  free(r->W.i);
+  free(r->W.j);
+  free(r->W.v);
+  free(r->q);
+  free(r->mu);
+}
+
+/* dim nc storage m n, W dense ("rows cols" then row by row) or as the
+ * CSparse print of a compressed-column matrix ("col j : locations a to b"
+ * then "i : v" lines), then q (2 nc) and mu (nc). */
+static int fc2d_read_raw(FILE *f, fc2d_raw *r) {
+  int dim, nc, storage, m, n2;
+  if (fscanf(f, "%d %d %d %d %d", &dim, &nc, &storage, &m, &n2) != 5 || dim != 2 || nc < 1 || m != 2 * nc ||
+      n2 != m)
+    return -1;
+  r->nc = nc;
+  int N = 2 * nc;
+  if (storage == 0) {
+    int rows, cols;
+    if (fscanf(f, "%d %d", &rows, &cols) != 2 || rows != N || cols != N) return -1;
+    for (int i = 0; i < N; i++)
+      for (int j = 0; j < N; j++) {
+        double v;
+        if (fscanf(f, "%lf", &v) != 1 || trip_add(&r->W, i, j, v)) return -1;
+      }
+  } else {
+    char line[512];
+    int col = -1;
+    long pos = ftell(f);
+    while (fgets(line, sizeof line, f)) {
+      int j, a, b, i;
+      double v;
+      if (sscanf(line, " col %d : locations %d to %d", &j, &a, &b) == 3) {
+        if (j < 0 || j >= N) return -1;
+        col = j;
+      } else if (col >= 0 && strchr(line, ':') && sscanf(line, " %d : %lf", &i, &v) == 2) {
+        if (i < 0 || i >= N || trip_add(&r->W, i, col, v)) return -1;
+      } else if (col >= 0) {
+        if (fseek(f, pos, SEEK_SET)) return -1;
+        break;
+      }
+      pos = ftell(f);
+    }
+  }
+  r->q = malloc(sizeof *r->q * (size_t)N);
+  r->mu = malloc(sizeof *r->mu * (size_t)nc);
+  if (!r->q || !r->mu) return -1;
+  for (int i = 0; i < N; i++)
+    if (fscanf(f, "%lf", &r->q[i]) != 1) return -1;
+  for (int i = 0; i < nc; i++)
+    if (fscanf(f, "%lf", &r->mu[i]) != 1) return -1;
+  return 0;
+}
+
+int lcpgen_fc2d_read(const char *path, lcpgen_problem *out) {
+  memset(out, 0, sizeof *out);
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  fc2d_raw r = {0};
+  int bad = fc2d_read_raw(f, &r);
+  fclose(f);
+  int nc = r.nc, n = 4 * nc;
+  trip t = {0};
+  if (!bad) {
+    out->n = n;
+    out->contacts = nc;
+    out->q = calloc((size_t)n, sizeof *out->q);
+    bad = !out->q;
+  }
+  /* [p_n (nc), p_t+ p_t- (2 nc), sigma (nc)]; W's rows and columns are
+   * [n, t] per contact */
+  for (int k = 0; k < r.W.k && !bad; k++) {
+    int rr = r.W.i[k], cc = r.W.j[k], i = rr / 2, j = cc / 2;
+    double v = r.W.v[k];
+    int rn = rr % 2 == 0, cn = cc % 2 == 0;
+    if (rn && cn) bad = trip_add(&t, i, j, v);
+    else if (rn) bad = trip_add(&t, i, nc + 2 * j, v) || trip_add(&t, i, nc + 2 * j + 1, -v);
+    else if (cn) bad = trip_add(&t, nc + 2 * i, j, v) || trip_add(&t, nc + 2 * i + 1, j, -v);
+    else
+      bad = trip_add(&t, nc + 2 * i, nc + 2 * j, v) || trip_add(&t, nc + 2 * i, nc + 2 * j + 1, -v) ||
+            trip_add(&t, nc + 2 * i + 1, nc + 2 * j, -v) || trip_add(&t, nc + 2 * i + 1, nc + 2 * j + 1, v);
+  }
+  for (int i = 0; i < nc && !bad; i++) {
+    bad = trip_add(&t, nc + 2 * i, 3 * nc + i, 1.0) || trip_add(&t, nc + 2 * i + 1, 3 * nc + i, 1.0) ||
+          trip_add(&t, 3 * nc + i, i, r.mu[i]) || trip_add(&t, 3 * nc + i, nc + 2 * i, -1.0) ||
+          trip_add(&t, 3 * nc + i, nc + 2 * i + 1, -1.0);
+    out->q[i] = r.q[2 * i];
+    out->q[nc + 2 * i] = r.q[2 * i + 1];
+    out->q[nc + 2 * i + 1] = -r.q[2 * i + 1];
+  }
+  if (!bad) bad = to_csc(&t, n, out);
+  free(t.i);
+  free(t.j);
+  free(t.v);
+  fc2d_raw_free(&r);
+  if (bad) {
+    lcpgen_free(out);
+    return -1;
+  }
+  return 0;
 }

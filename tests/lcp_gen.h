@@ -51,6 +51,12 @@ void lcpgen_slide_init(lcpgen_slide *s, uint64_t seed);
 int lcpgen_slide_problem(const lcpgen_slide *s, lcpgen_problem *out);
 void lcpgen_slide_advance(lcpgen_slide *s, const double *z);
 
+/* A 2-D frictional contact problem of Siconos numerics (an FC2D .dat file:
+ * Delassus matrix W, q and mu per contact) as the Stewart-Trinkle LCP above
+ * with W in place of the J' Mi J blocks (rows [p_n, p_f, sigma]). Returns 0,
+ * or -1 when the file cannot be read or is malformed (out is then empty). */
+int lcpgen_fc2d_read(const char *path, lcpgen_problem *out);
+
 /* Dense row-major copy of M (n*n doubles, caller frees), or NULL. */
 double *lcpgen_dense(const lcpgen_problem *p);
 

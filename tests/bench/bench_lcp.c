@@ -389,147 +389,6 @@ static void bench_siconos_files(int reps) {
 
 /* ---- Siconos FC2D files (2-D frictional contact) as Stewart-Trinkle LCPs --- */
 
-/* Read dim, nc, the Delassus matrix W (dense, or the CSparse print of a
- * compressed-column matrix), q (2 nc) and mu (nc). Returns 0 on success. */
-static int read_fc2d(const char *path, int *nc_out, int **Wp, int **Wi, double **Wx, double **qv, double **mu) {
-  FILE *f = fopen(path, "r");
-  if (!f) return -1;
-  int dim, nc, storage, m, n2;
-  if (fscanf(f, "%d %d %d %d %d", &dim, &nc, &storage, &m, &n2) != 5 || dim != 2 || m != 2 * nc || n2 != m) {
-    fclose(f);
-    return -1;
-  }
-  int N = 2 * nc;
-  int *cnt = calloc((size_t)N + 1, sizeof *cnt);
-  int cap = 16 * N, k = 0;
-  int *ti = malloc(sizeof *ti * (size_t)cap), *tj = malloc(sizeof *tj * (size_t)cap);
-  double *tv = malloc(sizeof *tv * (size_t)cap);
-  if (storage == 0) {
-    int r, c;
-    if (fscanf(f, "%d %d", &r, &c) != 2) { fclose(f); return -1; }
-    for (int i = 0; i < N; i++)
-      for (int j = 0; j < N; j++) {
-        double v;
-        if (fscanf(f, "%lf", &v) != 1) { fclose(f); return -1; }
-        if (v != 0) {
-          if (k == cap) {
-            cap *= 2;
-            ti = realloc(ti, sizeof *ti * (size_t)cap);
-            tj = realloc(tj, sizeof *tj * (size_t)cap);
-            tv = realloc(tv, sizeof *tv * (size_t)cap);
-          }
-          ti[k] = i; tj[k] = j; tv[k++] = v;
-        }
-      }
-  } else {
-    /* skip to the first "col" line, then "col j : locations a to b" and "i : v" */
-    char line[512];
-    int col = -1;
-    long pos = ftell(f);
-    while (fgets(line, sizeof line, f)) {
-      int j, a, b, i;
-      double v;
-      if (sscanf(line, " col %d : locations %d to %d", &j, &a, &b) == 3) {
-        col = j;
-      } else if (col >= 0 && sscanf(line, " %d : %lf", &i, &v) == 2 && strchr(line, ':')) {
-        if (k == cap) {
-          cap *= 2;
-          ti = realloc(ti, sizeof *ti * (size_t)cap);
-          tj = realloc(tj, sizeof *tj * (size_t)cap);
-          tv = realloc(tv, sizeof *tv * (size_t)cap);
-        }
-        ti[k] = i; tj[k] = col; tv[k++] = v;
-      } else if (col >= 0) {
-        fseek(f, pos, SEEK_SET);
-        break;
-      }
-      pos = ftell(f);
-    }
-  }
-  *qv = malloc(sizeof **qv * (size_t)N);
-  *mu = malloc(sizeof **mu * (size_t)nc);
-  for (int i = 0; i < N; i++)
-    if (fscanf(f, "%lf", &(*qv)[i]) != 1) { fclose(f); return -1; }
-  for (int i = 0; i < nc; i++)
-    if (fscanf(f, "%lf", &(*mu)[i]) != 1) { fclose(f); return -1; }
-  fclose(f);
-  /* CSC of W */
-  for (int t = 0; t < k; t++) cnt[tj[t] + 1]++;
-  for (int j = 0; j < N; j++) cnt[j + 1] += cnt[j];
-  *Wp = cnt;
-  *Wi = malloc(sizeof **Wi * (size_t)(k + 1));
-  *Wx = malloc(sizeof **Wx * (size_t)(k + 1));
-  int *fill = malloc(sizeof *fill * (size_t)N);
-  memcpy(fill, cnt, sizeof *fill * (size_t)N);
-  for (int t = 0; t < k; t++) {
-    int p = fill[tj[t]]++;
-    (*Wi)[p] = ti[t];
-    (*Wx)[p] = tv[t];
-  }
-  free(fill);
-  free(ti);
-  free(tj);
-  free(tv);
-  *nc_out = nc;
-  return 0;
-}
-
-/* The Stewart-Trinkle LCP of a 2-D contact problem: per contact p_n, p_t+,
- * p_t-, sigma, ordered [p_n (nc), p_t (2 nc), sigma (nc)]. */
-static void fc2d_to_lcp(int nc, const int *Wp, const int *Wi, const double *Wx, const double *qv, const double *mu,
-                        prob *p) {
-  int n = 4 * nc, cap = 4 * Wp[2 * nc] + 8 * nc + 1, k = 0;
-  int *ti = malloc(sizeof *ti * (size_t)cap), *tj = malloc(sizeof *tj * (size_t)cap);
-  double *tv = malloc(sizeof *tv * (size_t)cap);
-#define PUT(a, b, v) do { ti[k] = (a); tj[k] = (b); tv[k++] = (v); } while (0)
-  for (int c = 0; c < 2 * nc; c++)
-    for (int t = Wp[c]; t < Wp[c + 1]; t++) {
-      int r = Wi[t], i = r / 2, j = c / 2;
-      double v = Wx[t];
-      int rn = r % 2 == 0, cn = c % 2 == 0;
-      if (rn && cn) PUT(i, j, v);
-      else if (rn) { PUT(i, nc + 2 * j, v); PUT(i, nc + 2 * j + 1, -v); }
-      else if (cn) { PUT(nc + 2 * i, j, v); PUT(nc + 2 * i + 1, j, -v); }
-      else {
-        PUT(nc + 2 * i, nc + 2 * j, v); PUT(nc + 2 * i, nc + 2 * j + 1, -v);
-        PUT(nc + 2 * i + 1, nc + 2 * j, -v); PUT(nc + 2 * i + 1, nc + 2 * j + 1, v);
-      }
-    }
-  for (int i = 0; i < nc; i++) {
-    PUT(nc + 2 * i, 3 * nc + i, 1.0);
-    PUT(nc + 2 * i + 1, 3 * nc + i, 1.0);
-    PUT(3 * nc + i, i, mu[i]);
-    PUT(3 * nc + i, nc + 2 * i, -1.0);
-    PUT(3 * nc + i, nc + 2 * i + 1, -1.0);
-  }
-#undef PUT
-  p->n = n;
-  p->q = calloc((size_t)n, sizeof *p->q);
-  for (int i = 0; i < nc; i++) {
-    p->q[i] = qv[2 * i];
-    p->q[nc + 2 * i] = qv[2 * i + 1];
-    p->q[nc + 2 * i + 1] = -qv[2 * i + 1];
-  }
-  p->Mp = calloc((size_t)n + 1, sizeof *p->Mp);
-  for (int t = 0; t < k; t++) p->Mp[tj[t] + 1]++;
-  for (int j = 0; j < n; j++) p->Mp[j + 1] += p->Mp[j];
-  p->Mi = malloc(sizeof *p->Mi * (size_t)(k + 1));
-  p->Mx = malloc(sizeof *p->Mx * (size_t)(k + 1));
-  int *fill = malloc(sizeof *fill * (size_t)n);
-  memcpy(fill, p->Mp, sizeof *fill * (size_t)n);
-  for (int t = 0; t < k; t++) {
-    int q = fill[tj[t]]++;
-    p->Mi[q] = ti[t];
-    p->Mx[q] = tv[t];
-  }
-  p->nnz = k;
-  p->Md = NULL;
-  free(fill);
-  free(ti);
-  free(tj);
-  free(tv);
-}
-
 static void bench_fc2d(const char *dir, int siconos_max) {
   static const char *files[] = {"FC2D_SliderCrankLagrangian00000.dat", "FC2D_SliderCrankLagrangian00001.dat",
                                 "fc2d_granularflowonwall_00667_00000.dat", "fc2d_granularflowonwall_02020_00213.dat",
@@ -537,19 +396,13 @@ static void bench_fc2d(const char *dir, int siconos_max) {
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", dir, files[f]);
-    int nc, *Wp, *Wi;
-    double *Wx, *qv, *mu;
-    if (read_fc2d(path, &nc, &Wp, &Wi, &Wx, &qv, &mu)) {
+    lcpgen_problem g;
+    if (lcpgen_fc2d_read(path, &g)) {
       printf("%s: cannot read\n", path);
       continue;
     }
     prob p;
-    fc2d_to_lcp(nc, Wp, Wi, Wx, qv, mu, &p);
-    if (p.n <= 2000) {
-      p.Md = calloc((size_t)p.n * p.n, sizeof *p.Md);
-      for (int j = 0; j < p.n; j++)
-        for (int t = p.Mp[j]; t < p.Mp[j + 1]; t++) p.Md[(size_t)p.Mi[t] * p.n + j] += p.Mx[t];
-    }
+    prob_from_gen(&p, &g);
     stats w, s;
     stats_init(&w, 1);
     stats_init(&s, 1);
@@ -584,8 +437,8 @@ static void bench_fc2d(const char *dir, int siconos_max) {
     free(s.t);
     free(z);
     wham_lcp_workspace_destroy(ws);
-    free(p.Mp); free(p.Mi); free(p.Mx); free(p.q); free(p.Md);
-    free(Wp); free(Wi); free(Wx); free(qv); free(mu);
+    free(p.Md);
+    lcpgen_free(&g);
   }
 }
 
