@@ -640,6 +640,120 @@ END_TEST
 
 /* ---- bad input -------------------------------------------------------------- */
 
+/* ---- scaling and large degenerate problems -------------------------------- */
+
+/* The worst violation like check_answer, from compressed columns (the large
+ * problems have no dense copy). */
+static double check_answer_csc(int n, const int *Mp, const int *Mi, const double *Mx, const double *q,
+                               const double *z) {
+  long double *w = calloc((size_t)n, sizeof *w), *a = calloc((size_t)n, sizeof *a);
+  ck_assert(w && a);
+  for (int i = 0; i < n; i++) {
+    w[i] = q[i];
+    a[i] = fabs(q[i]);
+  }
+  for (int j = 0; j < n; j++)
+    for (int t = Mp[j]; t < Mp[j + 1]; t++) {
+      long double v = (long double)Mx[t] * z[j];
+      w[Mi[t]] += v;
+      a[Mi[t]] += fabsl(v);
+    }
+  double worst = 0;
+  for (int i = 0; i < n; i++) {
+    double s = 1.0 + (double)a[i], zi = z[i], wi = (double)w[i];
+    double v = fmax(fmax(-zi, -wi) / s, fmin(fabs(zi), fabs(wi)) / s);
+    if (!(v <= worst)) worst = v;
+  }
+  free(w);
+  free(a);
+  return worst;
+}
+
+/* Contact LCPs whose columns are multiplied by powers of ten from 1e-4 to
+ * 1e4 (z' = z / c solves the scaled problem when z solves the first): the
+ * sparse back end, which scales columns itself, solves every one that the
+ * dense back end solves unscaled, and reports the residual in the caller's
+ * units. */
+START_TEST(column_scaled_sparse) {
+  lcpgen_problem g;
+  int K = 1 + _i / 3;
+  int r = _i % 3 == 0 ? lcpgen_polygon((uint64_t)_i + 1, 4, &g)
+                      : (_i % 3 == 1 ? lcpgen_stack((uint64_t)_i, K, &g) : lcpgen_chain((uint64_t)_i, K, &g));
+  ck_assert_int_eq(r, 0);
+  int n = g.n;
+  double *M = lcpgen_dense(&g);
+  double *c = malloc(sizeof *c * (size_t)n), *z = malloc(sizeof *z * (size_t)n), *w = malloc(sizeof *w * (size_t)n);
+  ck_assert(M && c && z && w);
+  for (int j = 0; j < n; j++) c[j] = pow(10.0, (double)((j * 7919 + 3 * _i) % 9) - 4.0);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp p = {n, 0, M, NULL, NULL, NULL, g.q};
+  wham_lcp_report rd;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, w, NULL, &rd), WHAM_OK);
+  /* the scaled problem, in compressed columns */
+  for (int j = 0; j < n; j++)
+    for (int t = g.Mp[j]; t < g.Mp[j + 1]; t++) g.Mx[t] *= c[j];
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) M[(size_t)i * n + j] *= c[j];
+  wham_lcp ps = {n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  o.backend = WHAM_LCP_BACKEND_SPARSE;
+  wham_lcp_report rs;
+  ck_assert_int_eq(wham_lcp_solve(ws, &ps, &o, NULL, z, w, NULL, &rs), WHAM_OK);
+  ck_assert_msg(rs.outcome == rd.outcome, "case %d: scaled sparse says %s, unscaled dense %s", _i,
+                wham_lcp_outcome_name(rs.outcome), wham_lcp_outcome_name(rd.outcome));
+  if (rs.outcome == WHAM_LCP_SOLVED) {
+    double v = check_answer(n, 0, M, g.q, z);
+    ck_assert_msg(v < 1e-9, "case %d: scaled answer violates the LCP by %g", _i, v);
+    ck_assert_msg(fabs(rs.residual - wham_lcp_residual(&ps, z)) <= 1e-15 + 1e-9 * rs.residual,
+                  "case %d: reported residual %g, recomputed %g", _i, rs.residual, wham_lcp_residual(&ps, z));
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(M);
+  free(c);
+  free(z);
+  free(w);
+  lcpgen_free(&g);
+}
+END_TEST
+
+/* A step of Siconos' granular flow onto a wall (2020 contacts, n = 8080):
+ * the pivoting drifts on it (factored afresh, hundreds of the basic values
+ * it carried as zeros are near -1e-8), and the answer is polished on the
+ * final basis before it is called solved; checked here independently. */
+START_TEST(granular_flow_step) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/lcp/fc2d_granularflowonwall_02020_00213.dat", WHAM_TEST_DATA);
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_fc2d_read(path, &g), 0);
+  ck_assert_int_eq(g.n, 8080);
+  double *z = malloc(sizeof *z * (size_t)g.n), *w = malloc(sizeof *w * (size_t)g.n);
+  int *basis = malloc(sizeof *basis * (size_t)g.n);
+  ck_assert(z && w && basis);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(g.n);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp p = {g.n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, w, basis, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "outcome %s after %d pivots", wham_lcp_outcome_name(r.outcome),
+                r.pivots);
+  ck_assert_int_eq(r.backend_used, WHAM_LCP_BACKEND_SPARSE);
+  double v = check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z);
+  ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
+  /* its basis, given back, is accepted at once */
+  wham_lcp_report rw;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, basis, z, w, NULL, &rw), WHAM_OK);
+  ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(rw.pivots, 0);
+  ck_assert(check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z) < 1e-9);
+  wham_lcp_workspace_destroy(ws);
+  free(z);
+  free(w);
+  free(basis);
+  lcpgen_free(&g);
+}
+END_TEST
+
 START_TEST(bad_inputs) {
   wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
   double M[4] = {1, 0, 0, 1}, q[2] = {-1, -1}, z[2], w[2];
@@ -940,6 +1054,8 @@ static Suite *lcp_suite(void) {
   CASE(ray_termination, (int)(sizeof RAYS / sizeof RAYS[0]), 10);
   CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
   CASE(siconos_block_equals_dense, 3, 10);
+  CASE(column_scaled_sparse, 12, 60);
+  CASE(granular_flow_step, 1, 600);
   CASE(bad_inputs, 10, 10);
   CASE(warm_bad_input, 1, 30);
   CASE(csc_dense_cold, 60, 60);
