@@ -1700,7 +1700,11 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
   if (sparse && !q_nonneg) { /* q >= 0 is answered by z = 0 without a pivot */
     int f = scale_columns(ws, &P);
-    if (f < 0) return WHAM_ERR_NO_MEMORY;
+    if (f < 0) {
+      rep->outcome = WHAM_LCP_SINGULAR_BASIS;
+      copy_out(ws, &P, z, w, basis_out, 0);
+      return WHAM_ERR_NO_MEMORY;
+    }
     scaled = f;
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
