@@ -1005,14 +1005,23 @@ static void set_cold_basis(wham_lcp_workspace *ws) {
  * one, the worst first, changes places with its complement by one principal
  * pivot, unless the pivot element is a rounded zero (then it is left as it
  * is); then the basis is factored and refined again. Up to 3 swaps per
- * negative value at the start, plus 100. 0 done, 1 singular, <0 status;
- * the caller checks the answer. */
+ * negative value at the start, plus 100; nothing is tried when more than an
+ * eighth of the values are negative or one is below -1e-6 of the largest
+ * (that is a wrong basis, not a drift). 0 done, 1 not polished or singular,
+ * <0 status; the caller checks the answer. */
 static int polish(wham_lcp_workspace *ws, int budget, int *pivots) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   double *xB = ws->xB, *col = ws->col;
   int neg = 0;
-  for (int p = nf; p < N; p++) neg += xB[p] < 0.0;
+  double xmax = ws->qscale, xmin = 0.0;
+  for (int p = nf; p < N; p++) {
+    neg += xB[p] < 0.0;
+    xmax = dmax(xmax, fabs(xB[p]));
+    xmin = dmin(xmin, xB[p]);
+  }
+  /* a drift, not a wrong answer: a few values, small against the rest */
+  if (neg > N / 8 + 1 || xmin < -1e-6 * xmax) return 1;
   int limit = 3 * neg + 100;
   ws->snap = 0.0;
   for (int k = 0; k < limit && budget > 0; k++) {
