@@ -38,12 +38,15 @@ static long countdown = -1; /* the allocation that sees 0 fails; -1: none fails 
 static long n_failed;       /* allocations failed on purpose */
 static long n_calls;        /* allocation calls seen */
 static long live;           /* blocks given out and not given back */
+static int in_klu;          /* 1 while SuiteSparse's hooks call the allocator */
+static int failed_in_klu;   /* the last failure was one of KLU's */
 
 static int fail_now(void) {
   n_calls++;
   if (countdown < 0) return 0;
   if (countdown-- > 0) return 0;
   n_failed++;
+  failed_in_klu = in_klu;
   return 1;
 }
 static void *t_malloc(size_t n) {
@@ -75,15 +78,24 @@ static const wham_allocator test_allocator = {t_malloc, t_calloc, t_realloc, t_f
 static long n_klu_calls;
 static void *s_malloc(size_t n) {
   n_klu_calls++;
-  return t_malloc(n);
+  in_klu = 1;
+  void *q = t_malloc(n);
+  in_klu = 0;
+  return q;
 }
 static void *s_calloc(size_t n, size_t m) {
   n_klu_calls++;
-  return t_calloc(n, m);
+  in_klu = 1;
+  void *q = t_calloc(n, m);
+  in_klu = 0;
+  return q;
 }
 static void *s_realloc(void *p, size_t n) {
   n_klu_calls++;
-  return t_realloc(p, n);
+  in_klu = 1;
+  void *q = t_realloc(p, n);
+  in_klu = 0;
+  return q;
 }
 
 static void install(void) {
@@ -143,6 +155,8 @@ static long walk(const char *name, path_fn fn, void *ctx, wham_status expected) 
       /* the failure was absorbed: the answer must be the reference one */
       ck_assert_msg(same, "%s: allocation %ld failed, %s returned with a different answer", name, k,
                     wham_status_str(st));
+      /* only KLU absorbs a failure (its final shrink of the LU storage) */
+      ck_assert_msg(failed_in_klu, "%s: allocation %ld, not KLU's, failed and was absorbed", name, k);
       absorbed++;
       if (getenv("WHAM_ALLOC_WALK_VERBOSE")) printf("  %s: allocation %ld failed and was absorbed\n", name, k);
     } else {

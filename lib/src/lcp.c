@@ -1563,14 +1563,22 @@ static int scale_columns(wham_lcp_workspace *ws, prob *P) {
 }
 
 /* Back to the caller's units after a scaled solve: z_j = c_j z'_j (w is the
- * same), the ray likewise, and the residual of the answer recomputed from
- * the caller's problem. */
-static void unscale(wham_lcp_workspace *ws, const prob *P, const wham_lcp *orig, wham_lcp_report *rep) {
-  int N = P->N;
+ * same), the ray likewise, and the natural-map residual of the answer in
+ * those units (from w = M z + q as extract computed it, which is the same
+ * for both). */
+static void unscale(wham_lcp_workspace *ws, const prob *P, wham_lcp_report *rep) {
+  int N = P->N, nf = P->nf;
   for (int j = 0; j < N; j++) ws->zf[j] *= ws->cscale[j];
   if (ws->has_ray)
     for (int j = 0; j < N; j++) ws->ray[j] *= ws->cscale[j];
-  if (rep->outcome == WHAM_LCP_SOLVED) rep->residual = wham_lcp_residual(orig, ws->zf);
+  if (rep->outcome != WHAM_LCP_SOLVED) return;
+  double res = 0;
+  for (int i = 0; i < N; i++) {
+    double w = ws->wf[i];
+    double r = i < nf ? fabs(w) : fabs(dmin(ws->zf[i], w));
+    if (!(r <= res)) res = r;
+  }
+  rep->residual = res;
 }
 
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
@@ -1717,7 +1725,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     scaled = f;
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
-  if (scaled) unscale(ws, &P, p, rep);
+  if (scaled) unscale(ws, &P, rep);
   if (st == LATE_BAD_INPUT) {
     report_init(rep);
     return WHAM_OK; /* outcome bad_input */
