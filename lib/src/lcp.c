@@ -117,6 +117,7 @@ struct wham_lcp_workspace {
   int *cand;    /* n_max */
   double ray_z0;
   int has_ray;
+  int ray_lost; /* the last ray was met on a basis whose fresh values are infeasible */
   /* cycle guard: hashes of the bases of the current run of degenerate pivots */
   uint64_t ring[64];
   int ring_len;
@@ -803,6 +804,8 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
     if (*pivots >= max_piv) return WHAM_LCP_PIVOT_LIMIT;
     int entering = (leaving < nf + n) ? leaving + n : leaving - n;
     basis_ftran_var(ws, entering, col);
+    int confirmed = ws->since_refactor == 0;
+  ratio_test:;
     double cmax = 0, xmax = 0;
     for (int p = nf; p < N; p++) {
       cmax = dmax(cmax, fabs(col[p]));
@@ -824,6 +827,31 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       t = c > ptol ? t : INFINITY;
       rat[p] = t;
       if (t < minr) { minr = t; r = p; }
+    }
+    if (r < 0 && !confirmed) {
+      /* A ray is reported only as seen from a basis factored afresh: after
+       * many updates the column's small positive entries may have been
+       * rounded away, or the basic values gone wrong (then the pivoting
+       * has lost its way: ray_lost). */
+      confirmed = 1;
+      int f = basis_factor(ws);
+      if (f < 0) return f;
+      if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
+      basis_xb(ws);
+      double xm = qscale, xl = 0.0;
+      for (int p = nf; p < N; p++) {
+        xm = dmax(xm, fabs(xB[p]));
+        xl = dmin(xl, xB[p]);
+      }
+      if (xl < -1e-6 * xm) {
+        /* retried like a ray, but reported singular if it stays the last word */
+        ws->ray_lost = 1;
+        return WHAM_LCP_RAY_TERMINATION;
+      }
+      for (int p = 0; p < N; p++)
+        if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
+      basis_ftran_var(ws, entering, col);
+      goto ratio_test;
     }
     if (r < 0) {
       /* ray: the entering variable grows by 1, the basic ones by -col */
@@ -995,8 +1023,6 @@ static void set_cold_basis(wham_lcp_workspace *ws) {
   }
 }
 
-/* One attempt from the basis in head/pos (factored unless identity).
- * Fills rep fields; returns an outcome or a negative status. */
 /* Mend a final basis that Lemke's pivoting reached by a slightly wrong way.
  * On a large degenerate problem the values the updates carry as zeros can
  * be wrong by more than the answer may be: factored afresh and refined, a
@@ -1053,6 +1079,8 @@ static int polish(wham_lcp_workspace *ws, int budget, int *pivots) {
   return refine(ws);
 }
 
+/* One attempt from the basis in head/pos (factored unless identity).
+ * Fills rep fields; returns an outcome or a negative status. */
 static int attempt(wham_lcp_workspace *ws, int max_piv, double tol, int *pivots, double *res_out, int *refined) {
   int local = 0;
   int out = lemke_run(ws, max_piv, &local);
@@ -1307,6 +1335,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->P = P;
   ws->sparse = sparse;
   ws->has_ray = 0;
+  ws->ray_lost = 0;
   ws->perturbed = 0;
   ws->refactors = 0;
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
@@ -1393,6 +1422,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   if (do_cold) dense_need_mc(ws);
   for (int k = 0; do_cold && k <= retries; k++) {
     ws->has_ray = 0;
+    ws->ray_lost = 0;
     set_cold_basis(ws);
     if (k > 0)
       for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)k % 101u) / 101.0;
@@ -1441,6 +1471,11 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       continue;
     }
     if (out != WHAM_LCP_RAY_TERMINATION) break;
+  }
+  if (do_cold && out == WHAM_LCP_RAY_TERMINATION && ws->ray_lost && !(n <= ENUM_MAX && n > 0 && N <= ws->dense_cap)) {
+    /* no ray to show and no enumeration to settle it: a numerical failure */
+    out = WHAM_LCP_SINGULAR_BASIS;
+    ws->has_ray = 0;
   }
   if (do_cold && out == WHAM_LCP_RAY_TERMINATION && n <= ENUM_MAX && n > 0 && N <= ws->dense_cap) {
     /* A ray proves nothing for a matrix that is not copositive-plus (a
@@ -1712,9 +1747,11 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     P.Mi = ws->Si;
     P.Mx = ws->Sx;
   }
-  int scaled = 0;
-  int q_nonneg = p->nfree == 0;
-  for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
+  int scaled = 0, q_nonneg = 0;
+  if (sparse) {
+    q_nonneg = p->nfree == 0;
+    for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
+  }
   if (sparse && !q_nonneg) { /* q >= 0 is answered by z = 0 without a pivot */
     int f = scale_columns(ws, &P);
     if (f < 0) {

@@ -15,7 +15,9 @@
 /// ratio test, on a revised basis: a dense back end (explicit basis inverse,
 /// no allocation inside a solve) for small problems and a sparse back end
 /// (KLU factorization of the basis with a product-form eta file between
-/// refactorizations) for large block-sparse ones.
+/// refactorizations) for large block-sparse ones. The sparse back end
+/// scales the columns of M by powers of two inside a solve; answers, rays
+/// and residuals are in the caller's units.
 #ifndef WHAM_LCP_H
 #define WHAM_LCP_H
 
