@@ -134,6 +134,44 @@ static double deepest_vertex(const wham_scene *s, const wham_config *q) {
 }
 
 /* Contact normal (into the object) and point, from scratch. */
+/* How far two convex polygons overlap, by separating axes: the smallest,
+ * over the edge normals of both, of the overlap of their projections; <= 0
+ * when they do not overlap. Unlike deepest_vertex it also sees an edge of
+ * one crossing a corner of the other with no vertex inside. */
+static double overlap_depth(const pt *a, int na, const pt *b, int nb) {
+  double best = INFINITY;
+  for (int side = 0; side < 2; side++) {
+    const pt *p = side ? b : a;
+    int np = side ? nb : na;
+    for (int e = 0; e < np; e++) {
+      pt p0 = p[e], p1 = p[(e + 1) % np];
+      double nx = p1.y - p0.y, ny = p0.x - p1.x, len = sqrt(nx * nx + ny * ny);
+      nx /= len;
+      ny /= len;
+      double alo = INFINITY, ahi = -INFINITY, blo = INFINITY, bhi = -INFINITY;
+      for (int k = 0; k < na; k++) { double d = a[k].x * nx + a[k].y * ny; alo = fmin(alo, d); ahi = fmax(ahi, d); }
+      for (int k = 0; k < nb; k++) { double d = b[k].x * nx + b[k].y * ny; blo = fmin(blo, d); bhi = fmax(bhi, d); }
+      best = fmin(best, fmin(ahi, bhi) - fmax(alo, blo));
+    }
+  }
+  return best;
+}
+
+/* The deepest overlap of the object with any hand body at q. */
+static double object_overlap(const wham_scene *s, const wham_config *q) {
+  pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
+  int nO = world_poly(s, q, 3, 0, O);
+  double worst = -1.0;
+  for (int b = 0; b < 3; b++) {
+    int count = b == 0 ? s->n_palm : (s->finger[b - 1].present ? 1 : 0);
+    for (int i = 0; i < count; i++) {
+      int nB = world_poly(s, q, b, i, B);
+      worst = fmax(worst, overlap_depth(O, nO, B, nB));
+    }
+  }
+  return worst;
+}
+
 static void contact_frame(const wham_scene *s, const wham_config *q, const wham_contact *c, pt *r, pt *n) {
   pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
   int nO = world_poly(s, q, 3, 0, O);
@@ -505,6 +543,8 @@ static void check_network(const wham_scene *s, const wham_planner *p) {
     ck_assert(g->n_contacts == 4 || g->n_contacts == 5);
     for (int k = 0; k < g->n_contacts; k++) ck_assert_double_lt(fabs(contact_gap(s, &g->q, &g->contacts[k])), 1e-9);
     ck_assert_double_lt(deepest_vertex(s, &g->q), 1e-9);
+    ck_assert_msg(object_overlap(s, &g->q) < 1e-9, "%s: subgoal %d overlaps a body by %.3g m", s->name, i,
+                  object_overlap(s, &g->q));
     if (i == 0) {
       ck_assert_int_eq(g->parent, -1);
       continue;
@@ -558,6 +598,7 @@ static void check_path(const wham_scene *s, const wham_planner *p) {
                     wham_motion_event_name(m.event), m.travel);
       for (int k = 0; k < 4; k++) ck_assert_double_lt(fabs(contact_gap(s, &m.q, &m.contacts[k])), 1e-9);
       ck_assert_double_lt(deepest_vertex(s, &m.q), 1e-9);
+      ck_assert_double_lt(object_overlap(s, &m.q), 1e-9);
       bool qs = equilibrium_exists(s, &m.q, m.contacts, g->finger);
       if (g->mode == WHAM_EDGE_QUASI_STATIC)
         ck_assert_msg(qs, "edge %d -> %d: no equilibrium at %.0f%%", par->id, g->id, half ? 100.0 : 50.0);
@@ -1102,6 +1143,62 @@ START_TEST(degenerate_start_second_pass) {
 }
 END_TEST
 
+/* A contact change must not put the object into a body (plan_motion.c,
+ * successor). Random pentagon 1017 on the level palm, pushed left by the
+ * left finger: its vertex 0 runs off the palm's top face at the palm's left
+ * corner. The first candidate, vertex 0 on the palm's left side face, keeps
+ * every vertex outside the palm, but the object's bottom edge then cuts
+ * through the palm's corner (overlap 1.4e-6 m after a 1e-5 rad trial), and
+ * the stretch after it ended at once in penetration. The successor is the
+ * palm's corner on the object's bottom edge: the object slides on over the
+ * corner, checked here by this file's own separating-axis overlap. */
+START_TEST(successor_keeps_bodies_apart) {
+  wham_scene s;
+  ck_assert(random_scene(&LEVEL_PALM, 1017, 5, &s, NULL));
+  wham_plan_options opt = wham_plan_options_from_scene(&s);
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(&s, &opt, &p), WHAM_OK);
+  const wham_subgoal *g0 = wham_planner_subgoal(p, 0);
+  ck_assert_int_eq(g0->n_contacts, 4);
+  wham_config q = g0->q;
+  wham_contact c[4];
+  memcpy(c, g0->contacts, sizeof c);
+  wham_motion m;
+  /* the first X_through changes a link contact; the second is vertex 0 at the palm's corner */
+  for (int k = 0; k < 2; k++) {
+    ck_assert_int_eq(wham_plan_move(&s, &opt, &q, c, WHAM_LEFT, 1, opt.max_travel, true, &m), WHAM_OK);
+    ck_assert_int_eq(m.event, WHAM_EVENT_X_THROUGH);
+    ck_assert_double_gt(m.travel, 0.1);
+    if (k == 1) {
+      const wham_contact *old = &c[m.changed], *nw = &m.contacts[m.changed];
+      ck_assert_int_eq(old->body, WHAM_BODY_PALM);
+      ck_assert_int_eq(old->kind, WHAM_CONTACT_OBJECT_VERTEX);
+      ck_assert_int_eq(old->object_feature, 0);
+      ck_assert_int_eq(nw->body, WHAM_BODY_PALM);
+      ck_assert_int_eq(nw->kind, WHAM_CONTACT_BODY_VERTEX);
+      ck_assert_int_eq(nw->object_feature, 0); /* the object's bottom edge */
+    }
+    q = m.q;
+    memcpy(c, m.contacts, sizeof c);
+  }
+  ck_assert_double_lt(object_overlap(&s, &q), 1e-9);
+  /* short and long steps on from the change stay clear of every body */
+  const double steps[] = {1e-5, 1e-4, 1e-3, 0.05};
+  for (int k = 0; k < 4; k++) {
+    ck_assert_int_eq(wham_plan_move(&s, &opt, &q, c, WHAM_LEFT, 1, steps[k], false, &m), WHAM_OK);
+    ck_assert_int_eq(m.event, WHAM_EVENT_NONE);
+    ck_assert_double_lt(object_overlap(&s, &m.q), 1e-9);
+    ck_assert_double_lt(m.q.x, q.x); /* still sliding left */
+  }
+  ck_assert_int_eq(wham_plan_move(&s, &opt, &q, c, WHAM_LEFT, 1, opt.max_travel, true, &m), WHAM_OK);
+  ck_assert_int_ne(m.event, WHAM_EVENT_PENETRATION);
+  ck_assert_double_gt(m.travel, 0.05);
+  printf("random pentagon 1017, level palm: over the palm's corner at x %.4f m, then %s after %.3f rad\n", q.x,
+         wham_motion_event_name(m.event), m.travel);
+  wham_planner_destroy(p);
+}
+END_TEST
+
 static Suite *suite(void) {
   Suite *s = suite_create("plan");
   TCase *t = tcase_create("rng");
@@ -1114,6 +1211,7 @@ static Suite *suite(void) {
   tcase_add_test(t, crafted_x_through_other_side);
   tcase_add_test(t, crafted_y_new_at_known_angle);
   tcase_add_test(t, bad_arguments);
+  tcase_add_test(t, successor_keeps_bodies_apart);
   suite_add_tcase(s, t);
   t = tcase_create("network");
   tcase_set_timeout(t, 1200);

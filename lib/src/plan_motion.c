@@ -425,8 +425,13 @@ static int successor_candidates(const wham_scene *s, const wham_contact *old, wh
 /* At an X_through at q (contact i off its edge), the contact set that lets
  * the motion go on: each candidate replaces contact i, the point is
  * projected onto the new set, and a short trial step must keep the new
- * contact on its edge and put no vertex inside a body. The first candidate
- * that passes wins (a fixed order). */
+ * contact on its edge, put no vertex inside a body and leave the object
+ * overlapping no body: a vertex going on from a body's corner onto the next
+ * face keeps every vertex outside, but the object's edge from that vertex
+ * may cut through the corner (an object pushed over the palm's corner with
+ * its vertex on the palm's side face overlaps the palm by 1.4e-6 m after
+ * the 1e-5 rad trial, and the stretch after it stopped at once in
+ * penetration). The first candidate that passes wins (a fixed order). */
 static bool successor(const plan_motion_ctx *m, const wham_config *q, const wham_contact c[4], int i,
                       wham_config *qn, wham_contact cn[4]) {
   wham_contact cand[3];
@@ -447,6 +452,7 @@ static bool successor(const plan_motion_ctx *m, const wham_config *q, const wham
     if (!point_at(m, &x, dq, set, m->direction * SUCCESSOR_TRIAL, &xt, st)) continue;
     if (st[i].edge_param < 0.0 || st[i].edge_param > 1.0) continue;
     if (deepest_pair(m->scene, &xt, st, 4).d < -NEW_CONTACT_TOL) continue;
+    if (wham_config_penetration(m->scene, &xt, NULL, NULL) > PENETRATION_TOL) continue;
     *qn = x;
     memcpy(cn, set, sizeof set);
     return true;
