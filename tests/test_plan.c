@@ -53,14 +53,16 @@
 /* The same on the present paper scene's hand, with objects of its shipped
  * scenes' size (6.5-8 cm) and its goal_share of 0.5: 18 of 24 hexagons (36
  * of 48 runs; random-6-gon-1022 only by the second pass,
- * degenerate_start_second_pass) and 22 of 24 pentagons (44 of 48), over
- * the 6 of the sanitizer build 3 of 3 and 3 of 3. On this hand 16 hexagon
+ * degenerate_start_second_pass) and 23 of 24 pentagons (46 of 48; 22
+ * before a contact change that left the object overlapping the palm was
+ * refused, successor_keeps_bodies_apart), over the 6 of the sanitizer
+ * build 3 of 3 and 3 of 3. On this hand 16 hexagon
  * and 28 pentagon draws were rejected for a closed goal window (the object
  * turned onto its last edge lies over the left joint) and 9 and 4 for a
  * placement without four contacts. Before the draws were checked, of the
  * first 24 draws 4 of 12 hexagons and 3 of 12 pentagons were solved. */
 #define GENERATED_MIN_PERCENT_PRESENT_HEX 60
-#define GENERATED_MIN_PERCENT_PRESENT_PENT 75
+#define GENERATED_MIN_PERCENT_PRESENT_PENT 85
 
 
 
