@@ -102,6 +102,8 @@ struct wham_lcp_workspace {
   double *Mc;   /* dense_cap^2, column-major copy of M */
   double *Binv; /* dense_cap^2, column-major basis inverse */
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
+  int *nonunit; /* dense_cap, in the block of unit: the columns of Binv no longer unit vectors */
+  int n_nonunit;
   int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
   int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
   double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
@@ -188,7 +190,10 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
 #define ALLOC(p, cnt) do { (p) = wham_calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
-  ALLOC(ws->unit, nd);
+  /* one block: the list of columns that are not unit vectors, then their flags */
+  ws->nonunit = wham_calloc(nd, sizeof(int) + 1);
+  ok = ok && ws->nonunit != NULL;
+  ws->unit = ws->nonunit ? (unsigned char *)(ws->nonunit + nd) : NULL;
   ALLOC(ws->LU, nd * nd + nd); /* the warm check keeps its right-hand side as one more column */
   ALLOC(ws->perm, nd);
   ALLOC(ws->Dn, nd);
@@ -229,7 +234,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->unit); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
@@ -373,7 +378,9 @@ static void dense_invert(wham_lcp_workspace *ws) {
     dense_lu_solve(ws, e);
     memcpy(ws->Binv + (size_t)k * N, e, sizeof *e * (size_t)N);
     ws->unit[k] = 0;
+    ws->nonunit[k] = k;
   }
+  ws->n_nonunit = N;
 }
 
 /* ---- sparse back end ----------------------------------------------------- */
@@ -628,13 +635,20 @@ static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
   ws->since_refactor++;
   if (ws->sparse) return sparse_push_eta(ws, r, col);
   double inv = 1.0 / col[r];
-  for (int k = 0; k < N; k++) {
-    double *b = ws->Binv + (size_t)k * N;
+  /* a unit column e_k, k != r, has a zero in row r and stays as it is; the
+   * columns are independent, so the others are updated in any order */
+  if (ws->unit[r]) {
+    ws->unit[r] = 0;
+    ws->nonunit[ws->n_nonunit++] = r;
+  }
+  const double *c = col;
+  const int *nu = ws->nonunit;
+  for (int i = 0, m = ws->n_nonunit; i < m; i++) {
+    double *b = ws->Binv + (size_t)nu[i] * N;
     double t = b[r] * inv;
     if (t == 0.0) continue;
-    for (int p = 0; p < N; p++) b[p] -= col[p] * t;
+    for (int p = 0; p < N; p++) b[p] -= c[p] * t;
     b[r] = t;
-    ws->unit[k] = 0;
   }
   return 0;
 }
@@ -1446,6 +1460,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
         memset(ws->Binv, 0, sizeof *ws->Binv * (size_t)N * (size_t)N);
         for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + p] = 1.0;
         memset(ws->unit, 1, (size_t)N);
+        ws->n_nonunit = 0;
         ws->since_refactor = 0;
       }
       memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
