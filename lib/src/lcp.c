@@ -1549,9 +1549,11 @@ static int csc_ok(int N, const int *Mp, const int *Mi, const double *Mx) {
   if (Mp[0] != 0) return 0;
   for (int j = 0; j < N; j++)
     if (Mp[j + 1] < Mp[j]) return 0;
-  for (int k = 0; k < Mp[N]; k++)
-    if (Mi[k] < 0 || Mi[k] >= N || !isfinite(Mx[k])) return 0;
-  return 1;
+  /* without a branch an entry: a row outside [0, N) sets bad */
+  int nnz = Mp[N];
+  unsigned bad = 0;
+  for (int k = 0; k < nnz; k++) bad |= (unsigned)Mi[k] >= (unsigned)N;
+  return !bad && all_finite_flat(Mx, (size_t)nnz);
 }
 
 /* Forget the column patterns of ws->Mc (a new matrix). */
