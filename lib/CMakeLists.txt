@@ -17,8 +17,14 @@ add_library(wham
   src/sim.c
   src/traj.c
 )
-# the pivoting loops of the LCP solver gain from vectorization
-set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
+# the pivoting loops of the LCP solver gain from vectorization; the ratio
+# test's maxima and minimum are simd reductions (exact for numbers in any
+# order; -fopenmp-simd reads only the simd pragmas, no OpenMP runtime)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
+else()
+  set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
+endif()
 add_library(wham::wham ALIAS wham)
 target_include_directories(wham
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -821,6 +821,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
     int confirmed = ws->since_refactor == 0;
   ratio_test:;
     double cmax = 0, xmax = 0;
+#pragma omp simd reduction(max : cmax, xmax)
     for (int p = nf; p < N; p++) {
       cmax = dmax(cmax, fabs(col[p]));
       xmax = dmax(xmax, fabs(xB[p]));
@@ -831,8 +832,10 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
      * the update alike; one pass also forms every ratio */
     for (int p = 0; p < nf; p++)
       if (fabs(col[p]) <= ptol) col[p] = 0.0;
-    r = -1;
+    /* the smallest ratio; none below INFINITY is a ray (the row that
+     * attains it is among the tied rows found below) */
     double minr = INFINITY;
+#pragma omp simd reduction(min : minr)
     for (int p = nf; p < N; p++) {
       double c = col[p];
       c = fabs(c) <= ptol ? 0.0 : c;
@@ -840,8 +843,9 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       double t = dmax(xB[p], 0.0) / (c > ptol ? c : 1.0);
       t = c > ptol ? t : INFINITY;
       rat[p] = t;
-      if (t < minr) { minr = t; r = p; }
+      minr = t < minr ? t : minr;
     }
+    r = minr < INFINITY ? nf : -1;
     if (r < 0 && !confirmed) {
       /* A ray is reported only as seen from a basis factored afresh: after
        * many updates the column's small positive entries may have been
@@ -894,7 +898,9 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       }
     if (z0tied) {
       r = z0pos;
-    } else if (nc > 1) {
+    } else if (nc == 1) {
+      r = ws->cand[0];
+    } else {
       /* a tied row with a pivot far below the others' is likely a rounded
        * zero: leave it out before the lexicographic choice */
       double cbig = 0;
