@@ -522,7 +522,7 @@ START_TEST(plan_from_log_gives_the_same_run) {
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
   ck_assert_msg(pcode == 0, "wham-plant did not stop by itself at the end of the run: %s", slurp(pe));
-  ck_assert_msg(WIFEXITED(st) && WEXITSTATUS(st) == (unsigned)clean_code, "wham-trajectory: %s", slurp(te));
+  ck_assert_msg(WIFEXITED(st) && (int)WEXITSTATUS(st) == clean_code, "wham-trajectory: %s", slurp(te));
   ck_assert_int_eq(h.tick, f->tick);
   for (int i = 0; i < 5; i++) ck_assert_msg(h.q[i] == f->q[i], "q[%d]: %.17g vs %.17g", i, h.q[i], f->q[i]);
   free(L.states);
