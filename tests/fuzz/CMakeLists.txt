@@ -37,8 +37,9 @@ wham_add_fuzz(log fuzz_log.c LIBS wham_replay)
 
 # The generator of the msg and log seeds (tests/fuzz/corpus/{msg,log} were
 # made with it); fuzz_seeds regenerates them and replays the fresh ones.
-add_executable(make_seeds make_seeds.c)
+add_executable(make_seeds make_seeds.c ../run_log.c)
 target_link_libraries(make_seeds PRIVATE wham wham_node)
+target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME fuzz_seeds
          COMMAND ${CMAKE_COMMAND} -DMAKE_SEEDS=$<TARGET_FILE:make_seeds>
                  -DREPLAY_MSG=$<TARGET_FILE:replay_msg> -DREPLAY_LOG=$<TARGET_FILE:replay_log>
