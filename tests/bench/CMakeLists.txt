@@ -43,8 +43,9 @@ else()
   message(STATUS "Siconos numerics not found: bench_lcp runs wham alone")
 endif()
 # A paper-scene run written as a log, and wham-replay's steps on it.
-add_executable(bench_replay bench_replay.c)
-target_link_libraries(bench_replay PRIVATE wham_replay)
+add_executable(bench_replay bench_replay.c ../run_log.c)
+target_link_libraries(bench_replay PRIVATE wham_replay wham_node)
+target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_replay PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 # The whole run through the processes (wall time of wham-run).
 add_executable(bench_run bench_run.c)
