@@ -110,9 +110,26 @@ static double contact_gap(const wham_scene *s, const wham_config *q, const wham_
   return edge_dist(O, nO, c->object_feature, B[c->body_feature]);
 }
 
-/* How deep the deepest vertex of one body lies inside the other, over all
- * pairs (object against palm polygons and links); <= 0 when none is inside. */
-static double deepest_vertex(const wham_scene *s, const wham_config *q) {
+/* How deep the deepest vertex of polygon a lies inside b or of b inside a;
+ * <= 0 when none is inside. */
+static double vertex_depth(const pt *a, int na, const pt *b, int nb) {
+  double worst = -1.0;
+  for (int side = 0; side < 2; side++) {
+    const pt *p = side ? b : a, *o = side ? a : b;
+    int np = side ? nb : na, no = side ? na : nb;
+    for (int k = 0; k < np; k++) {
+      double d = -1e9;
+      for (int e = 0; e < no; e++) d = fmax(d, edge_dist(o, no, e, p[k]));
+      worst = fmax(worst, -d);
+    }
+  }
+  return worst;
+}
+
+/* The largest of depth(object, body) over the hand's bodies (palm polygons
+ * and links) at q, and at least -1. */
+static double worst_over_hand(const wham_scene *s, const wham_config *q,
+                              double (*depth)(const pt *, int, const pt *, int)) {
   pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
   int nO = world_poly(s, q, 3, 0, O);
   double worst = -1.0;
@@ -120,22 +137,18 @@ static double deepest_vertex(const wham_scene *s, const wham_config *q) {
     int count = b == 0 ? s->n_palm : (s->finger[b - 1].present ? 1 : 0);
     for (int i = 0; i < count; i++) {
       int nB = world_poly(s, q, b, i, B);
-      for (int k = 0; k < nO; k++) {
-        double d = -1e9;
-        for (int e = 0; e < nB; e++) d = fmax(d, edge_dist(B, nB, e, O[k]));
-        worst = fmax(worst, -d);
-      }
-      for (int k = 0; k < nB; k++) {
-        double d = -1e9;
-        for (int e = 0; e < nO; e++) d = fmax(d, edge_dist(O, nO, e, B[k]));
-        worst = fmax(worst, -d);
-      }
+      worst = fmax(worst, depth(O, nO, B, nB));
     }
   }
   return worst;
 }
 
-/* Contact normal (into the object) and point, from scratch. */
+/* How deep the deepest vertex of one body lies inside the other, over all
+ * pairs (object against palm polygons and links); <= 0 when none is inside. */
+static double deepest_vertex(const wham_scene *s, const wham_config *q) {
+  return worst_over_hand(s, q, vertex_depth);
+}
+
 /* How far two convex polygons overlap, by separating axes: the smallest,
  * over the edge normals of both, of the overlap of their projections; <= 0
  * when they do not overlap. Unlike deepest_vertex it also sees an edge of
@@ -161,19 +174,10 @@ static double overlap_depth(const pt *a, int na, const pt *b, int nb) {
 
 /* The deepest overlap of the object with any hand body at q. */
 static double object_overlap(const wham_scene *s, const wham_config *q) {
-  pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
-  int nO = world_poly(s, q, 3, 0, O);
-  double worst = -1.0;
-  for (int b = 0; b < 3; b++) {
-    int count = b == 0 ? s->n_palm : (s->finger[b - 1].present ? 1 : 0);
-    for (int i = 0; i < count; i++) {
-      int nB = world_poly(s, q, b, i, B);
-      worst = fmax(worst, overlap_depth(O, nO, B, nB));
-    }
-  }
-  return worst;
+  return worst_over_hand(s, q, overlap_depth);
 }
 
+/* Contact normal (into the object) and point, from scratch. */
 static void contact_frame(const wham_scene *s, const wham_config *q, const wham_contact *c, pt *r, pt *n) {
   pt O[WHAM_MAX_VERTS], B[WHAM_MAX_VERTS];
   int nO = world_poly(s, q, 3, 0, O);
