@@ -926,6 +926,22 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
   }
 }
 
+/* The natural-map residual of row i: |w_i| on an equality row (i < nf),
+ * |min(z_i, w_i)| on a complementarity row. */
+static inline double row_residual(int i, int nf, double z, double w) {
+  return i < nf ? fabs(w) : fabs(dmin(z, w));
+}
+
+/* Its largest over the N rows (NaN propagates). */
+static double natural_residual(int N, int nf, const double *z, const double *w) {
+  double res = 0;
+  for (int i = 0; i < N; i++) {
+    double r = row_residual(i, nf, z[i], w[i]);
+    if (!(r <= res)) res = r;
+  }
+  return res;
+}
+
 /* z (N) from the basic solution; w = M z + q; the residual. */
 /* Returns the residual; *rel_out receives the worst row residual relative
  * to 1 + sum_j |M_ij z_j| + |q_i|, the size of that row's terms, among the
@@ -946,8 +962,7 @@ static double extract(wham_lcp_workspace *ws, double tol, double *rel_out) {
   prob_matvec(P, z, ws->wf, dense ? NULL : ws->absrow);
   double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
-    double w = ws->wf[i];
-    double r = i < nf ? fabs(w) : fabs(dmin(z[i], w));
+    double r = row_residual(i, nf, z[i], ws->wf[i]);
     if (!(r <= res)) res = r; /* NaN propagates */
     if (r <= tol) continue;
     double a;
@@ -1596,10 +1611,12 @@ static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count) {
 static int scale_columns(wham_lcp_workspace *ws, prob *P) {
   int N = P->N;
   int need = 0;
-  for (int j = 0; j < N && !need; j++) {
+  for (int j = 0; j < N; j++) {
     double mx = 0;
     for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) mx = dmax(mx, fabs(P->Mx[t]));
-    if (mx > 0 && (mx < 0.5 || mx >= 4.0)) need = 1;
+    double c = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
+    ws->cscale[j] = c;
+    need |= mx > 0 && (mx < 0.5 || mx >= 4.0);
   }
   if (!need) return 0;
   int nnz = P->Mp[N];
@@ -1609,13 +1626,8 @@ static int scale_columns(wham_lcp_workspace *ws, prob *P) {
     ws->Cx = nx;
     ws->C_cap = nnz + 1;
   }
-  for (int j = 0; j < N; j++) {
-    double mx = 0;
-    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) mx = dmax(mx, fabs(P->Mx[t]));
-    double c = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
-    ws->cscale[j] = c;
-    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) ws->Cx[t] = P->Mx[t] * c;
-  }
+  for (int j = 0; j < N; j++)
+    for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) ws->Cx[t] = P->Mx[t] * ws->cscale[j];
   P->Mx = ws->Cx;
   return 1;
 }
@@ -1629,14 +1641,7 @@ static void unscale(wham_lcp_workspace *ws, const prob *P, wham_lcp_report *rep)
   for (int j = 0; j < N; j++) ws->zf[j] *= ws->cscale[j];
   if (ws->has_ray)
     for (int j = 0; j < N; j++) ws->ray[j] *= ws->cscale[j];
-  if (rep->outcome != WHAM_LCP_SOLVED) return;
-  double res = 0;
-  for (int i = 0; i < N; i++) {
-    double w = ws->wf[i];
-    double r = i < nf ? fabs(w) : fabs(dmin(ws->zf[i], w));
-    if (!(r <= res)) res = r;
-  }
-  rep->residual = res;
+  if (rep->outcome == WHAM_LCP_SOLVED) rep->residual = natural_residual(N, nf, ws->zf, ws->wf);
 }
 
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
@@ -1702,14 +1707,8 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
           pr[0] += row[j] - row[j];
           mc[(size_t)j * N] = row[j];
         }
-      } else {
-        for (; j + 4 <= N; j += 4) {
-          pr[0] += row[j] - row[j];
-          pr[1] += row[j + 1] - row[j + 1];
-          pr[2] += row[j + 2] - row[j + 2];
-          pr[3] += row[j + 3] - row[j + 3];
-        }
-        for (; j < N; j++) pr[0] += row[j] - row[j];
+      } else if (!all_finite_flat(row, (size_t)N)) {
+        pr[0] = NAN;
       }
       if (count) {
         int cnt = 0;
@@ -1857,11 +1856,7 @@ double wham_lcp_residual(const wham_lcp *p, const double *z) {
       for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) w[p->Mi[k]] += p->Mx[k] * z[j];
     }
   }
-  double res = 0;
-  for (int i = 0; i < N; i++) {
-    double r = i < p->nfree ? fabs(w[i]) : fabs(dmin(z[i], w[i]));
-    if (!(r <= res)) res = r;
-  }
+  double res = natural_residual(N, p->nfree, z, w);
   wham_free(w);
   return res;
 }
