@@ -1058,6 +1058,103 @@ static void set_cold_basis(wham_lcp_workspace *ws) {
   }
 }
 
+/* Rank of the t x t column-major matrix G (overwritten), by elimination
+ * with complete pivoting; entries below 1e-12 of the largest are zeros. */
+static int dense_rank(double *G, int t) {
+  double gmax = 0;
+  for (size_t k = 0; k < (size_t)t * (size_t)t; k++) gmax = dmax(gmax, fabs(G[k]));
+  double tiny = 1e-12 * gmax;
+  int r = 0;
+  for (; r < t; r++) {
+    int pi = r, pj = r;
+    double best = 0;
+    for (int j = r; j < t; j++)
+      for (int i = r; i < t; i++) {
+        double a = fabs(G[(size_t)j * t + i]);
+        if (a > best) { best = a; pi = i; pj = j; }
+      }
+    if (!(best > tiny)) break;
+    for (int i = 0; i < t; i++) { /* columns r <-> pj */
+      double x = G[(size_t)r * t + i];
+      G[(size_t)r * t + i] = G[(size_t)pj * t + i];
+      G[(size_t)pj * t + i] = x;
+    }
+    for (int j = 0; j < t; j++) { /* rows r <-> pi */
+      double x = G[(size_t)j * t + r];
+      G[(size_t)j * t + r] = G[(size_t)j * t + pi];
+      G[(size_t)j * t + pi] = x;
+    }
+    const double *cr = G + (size_t)r * t;
+    for (int j = r + 1; j < t; j++) {
+      double *cj = G + (size_t)j * t;
+      double f = cj[r] / cr[r];
+      if (f == 0.0) continue;
+      for (int i = r + 1; i < t; i++) cj[i] -= f * cr[i];
+    }
+  }
+  return r;
+}
+
+/* Rank of the principal block M[T, T] (T: nt row indices), built from the
+ * basis columns of the rows' free or z variables, in ws->LU. */
+static int principal_rank(wham_lcp_workspace *ws, const int *T, int nt) {
+  const prob *P = ws->P;
+  double *G = ws->LU, *c = ws->tmp;
+  for (int b = 0; b < nt; b++) {
+    int row = T[b];
+    var_column(ws, row < P->nf ? row : row + P->n, c);
+    for (int a = 0; a < nt; a++) G[(size_t)b * nt + a] = c[T[a]];
+  }
+  return dense_rank(G, nt);
+}
+
+/* The cold start of a mixed LCP keeps the free variables basic beside the
+ * complementarity rows' w: the basis [A 0; D I], singular when the free
+ * block A is (the circuit equations of a diode bridge, whose dependent rows
+ * the diodes' currents complete). Then some z_i join the basis in place of
+ * their w_i: in row order, each that lowers the rank deficiency of the
+ * principal block M[T, T] (T the free rows and the rows chosen) until it is
+ * nonsingular, and Lemke starts from that complementary basis with the
+ * covering vector carried into it (d := B d, so that z0 moves every basic
+ * complementarity value alike, as it does from the identity). Returns 0
+ * (basis set and factored, xB computed), 1 when none was found (or the
+ * problem is beyond the dense buffers), <0 status. */
+static int mixed_start(wham_lcp_workspace *ws) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  if (nf == 0 || N > ws->dense_cap) return 1;
+  int *T = ws->cand, nt = nf;
+  for (int i = 0; i < nf; i++) T[i] = i;
+  int def = nf - principal_rank(ws, T, nt);
+  for (int p = nf; p < N && def > 0; p++) {
+    T[nt] = p;
+    int d = nt + 1 - principal_rank(ws, T, nt + 1);
+    if (d < def) {
+      def = d;
+      nt++;
+    }
+  }
+  if (def > 0) return 1;
+  for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+  for (int p = 0; p < N; p++) {
+    ws->head[p] = p;
+    ws->pos[p] = p;
+  }
+  for (int k = nf; k < nt; k++) {
+    int p = T[k];
+    ws->pos[p] = -1;
+    ws->head[p] = p + n;
+    ws->pos[p + n] = p;
+  }
+  int f = basis_factor(ws);
+  if (f) return f;
+  double *d0 = ws->row1;
+  for (int p = 0; p < N; p++) d0[p] = p < nf ? 0.0 : ws->dvec[p];
+  basis_mul(ws, d0, ws->dvec);
+  basis_xb(ws);
+  return 0;
+}
+
 /* Mend a final basis that Lemke's pivoting reached by a slightly wrong way.
  * On a large degenerate problem the values the updates carry as zeros can
  * be wrong by more than the answer may be: factored afresh and refined, a
@@ -1489,11 +1586,11 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     } else {
       int f = basis_factor(ws);
       if (f < 0) return (wham_status)f;
+      if (f > 0) f = mixed_start(ws); /* the free block is singular */
+      else basis_xb(ws);
+      if (f < 0) return (wham_status)f;
       if (f > 0) out = WHAM_LCP_SINGULAR_BASIS;
-      else {
-        basis_xb(ws);
-        out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
-      }
+      else out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
     }
     if (out < 0) return (wham_status)out;
     if ((out == WHAM_LCP_SINGULAR_BASIS || out == WHAM_LCP_PIVOT_LIMIT) && !numerics_retry &&
@@ -1770,6 +1867,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     P.Mx = ws->Sx;
   }
   int scaled = 0, q_nonneg = 0;
+  const double *Mx_given = P.Mx;
   if (sparse) {
     q_nonneg = p->nfree == 0;
     for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
@@ -1785,6 +1883,25 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
   if (scaled) unscale(ws, &P, rep);
+  if (st == WHAM_OK && (rep->outcome == WHAM_LCP_SINGULAR_BASIS ||
+                        (rep->outcome == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots <= 0))) {
+    /* The pivoting went astray although the numerics retry inside refactored
+     * more often: most likely a true pivot taken for a rounded zero (a
+     * circuit's MLCP, entries from 2e-4 to 5e5, Lemke's columns spanning
+     * more than the 1e-11 that zero_tol sets apart). Once more from a cold
+     * start, with a pivot tolerance a hundred times finer and the columns
+     * as the caller gave them (the scaling moves which entries the
+     * tolerances see as zeros and ties). */
+    wham_lcp_options fine = *opt;
+    fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
+    int pivots = rep->pivots, refactors = rep->refactorizations;
+    P.Mx = Mx_given;
+    scaled = 0;
+    st = solve_prob(ws, &P, &fine, sparse, NULL, rep);
+    rep->pivots += pivots;
+    rep->refactorizations += refactors;
+    rep->warm_used = 0;
+  }
   if (st == LATE_BAD_INPUT) {
     report_init(rep);
     return WHAM_OK; /* outcome bad_input */

@@ -272,6 +272,80 @@ static int read_text(cursor *c, wham_lcp_set *s) {
   return 0;
 }
 
+/* The body of a Siconos NumericsMatrix of n x n (after its storage type and
+ * sizes) into M, row-major and zeroed by the caller. Dense storage: "rows
+ * cols" then the numbers, which Siconos' own reader puts into its
+ * column-major storage in file order, so they are M column by column (the
+ * instances' names, e.g. Pang's isolated solution, hold only in that
+ * reading). Sparse-block storage: blocks, block rows and columns, their
+ * cumulative sizes, the block pattern, then each block column by column. */
+static int read_nm_body(cursor *c, int n, int storage, double *M) {
+  size_t nn = (size_t)n * (size_t)n;
+  if (storage == 0) {
+    int r, k;
+    if (read_int(c, 0, &r, "the dense row count", n, n) || read_int(c, 0, &k, "the dense column count", n, n)) return -1;
+    for (size_t t = 0; t < nn; t++)
+      if (read_num(c, 0, &M[(t % (size_t)n) * (size_t)n + t / (size_t)n], "an entry of M")) return -1;
+    return 0;
+  }
+  int nb, bn0, bn1;
+  if (read_int(c, 0, &nb, "the number of blocks", 0, 100000000) ||
+      read_int(c, 0, &bn0, "the number of block rows", 1, n) ||
+      read_int(c, 0, &bn1, "the number of block columns", 1, n))
+    return -1;
+  if (room_for(c, (size_t)bn0 + (size_t)bn1 + 2 + 2 * (size_t)nb + (size_t)n, "the block structure and q"))
+    return -1;
+  int *bs0 = wham_malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = wham_malloc(sizeof *bs1 * (size_t)(bn1 + 1));
+  int *i1 = NULL, *i2 = NULL;
+  int bad = !bs0 || !bs1;
+  if (bad) fail_oom(c);
+  else bs0[0] = bs1[0] = 0;
+  for (int i = 0; i < bn0 && !bad; i++) bad = read_int(c, 0, &bs0[i + 1], "a cumulative block row size", bs0[i] + 1, n);
+  for (int i = 0; i < bn1 && !bad; i++) bad = read_int(c, 0, &bs1[i + 1], "a cumulative block column size", bs1[i] + 1, n);
+  if (!bad && (bs0[bn0] != n || bs1[bn1] != n)) {
+    fail(c, "block sizes do not add up to n");
+    bad = 1;
+  }
+  int f1 = 0, f2 = 0;
+  if (!bad) bad = read_int(c, 0, &f1, "filled1", bn0 + 1, bn0 + 1) || read_int(c, 0, &f2, "filled2", nb, nb);
+  if (!bad) {
+    i1 = wham_malloc(sizeof *i1 * (size_t)f1);
+    i2 = wham_malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
+    if (!i1 || !i2) { fail_oom(c); bad = 1; }
+  }
+  for (int i = 0; i < f1 && !bad; i++) bad = read_int(c, 0, &i1[i], "a block row pointer", 0, nb);
+  for (int i = 0; i < f2 && !bad; i++) bad = read_int(c, 0, &i2[i], "a block column index", 0, bn1 - 1);
+  for (int br = 0; br < bn0 && !bad; br++) {
+    for (int k = i1[br]; k < i1[br + 1] && !bad; k++) {
+      int idx;
+      bad = read_int(c, 0, &idx, "a block number", 0, nb);
+      int bc = i2[k];
+      int r0 = bs0[br], r1 = bs0[br + 1], c0 = bs1[bc], c1 = bs1[bc + 1];
+      /* blocks are stored column by column */
+      for (int j = c0; j < c1 && !bad; j++)
+        for (int i = r0; i < r1 && !bad; i++) bad = read_num(c, 0, &M[(size_t)i * n + j], "a block entry");
+    }
+  }
+  wham_free(bs0);
+  wham_free(bs1);
+  wham_free(i1);
+  wham_free(i2);
+  return bad ? -1 : 0;
+}
+
+/* A new entry named after the file, with M (n x n, zeroed) and q (n). */
+static entry *push_siconos(cursor *c, wham_lcp_set *s, int n) {
+  entry *e = push(s);
+  if (!e) { fail_oom(c); return NULL; }
+  const char *base = strrchr(c->path, '/');
+  snprintf(e->name, sizeof e->name, "%s", base ? base + 1 : c->path);
+  size_t nn = (size_t)n * (size_t)n;
+  e->M = wham_calloc(nn > 0 ? nn : 1, sizeof *e->M);
+  e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
+  if (!e->M || !e->q) { fail_oom(c); return NULL; }
+  return e;
+}
+
 /* Siconos numerics LCP file: n, then a NumericsMatrix, then q. */
 static int read_siconos(cursor *c, wham_lcp_set *s) {
   int n, storage, s0, s1;
@@ -283,73 +357,135 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   if (room_for(c, storage == 0 ? (size_t)n * (size_t)n + (size_t)n : (size_t)n,
                storage == 0 ? "M and q" : "q"))
     return -1;
-  entry *e = push(s);
-  if (!e) { fail_oom(c); return -1; }
-  const char *base = strrchr(c->path, '/');
-  snprintf(e->name, sizeof e->name, "%s", base ? base + 1 : c->path);
-  size_t nn = (size_t)n * (size_t)n;
-  e->M = wham_calloc(nn > 0 ? nn : 1, sizeof *e->M);
-  e->q = wham_malloc(sizeof *e->q * (size_t)(n > 0 ? n : 1));
-  if (!e->M || !e->q) { fail_oom(c); return -1; }
-  if (storage == 0) {
-    int r, k;
-    if (read_int(c, 0, &r, "the dense row count", n, n) || read_int(c, 0, &k, "the dense column count", n, n)) return -1;
-    /* Siconos' own reader fills its column-major storage in file order, so
-     * the numbers are M column by column (the instances' names, e.g. Pang's
-     * isolated solution, hold only in that reading) */
-    for (size_t t = 0; t < nn; t++)
-      if (read_num(c, 0, &e->M[(t % (size_t)n) * (size_t)n + t / (size_t)n], "an entry of M")) return -1;
-  } else {
-    int nb, bn0, bn1;
-    if (read_int(c, 0, &nb, "the number of blocks", 0, 100000000) ||
-        read_int(c, 0, &bn0, "the number of block rows", 1, n) ||
-        read_int(c, 0, &bn1, "the number of block columns", 1, n))
-      return -1;
-    if (room_for(c, (size_t)bn0 + (size_t)bn1 + 2 + 2 * (size_t)nb + (size_t)n, "the block structure and q"))
-      return -1;
-    int *bs0 = wham_malloc(sizeof *bs0 * (size_t)(bn0 + 1)), *bs1 = wham_malloc(sizeof *bs1 * (size_t)(bn1 + 1));
-    int *i1 = NULL, *i2 = NULL;
-    int bad = !bs0 || !bs1;
-    if (bad) fail_oom(c);
-    else bs0[0] = bs1[0] = 0;
-    for (int i = 0; i < bn0 && !bad; i++) bad = read_int(c, 0, &bs0[i + 1], "a cumulative block row size", bs0[i] + 1, n);
-    for (int i = 0; i < bn1 && !bad; i++) bad = read_int(c, 0, &bs1[i + 1], "a cumulative block column size", bs1[i] + 1, n);
-    if (!bad && (bs0[bn0] != n || bs1[bn1] != n)) {
-      fail(c, "block sizes do not add up to n");
-      bad = 1;
-    }
-    int f1 = 0, f2 = 0;
-    if (!bad) bad = read_int(c, 0, &f1, "filled1", bn0 + 1, bn0 + 1) || read_int(c, 0, &f2, "filled2", nb, nb);
-    if (!bad) {
-      i1 = wham_malloc(sizeof *i1 * (size_t)f1);
-      i2 = wham_malloc(sizeof *i2 * (size_t)(f2 > 0 ? f2 : 1));
-      if (!i1 || !i2) { fail_oom(c); bad = 1; }
-    }
-    for (int i = 0; i < f1 && !bad; i++) bad = read_int(c, 0, &i1[i], "a block row pointer", 0, nb);
-    for (int i = 0; i < f2 && !bad; i++) bad = read_int(c, 0, &i2[i], "a block column index", 0, bn1 - 1);
-    for (int br = 0; br < bn0 && !bad; br++) {
-      for (int k = i1[br]; k < i1[br + 1] && !bad; k++) {
-        int idx;
-        bad = read_int(c, 0, &idx, "a block number", 0, nb);
-        int bc = i2[k];
-        int r0 = bs0[br], r1 = bs0[br + 1], c0 = bs1[bc], c1 = bs1[bc + 1];
-        /* blocks are stored column by column */
-        for (int j = c0; j < c1 && !bad; j++)
-          for (int i = r0; i < r1 && !bad; i++) bad = read_num(c, 0, &e->M[(size_t)i * n + j], "a block entry");
-      }
-    }
-    wham_free(bs0);
-    wham_free(bs1);
-    wham_free(i1);
-    wham_free(i2);
-    if (bad) return -1;
-  }
+  entry *e = push_siconos(c, s, n);
+  if (!e || read_nm_body(c, n, storage, e->M)) return -1;
   for (int k = 0; k < n; k++)
     if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
   e->p.n = n;
   e->p.M = e->M;
   e->p.q = e->q;
   return 0;
+}
+
+/* Siconos numerics MLCP file: two flags saying which of its two storages
+ * follow, n (equality rows and free variables) and m (complementarity
+ * rows), then storage 1 (the row blocks as cumulative starts 0 ... n + m,
+ * whether each block is complementarity, a NumericsMatrix of n + m and q)
+ * and storage 2 (the blocks A n x n, B m x m, C n x m, D m x n row by row,
+ * then a and b). Storage 1 is read when given (the rest is then not read),
+ * else storage 2. wham's mixed form has the free block first: storage 1 must
+ * put every free block before the complementarity ones. */
+static int read_siconos_mlcp(cursor *c, wham_lcp_set *s) {
+  int st1, st2, n, m;
+  if (read_int(c, 0, &st1, "the flag of storage 1 (0 or 1)", 0, 1) ||
+      read_int(c, 0, &st2, "the flag of storage 2 (0 or 1)", 0, 1) ||
+      read_int(c, 0, &n, "the number of equality rows n", 0, 50000000) ||
+      read_int(c, 0, &m, "the number of complementarity rows m", 0, 50000000))
+    return -1;
+  if (!st1 && !st2) {
+    fail(c, "neither storage of the MLCP is given (both flags 0)");
+    return -1;
+  }
+  int N = n + m;
+  if (st1) {
+    /* row blocks: starts, strictly increasing from 0 to n + m */
+    int start, nb = 0, at_free = 0, free_rows = 0, seen_comp = 0;
+    if (read_int(c, 0, &start, "the first block start", 0, 0)) return -1;
+    int starts_line = c->line;
+    int *bs = wham_malloc(sizeof *bs * (size_t)(N + 1));
+    if (!bs) { fail_oom(c); return -1; }
+    bs[0] = 0;
+    while (bs[nb] < N) {
+      if (read_int(c, 0, &bs[nb + 1], "a block start", bs[nb] + 1, N)) { wham_free(bs); return -1; }
+      nb++;
+    }
+    for (int k = 0; k < nb; k++) {
+      int comp;
+      if (read_int(c, 0, &comp, "whether a block is complementarity (0 or 1)", 0, 1)) { wham_free(bs); return -1; }
+      if (!comp) {
+        if (seen_comp) at_free = 1;
+        free_rows += bs[k + 1] - bs[k];
+      }
+      seen_comp |= comp;
+    }
+    wham_free(bs);
+    if (at_free || free_rows != n) {
+      char msg[200];
+      if (at_free)
+        snprintf(msg, sizeof msg, "a free block follows a complementarity block (only the free rows first are supported)");
+      else
+        snprintf(msg, sizeof msg, "the free blocks hold %d rows where n = %d", free_rows, n);
+      c->line = starts_line;
+      fail(c, msg);
+      return -1;
+    }
+    int storage, s0, s1;
+    if (read_int(c, 0, &storage, "the storage type (0 dense, 1 sparse-block)", 0, 1) ||
+        read_int(c, 0, &s0, "the matrix row count", 1, 100000000) ||
+        read_int(c, 0, &s1, "the matrix column count", 1, 100000000))
+      return -1;
+    if (s0 != N || s1 != N) {
+      char msg[200];
+      if (s0 != s1)
+        snprintf(msg, sizeof msg, "a rectangular MLCP (%d rows, %d columns) is not supported", s0, s1);
+      else
+        snprintf(msg, sizeof msg, "the matrix is %d x %d where n + m = %d", s0, s1, N);
+      fail(c, msg);
+      return -1;
+    }
+    if (room_for(c, storage == 0 ? (size_t)N * (size_t)N + (size_t)N : (size_t)N, storage == 0 ? "M and q" : "q"))
+      return -1;
+    entry *e = push_siconos(c, s, N);
+    if (!e || read_nm_body(c, N, storage, e->M)) return -1;
+    for (int k = 0; k < N; k++)
+      if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
+    e->p.n = m;
+    e->p.nfree = n;
+    e->p.M = e->M;
+    e->p.q = e->q;
+    return 0;
+  }
+  if (room_for(c, (size_t)N * (size_t)N + (size_t)N, "A, B, C, D, a and b")) return -1;
+  entry *e = push_siconos(c, s, N);
+  if (!e) return -1;
+  double *M = e->M;
+  size_t W = (size_t)N;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++)
+      if (read_num(c, 0, &M[(size_t)i * W + j], "an entry of A")) return -1;
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < m; j++)
+      if (read_num(c, 0, &M[(size_t)(n + i) * W + n + j], "an entry of B")) return -1;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < m; j++)
+      if (read_num(c, 0, &M[(size_t)i * W + n + j], "an entry of C")) return -1;
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < n; j++)
+      if (read_num(c, 0, &M[(size_t)(n + i) * W + j], "an entry of D")) return -1;
+  for (int k = 0; k < N; k++)
+    if (read_num(c, 0, &e->q[k], k < n ? "an entry of a" : "an entry of b")) return -1;
+  e->p.n = m;
+  e->p.nfree = n;
+  e->p.M = e->M;
+  e->p.q = e->q;
+  return 0;
+}
+
+/* Whether a .dat file holds an MLCP: its first four integers are two 0/1
+ * flags, n and m (an LCP file starts n, storage, n, n), and with storage 1
+ * given the fifth is the first block start, 0 (an LCP of n = 1 starts
+ * 1 s 1 1 and then 1, the dense row count, or its number of blocks). */
+static int looks_mlcp(const cursor *c0) {
+  cursor c = *c0;
+  c.err = NULL;
+  c.errlen = 0;
+  double t[5];
+  for (int k = 0; k < 5; k++)
+    if (read_num(&c, 0, &t[k], "a header number")) return 0;
+  int flags = (t[0] == 0 || t[0] == 1) && (t[1] == 0 || t[1] == 1);
+  if (!flags) return 0;
+  int lcp_like = t[2] == t[0] && t[3] == t[0];
+  return !lcp_like || (t[0] == 1 && t[4] == 0);
 }
 
 wham_status wham_lcp_set_read(const char *path, wham_lcp_set **out, char *err, int errlen) {
@@ -399,7 +535,7 @@ wham_status wham_lcp_set_parse(const char *text, size_t len, const char *name, w
   cursor c = {text ? text : "", 0, len, 1, "", name, err, errlen, 0};
   size_t pl = strlen(name);
   int siconos = pl >= 4 && strcmp(name + pl - 4, ".dat") == 0;
-  int r = siconos ? read_siconos(&c, s) : read_text(&c, s);
+  int r = siconos ? (looks_mlcp(&c) ? read_siconos_mlcp(&c, s) : read_siconos(&c, s)) : read_text(&c, s);
   if (r) {
     wham_lcp_set_destroy(s);
     return c.oom ? WHAM_ERR_NO_MEMORY : WHAM_ERR_PARSE;
