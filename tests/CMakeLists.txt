@@ -283,6 +283,11 @@ add_test(NAME lcp_tool_solved COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_lcpd}/lc
 add_test(NAME lcp_tool_ray COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_lcpd}/lcp_Pang_isolated_sol_perturbed.dat; test $? -eq 1")
 add_test(NAME lcp_tool_bad_input COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_lcpd}/README.md; test $? -eq 2")
 add_test(NAME lcp_tool_json COMMAND sh -c "$<TARGET_FILE:wham-lcp> --json ${_lcpd}/text_sample.lcp | grep -c '^{\"file\":.*\"index\":.*\"name\":.*\"n\":.*\"outcome\":\"solved\",\"pivots\":.*\"residual\":.*\"us_median\":.*\"z\":\\[' | grep -qx 3")
+# Siconos MLCP files: the free rows reported (nfree), every problem solved;
+# a rectangular one refused with its file and line, exit 2.
+set(_mlcpd ${CMAKE_CURRENT_SOURCE_DIR}/data/mlcp)
+add_test(NAME lcp_tool_mlcp COMMAND sh -c "$<TARGET_FILE:wham-lcp> --json ${_mlcpd}/diodeBridge_mlcp.dat ${_mlcpd}/m2n1_mlcp.dat > lcp_tool_mlcp.json && grep -c '\"n\":7,\"nfree\":3,\"outcome\":\"solved\"' lcp_tool_mlcp.json | grep -qx 1 && grep -c '\"n\":3,\"nfree\":1,\"outcome\":\"solved\"' lcp_tool_mlcp.json | grep -qx 1")
+add_test(NAME lcp_tool_mlcp_rectangular COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_mlcpd}/Rectangular_mlcp.dat 2> lcp_tool_mlcp_err.txt; test $? -eq 2 && grep -q 'Rectangular_mlcp.dat:9: a rectangular MLCP (3 rows, 2 columns) is not supported' lcp_tool_mlcp_err.txt")
 
 # The processes of a run, end to end (each case on its own private LCM URL).
 find_program(LCM_LOGPLAYER lcm-logplayer PATHS /usr/bin NO_DEFAULT_PATH)

@@ -132,6 +132,10 @@ static csc to_csc(int N, const double *M) {
 }
 static void csc_free(csc *c) { free(c->p); free(c->i); free(c->x); }
 
+/* A problem whose cold answer ends on a nearly singular basis (solve_all_ways
+ * then lets the warm start from it pivot on to an answer). */
+static int warm_may_pivot;
+
 /* Solve cold dense, cold sparse and warm (dense) from the cold basis; check
  * they agree on the outcome and that each answer is right. Returns the
  * outcome of the cold dense solve. */
@@ -176,7 +180,7 @@ static wham_lcp_outcome solve_all_ways(const char *what, int n, int nf, const do
     ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z2, w, NULL, &rw), WHAM_OK);
     ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
     ck_assert_int_eq(rw.warm_used, 1);
-    ck_assert_int_eq(rw.pivots, 0);
+    if (!warm_may_pivot) ck_assert_int_eq(rw.pivots, 0);
     ck_assert_msg(check_answer(n, nf, M, q, z2) < 1e-9, "%s: warm answer wrong", what);
     o.backend = WHAM_LCP_BACKEND_SPARSE;
     ck_assert_int_eq(wham_lcp_solve(ws, &ps, &o, basis, z2, w, NULL, &rw), WHAM_OK);
@@ -785,9 +789,17 @@ START_TEST(bad_inputs) {
       wham_lcp ps = {2, 0, NULL, Mp, Mi, Mx, q};
       ck_assert_int_eq(wham_lcp_solve(ws, &ps, NULL, NULL, z, w, NULL, &r), WHAM_OK);
       ck_assert_int_eq(r.outcome, WHAM_LCP_BAD_INPUT); break; }
-    case 8: { /* a mixed LCP whose equality block is singular */
+    case 8: { /* a mixed LCP whose equality block is singular: the start takes
+               * z basic beside u, where the equality row forces z = -1 < 0:
+               * no solution, a ray (settled by enumeration, n = 1); with the
+               * equality row all zero (0 = 1) every basis holding u is
+               * singular */
       double A[1] = {0}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
       wham_mlcp m = {1, 1, A, C, D, B, a, b};
+      ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_RAY_TERMINATION);
+      double C0[1] = {0};
+      m.C = C0;
       ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
       ck_assert_int_eq(r.outcome, WHAM_LCP_SINGULAR_BASIS); break; }
     case 9: { double An[1] = {NAN}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
@@ -988,6 +1000,162 @@ START_TEST(text_format_errors) {
 }
 END_TEST
 
+/* ---- the Siconos mixed LCPs --------------------------------------------- */
+
+typedef struct sicm {
+  const char *file;
+  int nfree, n;
+  int warm_may_pivot; /* its answer's basis is nearly singular (KLU's condition estimate about 1e10-1e13) */
+} sicm;
+
+/* Every file of Siconos' MLCP folder copied into tests/data/mlcp but the
+ * rectangular one (refused, see mlcp_bad_inputs). PD, the diode bridges:
+ * the free block A is singular (the cold start's basis [A 0; D I] is);
+ * delta-sigma: the cold solve ends on a wrong basis with the default pivot
+ * tolerance (see solve_finer in lcp.c). */
+static const sicm SICONOS_MLCP[] = {
+  {"Buck2_mlcp.dat", 20, 12, 0},        {"BuckConverter_mlcp.dat", 20, 12, 0}, {"BuckFirstStep_mlcp.dat", 20, 12, 0},
+  {"PDSym_mlcp.dat", 3, 4, 0},          {"PD_mlcp.dat", 3, 4, 0},              {"RCD_mlcp.dat", 2, 1, 0},
+  {"RLCD_mlcp.dat", 6, 2, 0},           {"deltasigma_mlcp.dat", 65, 156, 1},   {"deudeu_mlcp.dat", 1, 1, 0},
+  {"diodeBridge20_mlcp.dat", 11, 20, 0}, {"diodeBridge40_mlcp.dat", 21, 40, 0}, {"diodeBridge_mlcp.dat", 3, 4, 0},
+  {"m2n1_mlcp.dat", 1, 2, 0},           {"m3n2_mlcp.dat", 2, 3, 0},            {"relay2_mlcp.dat", 4, 2, 0},
+  {"relay3_mlcp.dat", 4, 2, 0},
+};
+
+START_TEST(siconos_mlcp_instances) {
+  const sicm *c = &SICONOS_MLCP[_i];
+  char path[512], err[256];
+  snprintf(path, sizeof path, "%s/mlcp/%s", WHAM_TEST_DATA, c->file);
+  wham_lcp_set *s;
+  ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_int_eq(wham_lcp_set_count(s), 1);
+  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  ck_assert_int_eq(p->nfree, c->nfree);
+  ck_assert_int_eq(p->n, c->n);
+  warm_may_pivot = c->warm_may_pivot;
+  wham_lcp_outcome o = solve_all_ways(c->file, p->n, p->nfree, p->M, p->q, NULL, NULL);
+  warm_may_pivot = 0;
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", c->file, wham_lcp_outcome_name(o));
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
+/* Each file holds both of Siconos' storages of its problem: the whole
+ * matrix with q (storage 1, what the reader takes) and the blocks A, B, C,
+ * D, a, b (storage 2). The numbers of storage 2 alone, behind a header that
+ * announces only it, must give the same problem. */
+START_TEST(mlcp_storage2_equals_storage1) {
+  const sicm *c = &SICONOS_MLCP[_i];
+  char path[512], err[256];
+  snprintf(path, sizeof path, "%s/mlcp/%s", WHAM_TEST_DATA, c->file);
+  FILE *f = fopen(path, "rb");
+  ck_assert_ptr_nonnull(f);
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *text = malloc((size_t)len + 1);
+  ck_assert_uint_eq(fread(text, 1, (size_t)len, f), (size_t)len);
+  fclose(f);
+  text[len] = 0;
+  /* skip storage 1 token by token: flags, n, m, the block starts up to
+   * n + m, one flag per block, storage type, sizes, "rows cols", M, q */
+  int N = c->nfree + c->n;
+  char *cur = text, *end;
+  for (int k = 0; k < 4; k++) strtod(cur, &end), cur = end;
+  int blocks = -1;
+  for (double v = -1; v < N; blocks++) v = strtod(cur, &end), cur = end;
+  long skip = blocks + 5 + (long)N * N + N;
+  for (long k = 0; k < skip; k++) {
+    strtod(cur, &end);
+    ck_assert_ptr_ne(end, cur);
+    cur = end;
+  }
+  char head[64];
+  int hl = snprintf(head, sizeof head, "0 1 %d %d ", c->nfree, c->n);
+  size_t rest = strlen(cur);
+  char *only2 = malloc((size_t)hl + rest + 1);
+  memcpy(only2, head, (size_t)hl);
+  memcpy(only2 + hl, cur, rest + 1);
+  wham_lcp_set *a, *b;
+  ck_assert_msg(wham_lcp_set_read(path, &a, err, sizeof err) == WHAM_OK, "%s", err);
+  ck_assert_msg(wham_lcp_set_parse(only2, (size_t)hl + rest, "storage2.dat", &b, err, sizeof err) == WHAM_OK, "%s",
+                err);
+  const wham_lcp *pa = wham_lcp_set_get(a, 0), *pb = wham_lcp_set_get(b, 0);
+  ck_assert_int_eq(pb->nfree, c->nfree);
+  ck_assert_int_eq(pb->n, c->n);
+  for (int k = 0; k < N * N; k++) ck_assert_msg(pa->M[k] == pb->M[k], "%s: M[%d][%d]", c->file, k / N, k % N);
+  for (int k = 0; k < N; k++) ck_assert_msg(pa->q[k] == pb->q[k], "%s: q[%d]", c->file, k);
+  wham_lcp_set_destroy(a);
+  wham_lcp_set_destroy(b);
+  free(only2);
+  free(text);
+}
+END_TEST
+
+/* A mixed LCP whose free block is singular, A = [1 1; 1 1]: the cold
+ * start's basis [A 0; D I] cannot be factored, but M's principal block on
+ * the free rows and the complementarity row is (det 1). The one solution:
+ * u1 + u2 + z = 2, u1 + u2 = 1, w = -u1 + z = 0, so u = (1, 0), z = 1. */
+START_TEST(mixed_singular_free_block) {
+  const double M[9] = {1, 1, 1, 1, 1, 0, -1, 0, 1}, q[3] = {-2, -1, 0};
+  ck_assert_double_eq(M[0] * M[4] - M[1] * M[3], 0.0);
+  double z[3];
+  ck_assert_int_eq(solve_all_ways("singular free block", 1, 2, M, q, z, NULL), WHAM_LCP_SOLVED);
+  ck_assert_double_eq_tol(z[0], 1.0, 1e-12);
+  ck_assert_double_eq_tol(z[1], 0.0, 1e-12);
+  ck_assert_double_eq_tol(z[2], 1.0, 1e-12);
+  /* the same through the blocks of eq. (13) */
+  const double A[4] = {1, 1, 1, 1}, C[2] = {1, 0}, D[2] = {-1, 0}, B[1] = {1}, a[2] = {-2, -1}, b[1] = {0};
+  wham_mlcp mp = {2, 1, A, C, D, B, a, b};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(3);
+  double u[2], zz[1], w[1];
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_mlcp_solve(ws, &mp, NULL, NULL, u, zz, w, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  ck_assert_double_eq_tol(u[0], 1.0, 1e-12);
+  ck_assert_double_eq_tol(u[1], 0.0, 1e-12);
+  ck_assert_double_eq_tol(zz[0], 1.0, 1e-12);
+  ck_assert_double_eq_tol(w[0], 0.0, 1e-12);
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+/* Siconos MLCP files wham does not take are refused with file and line. */
+START_TEST(mlcp_bad_inputs) {
+  char path[512], err[256];
+  wham_lcp_set *s = (wham_lcp_set *)1;
+  snprintf(path, sizeof path, "%s/mlcp/Rectangular_mlcp.dat", WHAM_TEST_DATA);
+  ck_assert_int_eq(wham_lcp_set_read(path, &s, err, sizeof err), WHAM_ERR_PARSE);
+  ck_assert_ptr_null(s);
+  ck_assert_msg(strstr(err, "Rectangular_mlcp.dat:9: a rectangular MLCP (3 rows, 2 columns) is not supported"), "%s",
+                err);
+  const struct { const char *text, *expect; } bad[] = {
+    {"0 0 1 1\n", "m.dat:1: neither storage of the MLCP is given"},
+    /* blocks: complementarity rows 0-1, free row 2 */
+    {"1 1 1 2\n0 2 3\n1 0\n0 3 3 3 3\n", "m.dat:2: a free block follows a complementarity block"},
+    {"1 1 2 1\n0 1 3\n0 1\n0 3 3 3 3\n", "m.dat:2: the free blocks hold 1 rows where n = 2"},
+    {"1 1 1 1\n0 1 2\n0 1\n0 3 3 3 3\n", "m.dat:4: the matrix is 3 x 3 where n + m = 2"},
+    {"1 1 1 1\n0 1 2\n0 1\n0 2 2\n2 2\n1 2\n", "m.dat:4: M and q: the file is too short for the 6 numbers announced"},
+    {"0 1 50000000 50000000\n1 2\n", "m.dat:1: A, B, C, D, a and b: the file is too short"},
+    {"1 1 1 1\n0 1 2\n0 1\n0 2 2\n2 2\n1 2 3 x\n", "m.dat:6: expected a number for an entry of M, found \"x\""},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    s = (wham_lcp_set *)1;
+    ck_assert_int_eq(wham_lcp_set_parse(bad[i].text, strlen(bad[i].text), "m.dat", &s, err, sizeof err),
+                     WHAM_ERR_PARSE);
+    ck_assert_ptr_null(s);
+    ck_assert_msg(strstr(err, bad[i].expect) != NULL, "case %zu: message \"%s\"", i, err);
+  }
+  /* a one-row LCP file is still read as an LCP (it starts 1 0 1 1 like a
+   * header of two flags, n = m = 1, but goes on with its dense row count) */
+  const char lcp1[] = "1\n0\n1\n1\n1 1\n2\n-1\n";
+  ck_assert_int_eq(wham_lcp_set_parse(lcp1, strlen(lcp1), "one.dat", &s, err, sizeof err), WHAM_OK);
+  ck_assert_int_eq(wham_lcp_set_get(s, 0)->nfree, 0);
+  ck_assert_double_eq(wham_lcp_set_get(s, 0)->M[0], 2.0);
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
 /* The same text parsed from memory and read from its file gives the same
  * problems; the Siconos reader, chosen by a name ending in ".dat", refuses
  * headers that announce more numbers than follow before allocating. */
@@ -1054,6 +1222,10 @@ static Suite *lcp_suite(void) {
   CASE(ray_termination, (int)(sizeof RAYS / sizeof RAYS[0]), 10);
   CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
   CASE(siconos_block_equals_dense, 3, 10);
+  CASE(siconos_mlcp_instances, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 120);
+  CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
+  CASE(mixed_singular_free_block, 1, 10);
+  CASE(mlcp_bad_inputs, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
   CASE(granular_flow_step, 1, 600);
   CASE(bad_inputs, 10, 10);

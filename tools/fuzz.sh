@@ -21,7 +21,7 @@ mkdir -p "build-fuzz/corpus/$T"
 SEEDS="tests/fuzz/corpus/$T"
 case "$T" in
   scene) EXTRA="scenes tests/data/scenes" ;;
-  lcp_siconos) EXTRA="tests/data/lcp" ;;
+  lcp_siconos) EXTRA="tests/data/lcp tests/data/mlcp" ;;
   *) EXTRA= ;;
 esac
 for d in $EXTRA; do [ -d "$d" ] && SEEDS="$SEEDS $d"; done

@@ -1741,6 +1741,33 @@ static void unscale(wham_lcp_workspace *ws, const prob *P, wham_lcp_report *rep)
   if (rep->outcome == WHAM_LCP_SOLVED) rep->residual = natural_residual(N, nf, ws->zf, ws->wf);
 }
 
+/* Whether a cold solve that failed is tried once more (solve_finer): it
+ * ended on a singular basis, or at the automatic pivot limit, although the
+ * numerics retry inside solve_prob refactored more often. */
+static int finer_needed(const wham_lcp_options *opt, const wham_lcp_report *rep) {
+  return rep->outcome == WHAM_LCP_SINGULAR_BASIS || (rep->outcome == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots <= 0);
+}
+
+/* Once more from a cold start with a pivot tolerance a hundred times finer.
+ * What it mends: a true pivot taken for a rounded zero (a delta-sigma
+ * circuit's MLCP, entries from 2e-4 to 5e5, whose Lemke columns span more
+ * than the 1e-11 that zero_tol sets apart; the pivoting then lets a basic
+ * value run negative and ends on a wrong basis). The sparse back end runs
+ * it on the columns as the caller gave them: their scaling moves which
+ * entries the tolerances see as zeros and ties. The report counts the
+ * pivots and factorizations of both solves. */
+static wham_status solve_finer(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
+                               wham_lcp_report *rep) {
+  wham_lcp_options fine = *opt;
+  fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
+  int pivots = rep->pivots, refactors = rep->refactorizations;
+  wham_status st = solve_prob(ws, P, &fine, sparse, NULL, rep);
+  rep->pivots += pivots;
+  rep->refactorizations += refactors;
+  rep->warm_used = 0;
+  return st;
+}
+
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
@@ -1883,24 +1910,10 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
   if (scaled) unscale(ws, &P, rep);
-  if (st == WHAM_OK && (rep->outcome == WHAM_LCP_SINGULAR_BASIS ||
-                        (rep->outcome == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots <= 0))) {
-    /* The pivoting went astray although the numerics retry inside refactored
-     * more often: most likely a true pivot taken for a rounded zero (a
-     * circuit's MLCP, entries from 2e-4 to 5e5, Lemke's columns spanning
-     * more than the 1e-11 that zero_tol sets apart). Once more from a cold
-     * start, with a pivot tolerance a hundred times finer and the columns
-     * as the caller gave them (the scaling moves which entries the
-     * tolerances see as zeros and ties). */
-    wham_lcp_options fine = *opt;
-    fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
-    int pivots = rep->pivots, refactors = rep->refactorizations;
-    P.Mx = Mx_given;
+  if (st == WHAM_OK && finer_needed(opt, rep)) {
+    P.Mx = Mx_given; /* the columns as the caller gave them */
     scaled = 0;
-    st = solve_prob(ws, &P, &fine, sparse, NULL, rep);
-    rep->pivots += pivots;
-    rep->refactorizations += refactors;
-    rep->warm_used = 0;
+    st = solve_finer(ws, &P, opt, sparse, rep);
   }
   if (st == LATE_BAD_INPUT) {
     report_init(rep);
@@ -1949,6 +1962,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   dense_pattern_reset(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
+  if (st == WHAM_OK && finer_needed(opt, rep)) st = solve_finer(ws, &P, opt, 0, rep);
   int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;
   if (st != WHAM_OK) rep->outcome = WHAM_LCP_SINGULAR_BASIS;
   for (int i = 0; i < nf; i++) if (u) u[i] = ok ? ws->zf[i] : NAN;

@@ -479,9 +479,9 @@ static int looks_mlcp(const cursor *c0) {
   cursor c = *c0;
   c.err = NULL;
   c.errlen = 0;
-  double t[5];
+  double t[5] = {0, 0, 0, 0, -1};
   for (int k = 0; k < 5; k++)
-    if (read_num(&c, 0, &t[k], "a header number")) return 0;
+    if (read_num(&c, 0, &t[k], "a header number") && k < 4) return 0;
   int flags = (t[0] == 0 || t[0] == 1) && (t[1] == 0 || t[1] == 1);
   if (!flags) return 0;
   int lcp_like = t[2] == t[0] && t[3] == t[0];

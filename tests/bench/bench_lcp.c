@@ -1,7 +1,7 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--mlcp]
  *
  * --small runs only the classes with n <= 20 (one polygon, the sliding box,
  * the stack and the chain of one box).
@@ -387,6 +387,72 @@ static void bench_siconos_files(int reps) {
   }
 }
 
+/* The Siconos MLCP instances (circuits and small mechanical problems), wham
+ * only (Siconos' Lemke is for pure LCPs): n counts every row, free ones
+ * too; "ok" is the bench's own check of the equality rows and the
+ * complementarity pairs, relative to each row's terms. */
+static int mlcp_ok(const wham_lcp *lp, const double *z) {
+  int N = lp->n + lp->nfree, ok = 1;
+  for (int i = 0; i < N && ok; i++) {
+    double w = lp->q[i], a = fabs(lp->q[i]);
+    for (int j = 0; j < N; j++) {
+      w += lp->M[(size_t)i * N + j] * z[j];
+      a += fabs(lp->M[(size_t)i * N + j] * z[j]);
+    }
+    double tol = 1e-9 * (1.0 + a);
+    if (!isfinite(w) || !isfinite(z[i])) ok = 0;
+    else if (i < lp->nfree) ok = fabs(w) <= tol;
+    else ok = z[i] >= -tol && w >= -tol && fmin(fabs(z[i]), fabs(w)) <= tol;
+  }
+  return ok;
+}
+
+static void bench_mlcp_files(int reps) {
+  static const char *files[] = {"Buck2_mlcp.dat",   "BuckConverter_mlcp.dat", "BuckFirstStep_mlcp.dat",
+                                "PDSym_mlcp.dat",   "PD_mlcp.dat",            "RCD_mlcp.dat",
+                                "RLCD_mlcp.dat",    "deltasigma_mlcp.dat",    "deudeu_mlcp.dat",
+                                "diodeBridge20_mlcp.dat", "diodeBridge40_mlcp.dat", "diodeBridge_mlcp.dat",
+                                "m2n1_mlcp.dat",    "m3n2_mlcp.dat",          "relay2_mlcp.dat",
+                                "relay3_mlcp.dat"};
+  for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+    char path[512], err[256];
+    snprintf(path, sizeof path, "%s/mlcp/%s", WHAM_TEST_DATA, files[f]);
+    wham_lcp_set *set;
+    if (wham_lcp_set_read(path, &set, err, sizeof err)) {
+      printf("%s\n", err);
+      continue;
+    }
+    const wham_lcp *lp = wham_lcp_set_get(set, 0);
+    int N = lp->n + lp->nfree, nnz = 0;
+    for (size_t k = 0; k < (size_t)N * (size_t)N; k++) nnz += lp->M[k] != 0.0;
+    wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+    double *z = malloc(sizeof *z * (size_t)N), *t = malloc(sizeof *t * (size_t)reps);
+    wham_lcp_options o = wham_lcp_options_default();
+    wham_lcp_report r;
+    for (int k = 0; k < reps; k++) {
+      double t0 = now_us();
+      wham_lcp_solve(ws, lp, &o, NULL, z, NULL, NULL, &r);
+      t[k] = net_us(t0);
+    }
+    stats w;
+    stats_init(&w, 1);
+    w.problems = 1;
+    w.t[w.nt++] = median(t, reps);
+    w.pivots_sum = r.pivots;
+    w.runs = 1;
+    w.ok = r.outcome == WHAM_LCP_SOLVED && mlcp_ok(lp, z);
+    w.rays = r.outcome == WHAM_LCP_RAY_TERMINATION;
+    char cls[64];
+    snprintf(cls, sizeof cls, "%.22s", files[f]);
+    print_row(cls, N, nnz, &w, NULL, 0);
+    free(w.t);
+    free(t);
+    free(z);
+    wham_lcp_workspace_destroy(ws);
+    wham_lcp_set_destroy(set);
+  }
+}
+
 /* ---- Siconos FC2D files (2-D frictional contact) as Stewart-Trinkle LCPs --- */
 
 static void bench_fc2d(const char *dir, int siconos_max) {
@@ -443,12 +509,13 @@ static void bench_fc2d(const char *dir, int siconos_max) {
 }
 
 int main(int argc, char **argv) {
-  int quick = 0, only_fc2d = 0, small = 0;
+  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
     else if (!strcmp(argv[a], "--fc2d-only")) only_fc2d = 1;
     else if (!strcmp(argv[a], "--small")) small = 1;
+    else if (!strcmp(argv[a], "--mlcp")) only_mlcp = 1;
     else fc2d = argv[a];
   }
   int reps = quick ? 5 : 21;
@@ -456,6 +523,10 @@ int main(int argc, char **argv) {
   printf("times are net of the clock's own cost, %.1f ns per timed call (the median of 10,001 empty intervals)\n",
          1e3 * clock_cost);
   print_header();
+  if (only_mlcp) {
+    bench_mlcp_files(reps);
+    return 0;
+  }
   if (fc2d && only_fc2d) {
     bench_fc2d(fc2d, quick ? 100 : 3000);
     return 0;
@@ -487,6 +558,7 @@ int main(int argc, char **argv) {
     }
   }
   bench_siconos_files(reps);
+  bench_mlcp_files(reps);
   if (fc2d) bench_fc2d(fc2d, quick ? 100 : 3000);
   return 0;
 }

@@ -31,7 +31,7 @@ wham_add_fuzz(scene fuzz_scene.c
 wham_add_fuzz(lcp_text fuzz_lcp_text.c
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../data/lcp/text_sample.lcp)
 wham_add_fuzz(lcp_siconos fuzz_lcp_siconos.c
-  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../data/lcp)
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../data/lcp ${CMAKE_CURRENT_SOURCE_DIR}/../data/mlcp)
 wham_add_fuzz(msg fuzz_msg.c LIBS wham_lcmtypes)
 wham_add_fuzz(log fuzz_log.c LIBS wham_replay)
 

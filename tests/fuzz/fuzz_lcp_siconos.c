@@ -1,3 +1,3 @@
-/* Fuzz target: the reader of Siconos numerics' LCP .dat files (see fuzz_lcp.h). */
+/* Fuzz target: the reader of Siconos numerics' LCP and MLCP .dat files (see fuzz_lcp.h). */
 #define FUZZ_LCP_NAME "fuzz.dat"
 #include "fuzz_lcp.h"

@@ -3,8 +3,8 @@
  *
  *   wham-lcp FILE... [--backend dense|sparse|auto] [--repeat N] [--json]
  *
- * Files ending in .dat are Siconos numerics LCP files, others wham's text
- * format (see wham/lcp.h). Exit status: 0 when every problem is solved, 1
+ * Files ending in .dat are Siconos numerics LCP or MLCP files, others
+ * wham's text format (see wham/lcp.h). Exit status: 0 when every problem is solved, 1
  * when some are not, 2 on bad usage or unreadable input. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -114,6 +114,7 @@ int main(int argc, char **argv) {
         wham_json_key(&jw, "index"); wham_json_int(&jw, i);
         wham_json_key(&jw, "name"); wham_json_string(&jw, name);
         wham_json_key(&jw, "n"); wham_json_int(&jw, N);
+        wham_json_key(&jw, "nfree"); wham_json_int(&jw, p->nfree);
         wham_json_key(&jw, "outcome"); wham_json_string(&jw, oname);
         wham_json_key(&jw, "pivots"); wham_json_int(&jw, rep.pivots);
         wham_json_key(&jw, "residual"); wham_json_number(&jw, rep.residual);
@@ -128,8 +129,10 @@ int main(int argc, char **argv) {
         wham_json_end_object(&jw);
         wham_json_finish(&jw);
       } else {
-        printf("%s #%d %s n=%d %s pivots=%d residual=%.3g backend=%s", files[f], i, name[0] ? name : "-", N, oname,
-               rep.pivots, rep.residual, rep.backend_used == WHAM_LCP_BACKEND_SPARSE ? "sparse" : "dense");
+        printf("%s #%d %s n=%d", files[f], i, name[0] ? name : "-", N);
+        if (p->nfree > 0) printf(" nfree=%d", p->nfree);
+        printf(" %s pivots=%d residual=%.3g backend=%s", oname, rep.pivots, rep.residual,
+               rep.backend_used == WHAM_LCP_BACKEND_SPARSE ? "sparse" : "dense");
         if (repeat > 0) printf(" us_median=%.3f (of %d)", med, repeat);
         printf("\n");
       }
