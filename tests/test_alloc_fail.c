@@ -349,7 +349,45 @@ START_TEST(lcp_read) {
   ck_assert_int_gt(walk("LCP file, text format", path_lcp_read, WHAM_TEST_DATA "/lcp/text_sample.lcp", WHAM_OK), 3);
   ck_assert_int_gt(walk("LCP file, Siconos .dat", path_lcp_read, WHAM_TEST_DATA "/lcp/lcp_CPS_1.dat", WHAM_OK), 1);
   walk("LCP file, Siconos sparse", path_lcp_read, WHAM_TEST_DATA "/lcp/lcp_deudeu_block.dat", WHAM_OK);
+  ck_assert_int_gt(walk("MLCP file, Siconos .dat", path_lcp_read, WHAM_TEST_DATA "/mlcp/diodeBridge_mlcp.dat", WHAM_OK), 1);
   uninstall();
+}
+END_TEST
+
+/* A mixed LCP whose free block is singular (the diode bridge), on the
+ * sparse back end: its start basis with some z basic is factored by KLU. */
+START_TEST(mlcp_singular_free_block) {
+  wham_lcp_set *set;
+  char err[256];
+  ck_assert_msg(wham_lcp_set_read(WHAM_TEST_DATA "/mlcp/diodeBridge_mlcp.dat", &set, err, sizeof err) == WHAM_OK, "%s",
+                err);
+  const wham_lcp *p = wham_lcp_set_get(set, 0);
+  int N = p->n + p->nfree;
+  int *Mp = malloc(sizeof *Mp * (size_t)(N + 1)), *Mi = malloc(sizeof *Mi * (size_t)(N * N));
+  double *Mx = malloc(sizeof *Mx * (size_t)(N * N));
+  int k = 0;
+  for (int j = 0; j < N; j++) {
+    Mp[j] = k;
+    for (int i = 0; i < N; i++)
+      if (p->M[i * N + j] != 0.0) {
+        Mi[k] = i;
+        Mx[k++] = p->M[i * N + j];
+      }
+  }
+  Mp[N] = k;
+  static lcp_ctx c;
+  memset(&c, 0, sizeof c);
+  c.lcp = (wham_lcp){.n = p->n, .nfree = p->nfree, .Mp = Mp, .Mi = Mi, .Mx = Mx, .q = p->q};
+  c.n_max = N;
+  c.backend = WHAM_LCP_BACKEND_SPARSE;
+  c.warm = 1;
+  install();
+  ck_assert_int_gt(walk("MLCP sparse, singular free block", path_lcp, &c, WHAM_OK), 5);
+  uninstall();
+  free(Mp);
+  free(Mi);
+  free(Mx);
+  wham_lcp_set_destroy(set);
 }
 END_TEST
 
@@ -573,9 +611,15 @@ int main(void) {
   const struct {
     const char *name;
     const TTest *test;
-  } cases[] = {{"scene", scene_load}, {"lcp_dense", lcp_dense}, {"lcp_sparse", lcp_sparse},
-               {"lcp_read", lcp_read},  {"dynamics", dynamics},   {"sim", sim},
-               {"plan", plan},          {"traj", traj}};
+  } cases[] = {{"scene", scene_load},
+               {"lcp_dense", lcp_dense},
+               {"lcp_sparse", lcp_sparse},
+               {"lcp_read", lcp_read},
+               {"mlcp_singular_free_block", mlcp_singular_free_block},
+               {"dynamics", dynamics},
+               {"sim", sim},
+               {"plan", plan},
+               {"traj", traj}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     TCase *tc = tcase_create(cases[i].name);
     tcase_set_timeout(tc, 1200);
