@@ -1118,11 +1118,14 @@ static int principal_rank(wham_lcp_workspace *ws, const int *T, int nt) {
  * covering vector carried into it (d := B d, so that z0 moves every basic
  * complementarity value alike, as it does from the identity). Returns 0
  * (basis set and factored, xB computed), 1 when none was found (or the
- * problem is beyond the dense buffers), <0 status. */
+ * problem is beyond the dense buffers, or the search would take more than
+ * about 2e9 flops), <0 status. */
 static int mixed_start(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   if (nf == 0 || N > ws->dense_cap) return 1;
+  /* each candidate costs a rank of about nf + 1 rows: up to a second's work */
+  if ((double)(N - nf) * ((double)nf + 2) * ((double)nf + 2) * ((double)nf + 2) > 2e9) return 1;
   int *T = ws->cand, nt = nf;
   for (int i = 0; i < nf; i++) T[i] = i;
   int def = nf - principal_rank(ws, T, nt);
