@@ -1758,13 +1758,20 @@ static int finer_needed(const wham_lcp_options *opt, const wham_lcp_report *rep)
  * value run negative and ends on a wrong basis). The sparse back end runs
  * it on the columns as the caller gave them: their scaling moves which
  * entries the tolerances see as zeros and ties. The report counts the
- * pivots and factorizations of both solves. */
+ * pivots and factorizations of both solves and, when this one fails too,
+ * gives the first one's outcome. */
 static wham_status solve_finer(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                                wham_lcp_report *rep) {
   wham_lcp_options fine = *opt;
   fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
   int pivots = rep->pivots, refactors = rep->refactorizations;
+  wham_lcp_outcome first = rep->outcome;
+  /* no more pivots an attempt than the failed solve took in all (1000 at
+   * least): a large problem that fails either way fails in twice the time,
+   * not in the automatic limit's 50 N pivots */
+  fine.max_pivots = pivots > 1000 ? pivots : 1000;
   wham_status st = solve_prob(ws, P, &fine, sparse, NULL, rep);
+  if (st == WHAM_OK && rep->outcome != WHAM_LCP_SOLVED) rep->outcome = first;
   rep->pivots += pivots;
   rep->refactorizations += refactors;
   rep->warm_used = 0;
