@@ -929,10 +929,13 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
 /* The natural-map residual of row i: |w_i| on an equality row (i < nf),
  * |min(z_i, w_i)| on a complementarity row. */
 static inline double row_residual(int i, int nf, double z, double w) {
+  /* an infinite z with w = 0 (or the reverse) is no answer, though min is 0 */
+  if (!(fabs(z) < INFINITY && fabs(w) < INFINITY)) return INFINITY;
   return i < nf ? fabs(w) : fabs(dmin(z, w));
 }
 
-/* Its largest over the N rows (NaN propagates). */
+/* Its largest over the N rows (a row with a value not finite counts as
+ * infinitely wrong). */
 static double natural_residual(int N, int nf, const double *z, const double *w) {
   double res = 0;
   for (int i = 0; i < N; i++) {
@@ -1741,7 +1744,11 @@ static void unscale(wham_lcp_workspace *ws, const prob *P, wham_lcp_report *rep)
   for (int j = 0; j < N; j++) ws->zf[j] *= ws->cscale[j];
   if (ws->has_ray)
     for (int j = 0; j < N; j++) ws->ray[j] *= ws->cscale[j];
-  if (rep->outcome == WHAM_LCP_SOLVED) rep->residual = natural_residual(N, nf, ws->zf, ws->wf);
+  if (rep->outcome == WHAM_LCP_SOLVED) {
+    rep->residual = natural_residual(N, nf, ws->zf, ws->wf);
+    /* a value beyond the doubles in the caller's units is no answer */
+    if (!(rep->residual < INFINITY)) rep->outcome = WHAM_LCP_SINGULAR_BASIS;
+  }
 }
 
 /* Whether a cold solve that failed is tried once more (solve_finer): it
