@@ -1120,6 +1120,23 @@ START_TEST(mixed_singular_free_block) {
 }
 END_TEST
 
+/* The natural-map residual counts a value that is not finite as infinitely
+ * wrong: an infinite z_0 whose column has no entry in its own row leaves
+ * w_0 = q_0 = 0, and min(z_0, w_0) = 0 would have passed it (the fuzzer
+ * found the solver calling such a point solved). */
+START_TEST(residual_not_finite) {
+  int Mp[3] = {0, 1, 1}, Mi[1] = {1};
+  double Mx[1] = {1.0}, q[2] = {0.0, 0.0};
+  wham_lcp p = {2, 0, NULL, Mp, Mi, Mx, q};
+  double z[2] = {INFINITY, 0.0};
+  ck_assert(isinf(wham_lcp_residual(&p, z)));
+  z[0] = NAN;
+  ck_assert(!(wham_lcp_residual(&p, z) < INFINITY));
+  z[0] = 1.0;
+  ck_assert_double_eq(wham_lcp_residual(&p, z), 0.0);
+}
+END_TEST
+
 /* Siconos MLCP files wham does not take are refused with file and line. */
 START_TEST(mlcp_bad_inputs) {
   char path[512], err[256];
@@ -1226,6 +1243,7 @@ static Suite *lcp_suite(void) {
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
   CASE(mixed_singular_free_block, 1, 10);
   CASE(mlcp_bad_inputs, 1, 10);
+  CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
   CASE(granular_flow_step, 1, 600);
   CASE(bad_inputs, 10, 10);

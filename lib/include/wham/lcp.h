@@ -144,7 +144,8 @@ const char *wham_lcp_outcome_name(wham_lcp_outcome o);
 
 /// Natural-map residual of a candidate answer, computed directly from M and
 /// q: max over complementarity rows of |min(z_i, (Mz+q)_i)| and over equality
-/// rows of |(Mz+q)_i|. Returns NaN on invalid arguments.
+/// rows of |(Mz+q)_i|; a row whose z_i or (Mz+q)_i is not finite counts as
+/// infinitely wrong (INFINITY). Returns NaN on invalid arguments.
 double wham_lcp_residual(const wham_lcp *p, const double *z);
 
 /// A list of LCPs read from a file; owns its memory.
