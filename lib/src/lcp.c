@@ -1773,10 +1773,12 @@ static wham_status solve_finer(wham_lcp_workspace *ws, const prob *P, const wham
   fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
   int pivots = rep->pivots, refactors = rep->refactorizations;
   wham_lcp_outcome first = rep->outcome;
-  /* no more pivots an attempt than the failed solve took in all (1000 at
-   * least): a large problem that fails either way fails in twice the time,
-   * not in the automatic limit's 50 N pivots */
-  fine.max_pivots = pivots > 1000 ? pivots : 1000;
+  /* the retry's attempts (its numerics retry; no other covering vectors)
+   * take no more pivots in all than the failed solve did (1000 at least):
+   * a large problem that fails either way fails in about twice the time,
+   * not after the automatic limit's 50 N pivots an attempt */
+  fine.max_pivots = pivots / 2 > 1000 ? pivots / 2 : 1000;
+  fine.ray_retries = 0;
   wham_status st = solve_prob(ws, P, &fine, sparse, NULL, rep);
   if (st == WHAM_OK && rep->outcome != WHAM_LCP_SOLVED) rep->outcome = first;
   rep->pivots += pivots;
