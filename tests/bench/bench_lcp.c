@@ -29,6 +29,10 @@
 #include <siconos/numerics/NumericsMatrix.h>
 #include <siconos/numerics/SolverOptions.h>
 #include <siconos/numerics/lcp_cst.h>
+#include <siconos/numerics/MLCP_Solvers.h>
+#include <siconos/numerics/MixedLinearComplementarityProblem.h>
+#include <siconos/numerics/NonSmoothDrivers.h>
+#include <siconos/numerics/mlcp_cst.h>
 #endif
 
 static double now_us(void) {
@@ -387,9 +391,10 @@ static void bench_siconos_files(int reps) {
   }
 }
 
-/* The Siconos MLCP instances (circuits and small mechanical problems), wham
- * only (Siconos' Lemke is for pure LCPs): n counts every row, free ones
- * too; "ok" is the bench's own check of the equality rows and the
+/* The Siconos MLCP instances (circuits and small mechanical problems),
+ * wham beside Siconos' Lemke for MLCPs (SICONOS_MLCP_LCP_LEMKE: the free
+ * block eliminated, lexicographic Lemke on the rest): n counts every row,
+ * free ones too; "ok" is the bench's own check of the equality rows and the
  * complementarity pairs, relative to each row's terms. */
 static int mlcp_ok(const wham_lcp *lp, const double *z) {
   int N = lp->n + lp->nfree, ok = 1;
@@ -442,9 +447,43 @@ static void bench_mlcp_files(int reps) {
     w.runs = 1;
     w.ok = r.outcome == WHAM_LCP_SOLVED && mlcp_ok(lp, z);
     w.rays = r.outcome == WHAM_LCP_RAY_TERMINATION;
+    stats sc;
+    stats_init(&sc, 1);
+    int hs = 0;
+#ifdef WHAM_HAVE_SICONOS
+    /* Siconos' Lemke for MLCPs (the free block eliminated), on the file as
+     * its own reader takes it; its answer z = [u; v] in the same order */
+    MixedLinearComplementarityProblem *mp = mixedLinearComplementarity_new();
+    if (mp && mixedLinearComplementarity_newFromFilename(mp, path) == 0) {
+      SolverOptions *so = solver_options_create(SICONOS_MLCP_LCP_LEMKE);
+      double *zs = calloc((size_t)N, sizeof *zs), *ws2 = calloc((size_t)N, sizeof *ws2);
+      int info = -1;
+      mlcp_driver_init(mp, so);
+      int done = 0;
+      for (int k = 0; k < reps; k++) {
+        memset(zs, 0, sizeof *zs * (size_t)N);
+        double t0 = now_us();
+        info = mlcp_driver(mp, zs, ws2, so);
+        t[k] = net_us(t0);
+        done = k + 1;
+        if (info != 0) break; /* a failure is timed once (and printed once) */
+      }
+      mlcp_driver_reset(mp, so);
+      sc.problems = 1;
+      sc.t[sc.nt++] = median(t, done);
+      sc.claimed = info == 0;
+      sc.ok = info == 0 && mlcp_ok(lp, zs);
+      hs = 1;
+      solver_options_delete(so);
+      free(zs);
+      free(ws2);
+    }
+    if (mp) mixedLinearComplementarity_free(mp);
+#endif
     char cls[64];
     snprintf(cls, sizeof cls, "%.22s", files[f]);
-    print_row(cls, N, nnz, &w, NULL, 0);
+    print_row(cls, N, nnz, &w, &sc, hs);
+    free(sc.t);
     free(w.t);
     free(t);
     free(z);
