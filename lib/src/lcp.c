@@ -1061,54 +1061,76 @@ static void set_cold_basis(wham_lcp_workspace *ws) {
   }
 }
 
-/* Rank of the t x t column-major matrix G (overwritten), by elimination
- * with complete pivoting; entries below 1e-12 of the largest are zeros. */
-static int dense_rank(double *G, int t) {
+/* The null spaces of the principal block G = M[T, T] (T: t row indices):
+ * its rank r by LU with complete pivoting (entries below 1e-12 of the
+ * largest are zeros), then d = t - r right null vectors (columns of X,
+ * t x d, G X = 0) and left null vectors (columns of Y, Y' G = 0), all
+ * column-major (G in ws->LU, X and Y in ws->Binv, which no factorization
+ * holds yet). Returns r, or -1 when X and Y do not fit. */
+static int principal_null(wham_lcp_workspace *ws, const int *T, int t, double **Xo, double **Yo) {
+  const prob *P = ws->P;
+  double *G = ws->LU, *c = ws->tmp;
+  int *rp = ws->perm, *cp = ws->Dn; /* Dn's column patterns are reset after the search */
+  for (int b = 0; b < t; b++) {
+    int row = T[b];
+    var_column(ws, row < P->nf ? row : row + P->n, c);
+    for (int a = 0; a < t; a++) G[(size_t)b * t + a] = c[T[a]];
+  }
+  for (int k = 0; k < t; k++) rp[k] = cp[k] = k;
   double gmax = 0;
   for (size_t k = 0; k < (size_t)t * (size_t)t; k++) gmax = dmax(gmax, fabs(G[k]));
   double tiny = 1e-12 * gmax;
+#define GE(i, j) G[(size_t)(j) * t + (i)]
   int r = 0;
   for (; r < t; r++) {
     int pi = r, pj = r;
     double best = 0;
     for (int j = r; j < t; j++)
-      for (int i = r; i < t; i++) {
-        double a = fabs(G[(size_t)j * t + i]);
-        if (a > best) { best = a; pi = i; pj = j; }
-      }
+      for (int i = r; i < t; i++)
+        if (fabs(GE(i, j)) > best) { best = fabs(GE(i, j)); pi = i; pj = j; }
     if (!(best > tiny)) break;
-    for (int i = 0; i < t; i++) { /* columns r <-> pj */
-      double x = G[(size_t)r * t + i];
-      G[(size_t)r * t + i] = G[(size_t)pj * t + i];
-      G[(size_t)pj * t + i] = x;
-    }
-    for (int j = 0; j < t; j++) { /* rows r <-> pi */
-      double x = G[(size_t)j * t + r];
-      G[(size_t)j * t + r] = G[(size_t)j * t + pi];
-      G[(size_t)j * t + pi] = x;
-    }
-    const double *cr = G + (size_t)r * t;
-    for (int j = r + 1; j < t; j++) {
-      double *cj = G + (size_t)j * t;
-      double f = cj[r] / cr[r];
+    for (int i = 0; i < t; i++) { double x = GE(i, r); GE(i, r) = GE(i, pj); GE(i, pj) = x; }
+    for (int j = 0; j < t; j++) { double x = GE(r, j); GE(r, j) = GE(pi, j); GE(pi, j) = x; }
+    int x = cp[r]; cp[r] = cp[pj]; cp[pj] = x;
+    x = rp[r]; rp[r] = rp[pi]; rp[pi] = x;
+    for (int i = r + 1; i < t; i++) {
+      double f = GE(i, r) / GE(r, r);
+      GE(i, r) = f; /* the multiplier, L below the diagonal */
       if (f == 0.0) continue;
-      for (int i = r + 1; i < t; i++) cj[i] -= f * cr[i];
+      for (int j = r + 1; j < t; j++) GE(i, j) -= f * GE(r, j);
     }
   }
-  return r;
-}
-
-/* Rank of the principal block M[T, T] (T: nt row indices), built from the
- * basis columns of the rows' free or z variables, in ws->LU. */
-static int principal_rank(wham_lcp_workspace *ws, const int *T, int nt) {
-  const prob *P = ws->P;
-  double *G = ws->LU, *c = ws->tmp;
-  for (int b = 0; b < nt; b++) {
-    int row = T[b];
-    var_column(ws, row < P->nf ? row : row + P->n, c);
-    for (int a = 0; a < nt; a++) G[(size_t)b * nt + a] = c[T[a]];
+  int d = t - r;
+  if (2 * (size_t)t * (size_t)d > (size_t)ws->dense_cap * (size_t)ws->dense_cap) return -1; /* no room */
+  double *X = ws->Binv, *Y = X + (size_t)t * d;
+  /* right: x = Q [ -U11^-1 U12 e_j ; e_j ] */
+  for (int j = 0; j < d; j++) {
+    double *x = X + (size_t)j * t, *v = c;
+    for (int k = 0; k < t; k++) v[k] = 0.0;
+    v[r + j] = 1.0;
+    for (int k = r - 1; k >= 0; k--) {
+      double sum = -GE(k, r + j);
+      for (int l = k + 1; l < r; l++) sum -= GE(k, l) * v[l];
+      v[k] = sum / GE(k, k);
+    }
+    for (int k = 0; k < t; k++) x[cp[k]] = v[k];
   }
-  return dense_rank(G, nt);
+  /* left: y' = [ -L21 L11^-1 , e_j' ] P, i.e. y' P' solves y1' L11 = -l_j' */
+  for (int j = 0; j < d; j++) {
+    double *y = Y + (size_t)j * t, *v = c;
+    for (int k = 0; k < t; k++) v[k] = 0.0;
+    v[r + j] = 1.0;
+    for (int k = r - 1; k >= 0; k--) {
+      double sum = -GE(r + j, k);
+      for (int l = k + 1; l < r; l++) sum -= v[l] * GE(l, k);
+      v[k] = sum;
+    }
+    for (int k = 0; k < t; k++) y[rp[k]] = v[k];
+  }
+#undef GE
+  *Xo = X;
+  *Yo = Y;
+  return r;
 }
 
 /* The cold start of a mixed LCP keeps the free variables basic beside the
@@ -1127,19 +1149,54 @@ static int mixed_start(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   if (nf == 0 || N > ws->dense_cap) return 1;
-  /* each candidate costs a rank of about nf + 1 rows: up to a second's work */
-  if ((double)(N - nf) * ((double)nf + 2) * ((double)nf + 2) * ((double)nf + 2) > 2e9) return 1;
+  /* each row taken costs an elimination of about nf rows: up to a second's work */
+  if ((double)nf * nf * nf * (nf > 8 ? 8 : nf) > 2e9) return 1;
   int *T = ws->cand, nt = nf;
   for (int i = 0; i < nf; i++) T[i] = i;
-  int def = nf - principal_rank(ws, T, nt);
-  for (int p = nf; p < N && def > 0; p++) {
-    T[nt] = p;
-    int d = nt + 1 - principal_rank(ws, T, nt + 1);
-    if (d < def) {
-      def = d;
-      nt++;
+  double *X, *Y, *c = ws->row2;
+  int rank = principal_null(ws, T, nt, &X, &Y);
+  int def = rank < 0 ? 1 : nf - rank;
+  /* a row p lowers the deficiency when its column M[T, p] leaves the
+   * block's range and its row M[p, T] its row space: some left null
+   * vector sees the column, some right one the row */
+  for (int p = nf; p < N && def > 0 && rank >= 0; p++) {
+    var_column(ws, p + n, c); /* the basis column of z_p: -M[:, p] */
+    int col_out = 0, row_out = 0;
+    for (int j = 0; j < def && !col_out; j++) {
+      const double *y = Y + (size_t)j * nt;
+      double s = 0, a = 0;
+      for (int k = 0; k < nt; k++) {
+        s += y[k] * c[T[k]];
+        a += fabs(y[k] * c[T[k]]);
+      }
+      col_out = fabs(s) > 1e-10 * a && a > 0;
+    }
+    for (int j = 0; j < def && col_out && !row_out; j++) {
+      const double *x = X + (size_t)j * nt;
+      double s = 0, a = 0;
+      for (int k = 0; k < nt; k++) {
+        /* M[p, T[k]]: the basis column of T[k]'s variable, entry p */
+        int row = T[k];
+        int mc = var_mcol(P, row < nf ? row : row + n);
+        double m = 0;
+        if (P->Mc) m = P->Mc[(size_t)mc * N + p];
+        else
+          for (int q = P->Mp[mc]; q < P->Mp[mc + 1]; q++)
+            if (P->Mi[q] == p) m = P->Mx[q];
+        s += m * x[k];
+        a += fabs(m * x[k]);
+      }
+      row_out = fabs(s) > 1e-10 * a && a > 0;
+    }
+    if (col_out && row_out) {
+      T[nt++] = p;
+      rank = principal_null(ws, T, nt, &X, &Y);
+      if (rank < 0) break;
+      def = nt - rank;
     }
   }
+  dense_pattern_reset(ws, N);
+  if (rank < 0) return 1;
   if (def > 0) return 1;
   for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
   for (int p = 0; p < N; p++) {
