@@ -1137,6 +1137,80 @@ START_TEST(residual_not_finite) {
 }
 END_TEST
 
+/* Random monotone mixed LCPs whose free block is singular, built like a
+ * circuit's: A = K K' of rank r < nf (positive semidefinite), C random, D =
+ * -C', B = L L' + I/10, so M + M' = [2A 0; 0 2B] is positive semidefinite;
+ * M's free columns [A; -C'] are independent (C' is one to one on A's null
+ * space when m >= nf), but the cold start's basis [A 0; D I] is singular.
+ * q comes from a chosen answer (u*, z*, w*), z* and w* complementary, so a
+ * solution exists, and Lemke on a monotone problem ends on one. */
+START_TEST(random_singular_free_block) {
+  rng_state = 5000 + _i;
+  int nf = 2 + _i % 6, m = nf + (_i / 6) % 6, N = nf + m;
+  int r = 1 + _i % (nf - 1); /* rank of A, below nf */
+  double *K = malloc(sizeof(double) * nf * r), *L = malloc(sizeof(double) * m * m);
+  double *M = calloc((size_t)N * N, sizeof(double)), *q = malloc(sizeof(double) * N), *x = malloc(sizeof(double) * N);
+  for (int k = 0; k < nf * r; k++) K[k] = urand(-1, 1);
+  for (int k = 0; k < m * m; k++) L[k] = urand(-1, 1);
+  for (int i = 0; i < nf; i++)
+    for (int j = 0; j < nf; j++) {
+      double v = 0;
+      for (int k = 0; k < r; k++) v += K[i * r + k] * K[j * r + k];
+      M[i * N + j] = v;
+    }
+  for (int i = 0; i < nf; i++)
+    for (int j = 0; j < m; j++) {
+      double c = urand(-1, 1);
+      M[i * N + nf + j] = c;
+      M[(nf + j) * N + i] = -c;
+    }
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < m; j++) {
+      double v = i == j ? 0.1 : 0.0;
+      for (int k = 0; k < m; k++) v += L[i * m + k] * L[j * m + k];
+      M[(nf + i) * N + nf + j] = v;
+    }
+  /* the free block really is singular: its rank, by elimination here */
+  {
+    double A[64];
+    for (int i = 0; i < nf; i++)
+      for (int j = 0; j < nf; j++) A[i * nf + j] = M[i * N + j];
+    int rank = 0;
+    for (int c = 0; c < nf && rank < nf; c++) {
+      int p = -1;
+      double best = 1e-9;
+      for (int i = rank; i < nf; i++)
+        if (fabs(A[i * nf + c]) > best) { best = fabs(A[i * nf + c]); p = i; }
+      if (p < 0) continue;
+      for (int j = 0; j < nf; j++) { double t = A[rank * nf + j]; A[rank * nf + j] = A[p * nf + j]; A[p * nf + j] = t; }
+      for (int i = rank + 1; i < nf; i++) {
+        double f = A[i * nf + c] / A[rank * nf + c];
+        for (int j = 0; j < nf; j++) A[i * nf + j] -= f * A[rank * nf + j];
+      }
+      rank++;
+    }
+    ck_assert_int_lt(rank, nf);
+  }
+  /* an answer: u* free, z* and w* complementary */
+  for (int i = 0; i < N; i++) x[i] = i < nf ? urand(-1, 1) : (urand(0, 1) < 0.5 ? urand(0.1, 1) : 0.0);
+  for (int i = 0; i < N; i++) {
+    double v = 0;
+    for (int j = 0; j < N; j++) v += M[i * N + j] * x[j];
+    double w = i < nf ? 0.0 : (x[i] > 0 ? 0.0 : urand(0.1, 1));
+    q[i] = w - v;
+  }
+  char name[64];
+  snprintf(name, sizeof name, "singular_free_%d_nf%d_m%d_r%d", _i, nf, m, r);
+  wham_lcp_outcome o = solve_all_ways(name, m, nf, M, q, NULL, NULL);
+  ck_assert_msg(o == WHAM_LCP_SOLVED, "%s: %s", name, wham_lcp_outcome_name(o));
+  free(K);
+  free(L);
+  free(M);
+  free(q);
+  free(x);
+}
+END_TEST
+
 /* Siconos MLCP files wham does not take are refused with file and line. */
 START_TEST(mlcp_bad_inputs) {
   char path[512], err[256];
@@ -1242,6 +1316,7 @@ static Suite *lcp_suite(void) {
   CASE(siconos_mlcp_instances, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 120);
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
   CASE(mixed_singular_free_block, 1, 10);
+  CASE(random_singular_free_block, 48, 30);
   CASE(mlcp_bad_inputs, 1, 10);
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
