@@ -1211,6 +1211,24 @@ START_TEST(random_singular_free_block) {
 }
 END_TEST
 
+/* A text the reader must refuse, and the start of its message. */
+typedef struct bad_text {
+  const char *text, *expect;
+} bad_text;
+
+/* Each text, parsed under name, is a parse error with no set and a message
+ * containing its expectation. */
+static void expect_parse_errors(const bad_text *bad, size_t count, const char *name) {
+  char err[256];
+  for (size_t i = 0; i < count; i++) {
+    wham_lcp_set *s = (wham_lcp_set *)1;
+    ck_assert_int_eq(wham_lcp_set_parse(bad[i].text, strlen(bad[i].text), name, &s, err, sizeof err),
+                     WHAM_ERR_PARSE);
+    ck_assert_ptr_null(s);
+    ck_assert_msg(strstr(err, bad[i].expect) != NULL, "case %zu: message \"%s\"", i, err);
+  }
+}
+
 /* Siconos MLCP files wham does not take are refused with file and line. */
 START_TEST(mlcp_bad_inputs) {
   char path[512], err[256];
@@ -1220,7 +1238,7 @@ START_TEST(mlcp_bad_inputs) {
   ck_assert_ptr_null(s);
   ck_assert_msg(strstr(err, "Rectangular_mlcp.dat:9: a rectangular MLCP (3 rows, 2 columns) is not supported"), "%s",
                 err);
-  const struct { const char *text, *expect; } bad[] = {
+  const bad_text bad[] = {
     {"0 0 1 1\n", "m.dat:1: neither storage of the MLCP is given"},
     /* blocks: complementarity rows 0-1, free row 2 */
     {"1 1 1 2\n0 2 3\n1 0\n0 3 3 3 3\n", "m.dat:2: a free block follows a complementarity block"},
@@ -1230,13 +1248,7 @@ START_TEST(mlcp_bad_inputs) {
     {"0 1 50000000 50000000\n1 2\n", "m.dat:1: A, B, C, D, a and b: the file is too short"},
     {"1 1 1 1\n0 1 2\n0 1\n0 2 2\n2 2\n1 2 3 x\n", "m.dat:6: expected a number for an entry of M, found \"x\""},
   };
-  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    s = (wham_lcp_set *)1;
-    ck_assert_int_eq(wham_lcp_set_parse(bad[i].text, strlen(bad[i].text), "m.dat", &s, err, sizeof err),
-                     WHAM_ERR_PARSE);
-    ck_assert_ptr_null(s);
-    ck_assert_msg(strstr(err, bad[i].expect) != NULL, "case %zu: message \"%s\"", i, err);
-  }
+  expect_parse_errors(bad, sizeof bad / sizeof bad[0], "m.dat");
   /* a one-row LCP file is still read as an LCP (it starts 1 0 1 1 like a
    * header of two flags, n = m = 1, but goes on with its dense row count) */
   const char lcp1[] = "1\n0\n1\n1\n1 1\n2\n-1\n";
@@ -1275,18 +1287,12 @@ START_TEST(parse_from_memory) {
   ck_assert_int_eq(wham_lcp_set_count(b), 1);
   ck_assert_double_eq(wham_lcp_set_get(b, 0)->q[0], -1.0);
   wham_lcp_set_destroy(b);
-  const struct { const char *text, *expect; } bad[] = {
+  const bad_text bad[] = {
     {"100000000 0 100000000 100000000 100000000 100000000\n1 2 3\n", "x.dat:1: M and q: the file is too short"},
     {"99999 1 99999 99999 0 1 1 99999 99999\n", "x.dat:1: q: the file is too short"},
     {"4 1 4 4 100000000 1 1 4 4 2 100000000\n", "x.dat:1: the block structure and q: the file is too short"},
   };
-  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    b = (wham_lcp_set *)1;
-    ck_assert_int_eq(wham_lcp_set_parse(bad[i].text, strlen(bad[i].text), "x.dat", &b, err, sizeof err),
-                     WHAM_ERR_PARSE);
-    ck_assert_ptr_null(b);
-    ck_assert_msg(strstr(err, bad[i].expect) != NULL, "message \"%s\"", err);
-  }
+  expect_parse_errors(bad, sizeof bad / sizeof bad[0], "x.dat");
   ck_assert_int_eq(wham_lcp_set_parse(NULL, 3, "x.lcp", &b, err, sizeof err), WHAM_ERR_INVALID_ARG);
 }
 END_TEST

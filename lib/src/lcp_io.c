@@ -346,6 +346,29 @@ static entry *push_siconos(cursor *c, wham_lcp_set *s, int n) {
   return e;
 }
 
+/* e's problem as read: N rows, the first nfree of them free. */
+static void entry_set(entry *e, int N, int nfree) {
+  e->p.n = N - nfree;
+  e->p.nfree = nfree;
+  e->p.M = e->M;
+  e->p.q = e->q;
+}
+
+/* The body of an N x N NumericsMatrix (its storage type and sizes read)
+ * and q, as a new entry with nfree free rows. The numbers announced are
+ * checked against the rest of the text first (dense storage: M and q;
+ * sparse-block storage: at least q). */
+static int read_matrix_and_q(cursor *c, wham_lcp_set *s, int N, int storage, int nfree) {
+  if (room_for(c, storage == 0 ? (size_t)N * (size_t)N + (size_t)N : (size_t)N, storage == 0 ? "M and q" : "q"))
+    return -1;
+  entry *e = push_siconos(c, s, N);
+  if (!e || read_nm_body(c, N, storage, e->M)) return -1;
+  for (int k = 0; k < N; k++)
+    if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
+  entry_set(e, N, nfree);
+  return 0;
+}
+
 /* Siconos numerics LCP file: n, then a NumericsMatrix, then q. */
 static int read_siconos(cursor *c, wham_lcp_set *s) {
   int n, storage, s0, s1;
@@ -353,18 +376,7 @@ static int read_siconos(cursor *c, wham_lcp_set *s) {
   if (read_int(c, 0, &storage, "the storage type (0 dense, 1 sparse-block)", 0, 1)) return -1;
   if (read_int(c, 0, &s0, "the matrix row count", n, n)) return -1;
   if (read_int(c, 0, &s1, "the matrix column count", n, n)) return -1;
-  /* dense storage: M and q follow; sparse-block storage: at least q */
-  if (room_for(c, storage == 0 ? (size_t)n * (size_t)n + (size_t)n : (size_t)n,
-               storage == 0 ? "M and q" : "q"))
-    return -1;
-  entry *e = push_siconos(c, s, n);
-  if (!e || read_nm_body(c, n, storage, e->M)) return -1;
-  for (int k = 0; k < n; k++)
-    if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
-  e->p.n = n;
-  e->p.M = e->M;
-  e->p.q = e->q;
-  return 0;
+  return read_matrix_and_q(c, s, n, storage, 0);
 }
 
 /* Siconos numerics MLCP file: two flags saying which of its two storages
@@ -433,17 +445,7 @@ static int read_siconos_mlcp(cursor *c, wham_lcp_set *s) {
       fail(c, msg);
       return -1;
     }
-    if (room_for(c, storage == 0 ? (size_t)N * (size_t)N + (size_t)N : (size_t)N, storage == 0 ? "M and q" : "q"))
-      return -1;
-    entry *e = push_siconos(c, s, N);
-    if (!e || read_nm_body(c, N, storage, e->M)) return -1;
-    for (int k = 0; k < N; k++)
-      if (read_num(c, 0, &e->q[k], "an entry of q")) return -1;
-    e->p.n = m;
-    e->p.nfree = n;
-    e->p.M = e->M;
-    e->p.q = e->q;
-    return 0;
+    return read_matrix_and_q(c, s, N, storage, n);
   }
   if (room_for(c, (size_t)N * (size_t)N + (size_t)N, "A, B, C, D, a and b")) return -1;
   entry *e = push_siconos(c, s, N);
@@ -464,10 +466,7 @@ static int read_siconos_mlcp(cursor *c, wham_lcp_set *s) {
       if (read_num(c, 0, &M[(size_t)(n + i) * W + j], "an entry of D")) return -1;
   for (int k = 0; k < N; k++)
     if (read_num(c, 0, &e->q[k], k < n ? "an entry of a" : "an entry of b")) return -1;
-  e->p.n = m;
-  e->p.nfree = n;
-  e->p.M = e->M;
-  e->p.q = e->q;
+  entry_set(e, N, n);
   return 0;
 }
 
