@@ -721,6 +721,82 @@ START_TEST(column_scaled_sparse) {
 }
 END_TEST
 
+/* The dense back end scales the columns of a cold solve above 100 rows:
+ * stacks and chains of 8 and 10 boxes (n = 128, 160) with columns times
+ * 1e-4..1e4, as above. Unscaled, the dense back end ended 4 of these 24 in
+ * false rays (a claim that they have no solution); now it solves all as the
+ * sparse back end does. */
+START_TEST(column_scaled_dense) {
+  lcpgen_problem g;
+  int seed = _i % 12, K = _i < 12 ? 8 : 10;
+  ck_assert_int_eq(seed % 2 ? lcpgen_chain((uint64_t)seed, K, &g) : lcpgen_stack((uint64_t)seed, K, &g), 0);
+  int n = g.n;
+  for (int j = 0; j < n; j++) {
+    double c = pow(10.0, (double)((j * 7919 + 3 * seed) % 9) - 4.0);
+    for (int t = g.Mp[j]; t < g.Mp[j + 1]; t++) g.Mx[t] *= c;
+  }
+  double *M = lcpgen_dense(&g);
+  double *z = malloc(sizeof *z * (size_t)n);
+  ck_assert(M && z);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  const char *names[2] = {"dense", "sparse"};
+  for (int b = 0; b < 2; b++) {
+    o.backend = b ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+    wham_lcp pd = {n, 0, M, NULL, NULL, NULL, g.q}, ps = {n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+    wham_lcp_report r;
+    ck_assert_int_eq(wham_lcp_solve(ws, b ? &ps : &pd, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+    ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "case %d (K = %d, seed %d): %s says %s", _i, K, seed, names[b],
+                  wham_lcp_outcome_name(r.outcome));
+    double v = check_answer(n, 0, M, g.q, z);
+    ck_assert_msg(v < 1e-9, "case %d: %s answer violates the LCP by %g", _i, names[b], v);
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(M);
+  free(z);
+  lcpgen_free(&g);
+}
+END_TEST
+
+/* The dense back end's factorization from the basis' block structure
+ * (dense_factor: H = A_RS^-1, -A_WS H, unit columns kept where a w sits at
+ * its own position), run after every pivot or every second or third: the
+ * same outcome as with the default schedule, and a right answer. */
+START_TEST(dense_refactor_often) {
+  lcpgen_problem g;
+  int kind = _i % 4, seed = _i / 4;
+  int r = kind == 0 ? lcpgen_polygon((uint64_t)seed, 4, &g)
+                    : kind == 1 ? lcpgen_polygon((uint64_t)seed, 5, &g)
+                                : kind == 2 ? lcpgen_stack((uint64_t)seed, 2 + seed % 3, &g)
+                                            : lcpgen_chain((uint64_t)seed, 2 + seed % 3, &g);
+  ck_assert_int_eq(r, 0);
+  int n = g.n;
+  double *M = lcpgen_dense(&g);
+  double *z = malloc(sizeof *z * (size_t)n);
+  ck_assert(M && z);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp p = {n, 0, M, NULL, NULL, NULL, g.q};
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r0, r1;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r0), WHAM_OK);
+  o.refactor_every = 1 + _i % 3;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r1), WHAM_OK);
+  ck_assert_msg(r1.outcome == r0.outcome, "case %d: every %d pivots %s, by default %s", _i, o.refactor_every,
+                wham_lcp_outcome_name(r1.outcome), wham_lcp_outcome_name(r0.outcome));
+  /* after every refactor_every pivots but the first (z0 entering) and the last */
+  ck_assert_int_ge(r1.refactorizations, (r1.pivots - 2) / o.refactor_every);
+  if (r1.outcome == WHAM_LCP_SOLVED) {
+    double v = check_answer(n, 0, M, g.q, z);
+    ck_assert_msg(v < 1e-9, "case %d: answer violates the LCP by %g", _i, v);
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(M);
+  free(z);
+  lcpgen_free(&g);
+}
+END_TEST
+
 /* A step of Siconos' granular flow onto a wall (2020 contacts, n = 8080):
  * the pivoting drifts on it (factored afresh, hundreds of the basic values
  * it carried as zeros are near -1e-8), and the answer is polished on the
@@ -1326,6 +1402,8 @@ static Suite *lcp_suite(void) {
   CASE(mlcp_bad_inputs, 1, 10);
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
+  CASE(column_scaled_dense, 24, 60);
+  CASE(dense_refactor_often, 40, 30);
   CASE(granular_flow_step, 1, 600);
   CASE(bad_inputs, 10, 10);
   CASE(warm_bad_input, 1, 30);

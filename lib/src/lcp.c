@@ -26,8 +26,10 @@
  *
  * Revised form. The basis B (columns of the current basic variables) is kept
  * either as an explicit inverse updated by the product form (dense back end,
- * O(N^2) a pivot, no allocation) or as a KLU factorization plus a file of
- * eta vectors (sparse back end), refactorized every refactor_every pivots.
+ * O(N^2) a pivot, no allocation; refactorized from the basis' block of
+ * structural columns, see dense_factor) or as a KLU factorization plus a
+ * file of eta vectors (sparse back end), refactorized every refactor_every
+ * pivots.
  * Free variables of a mixed LCP start basic (their columns are those of the
  * equality rows) and never leave: they are left out of the ratio test.
  *
@@ -39,7 +41,8 @@
  * problems the values the updates carried as zeros drift), the basis is
  * polished by principal pivots and checked again (see polish).
  *
- * Scaling. The sparse back end works on M C, with C the diagonal of powers
+ * Scaling. The sparse back end (and the dense one on a cold solve of more
+ * than DENSE_SCALE_MIN rows) works on M C, with C the diagonal of powers
  * of two that bring each column's largest entry to [1, 2): z = C z' leaves
  * w and the complementarity as they are, and the pivots too in exact
  * arithmetic, but puts the tolerances of every variable in the units of q.
@@ -61,6 +64,15 @@
 #include <string.h>
 
 #define DENSE_CAP 1024
+
+/* AUTO's dense back end up to this size: on contact problems of 112-192
+ * rows (stacks and chains of 7-12 boxes, 10% dense) it is 1.2-1.6x faster
+ * than the sparse one */
+#define DENSE_MAX 200
+
+/* Above this size the dense back end scales the columns of a cold solve as
+ * the sparse one does (below it the scan would cost more than it saves) */
+#define DENSE_SCALE_MIN 100
 
 /* A hot function starts on a cache line of its own, so that its loops'
  * alignment (and speed) does not move with the code before it. */
@@ -104,6 +116,7 @@ struct wham_lcp_workspace {
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
   int *nonunit; /* dense_cap, in the block of unit: the columns of Binv no longer unit vectors */
   int n_nonunit;
+  int *rl, *sl; /* dense_cap each: the rows and positions of the basis' block A_RS (dense_factor) */
   int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
   int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
   double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
@@ -161,7 +174,7 @@ wham_lcp_options wham_lcp_options_default(void) {
   o.residual_tol = 1e-9;
   o.backend = WHAM_LCP_BACKEND_AUTO;
   o.refactor_every = 100;
-  o.dense_max = 100;
+  o.dense_max = DENSE_MAX;
   o.warm_fallback_cold = 1;
   o.ray_retries = 2;
   return o;
@@ -194,6 +207,8 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ws->nonunit = wham_calloc(nd, sizeof(int) + 1);
   ok = ok && ws->nonunit != NULL;
   ws->unit = ws->nonunit ? (unsigned char *)(ws->nonunit + nd) : NULL;
+  ALLOC(ws->rl, 2 * nd);
+  if (ws->rl) ws->sl = ws->rl + nd;
   ALLOC(ws->LU, nd * nd + nd); /* the warm check keeps its right-hand side as one more column */
   ALLOC(ws->perm, nd);
   ALLOC(ws->Dn, nd);
@@ -234,7 +249,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->rl); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
@@ -306,81 +321,135 @@ static void prob_matvec(const prob *P, const double *z, double *w, double *absro
 
 /* ---- dense back end ------------------------------------------------------ */
 
-/* LU with partial pivoting of the basis into ws->LU (column-major).
- * Returns 0, or 1 when (numerically) singular. */
-static int dense_lu(wham_lcp_workspace *ws) {
-  int N = ws->P->N;
-  double *A = ws->LU;
-  double amax = 0;
+static void dense_pattern_reset(wham_lcp_workspace *ws, int N);
+static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count);
+
+/* t -= s a_v for a basic variable v other than a w (a_v = -M e_c or -d). */
+static void struct_axpy(wham_lcp_workspace *ws, int v, double s, double *t) {
+  const prob *P = ws->P;
+  int c = var_mcol(P, v);
+  if (c < 0) {
+    const double *d = ws->dvec;
+    for (int i = 0, N = P->N; i < N; i++) t[i] += d[i] * s;
+  } else if (P->Mc) {
+    int cnt;
+    const int *di = dense_col_pattern(ws, c, &cnt);
+    const double *m = P->Mc + (size_t)c * P->N;
+    for (int k = 0; k < cnt; k++) t[di[k]] += m[di[k]] * s;
+  } else {
+    for (int k = P->Mp[c]; k < P->Mp[c + 1]; k++) t[P->Mi[k]] += P->Mx[k] * s;
+  }
+}
+
+/* Binv for the basis in head, from its block structure. A basis of Lemke's
+ * method is mostly unit columns: with W the rows whose w is basic, R the
+ * other k rows and S the k positions of the other basic variables, up to a
+ * permutation
+ *
+ *     B = [A_RS 0; A_WS I],   B^-1 = [H 0; -A_WS H I],   H = A_RS^-1,
+ *
+ * so the factorization is an LU with partial pivoting of A_RS alone (k^3/3
+ * flops instead of N^3/3), its inverse H (k^3), and -A_WS H (one product of
+ * the columns of S per column of H, sparse for sparse M). A column of
+ * B^-1 of a row of W is e at the position of that row's w: it is flagged
+ * unit when that is the row's own position, so that the updates after the
+ * factorization still pass it by. Returns 0, or 1 when singular: a pivot
+ * of A_RS below 1e-14 of the basis' largest entry (unit columns included). */
+static int dense_factor(wham_lcp_workspace *ws) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  int *rl = ws->rl, *sl = ws->sl, k = 0, s = 0;
+  double *col = ws->tmp;
+  /* R: the rows whose w is not basic (free rows included) */
+  for (int i = 0; i < N; i++)
+    if (i < nf || ws->pos[i] < 0) rl[k++] = i;
   for (int p = 0; p < N; p++) {
-    var_column(ws, ws->head[p], A + (size_t)p * N);
-    for (int k = 0; k < N; k++) amax = dmax(amax, fabs(A[(size_t)p * N + k]));
+    int v = ws->head[p];
+    if (!(v >= nf && v < nf + n)) sl[s++] = p;
+  }
+  if (s != k) return 1;
+  double *A = ws->LU;
+  double amax = k < N ? 1.0 : 0.0;
+  for (int a = 0; a < k; a++) {
+    double *ac = A + (size_t)a * k;
+    memset(col, 0, sizeof *col * (size_t)N);
+    struct_axpy(ws, ws->head[sl[a]], -1.0, col);
+    for (int b = 0; b < k; b++) {
+      ac[b] = col[rl[b]];
+      amax = dmax(amax, fabs(ac[b]));
+    }
   }
   double tiny = 1e-14 * (amax > 0 ? amax : 1.0);
-  for (int k = 0; k < N; k++) {
-    int piv = k;
-    double best = fabs(A[(size_t)k * N + k]);
-    for (int i = k + 1; i < N; i++) {
-      double a = fabs(A[(size_t)k * N + i]);
+  int *perm = ws->perm;
+  for (int j = 0; j < k; j++) {
+    int piv = j;
+    double best = fabs(A[(size_t)j * k + j]);
+    for (int i = j + 1; i < k; i++) {
+      double a = fabs(A[(size_t)j * k + i]);
       if (a > best) { best = a; piv = i; }
     }
     if (!(best > tiny)) return 1;
-    ws->perm[k] = piv;
-    if (piv != k)
-      for (int j = 0; j < N; j++) {
-        double t = A[(size_t)j * N + k];
-        A[(size_t)j * N + k] = A[(size_t)j * N + piv];
-        A[(size_t)j * N + piv] = t;
+    perm[j] = piv;
+    if (piv != j)
+      for (int c = 0; c < k; c++) {
+        double x = A[(size_t)c * k + j];
+        A[(size_t)c * k + j] = A[(size_t)c * k + piv];
+        A[(size_t)c * k + piv] = x;
       }
-    double inv = 1.0 / A[(size_t)k * N + k];
-    double *ck = A + (size_t)k * N;
-    for (int i = k + 1; i < N; i++) ck[i] *= inv;
-    for (int j = k + 1; j < N; j++) {
-      double *cj = A + (size_t)j * N;
-      double f = cj[k];
+    double inv = 1.0 / A[(size_t)j * k + j];
+    double *cj = A + (size_t)j * k;
+    for (int i = j + 1; i < k; i++) cj[i] *= inv;
+    for (int c = j + 1; c < k; c++) {
+      double *cc = A + (size_t)c * k;
+      double f = cc[j];
       if (f == 0.0) continue;
-      for (int i = k + 1; i < N; i++) cj[i] -= f * ck[i];
+      for (int i = j + 1; i < k; i++) cc[i] -= f * cj[i];
     }
   }
+  double *h = ws->row1;
+  for (int b = 0; b < k; b++) {
+    /* h = H e_b, then column rl[b] of B^-1: h on S, -A_WS h on W */
+    memset(h, 0, sizeof *h * (size_t)k);
+    h[b] = 1.0;
+    for (int j = 0; j < k; j++) {
+      int p = perm[j];
+      if (p != j) { double x = h[j]; h[j] = h[p]; h[p] = x; }
+    }
+    for (int j = 0; j < k; j++) {
+      double hj = h[j];
+      if (hj == 0.0) continue;
+      const double *cj = A + (size_t)j * k;
+      for (int i = j + 1; i < k; i++) h[i] -= cj[i] * hj;
+    }
+    for (int j = k - 1; j >= 0; j--) {
+      const double *cj = A + (size_t)j * k;
+      double hj = h[j] / cj[j];
+      h[j] = hj;
+      if (hj == 0.0) continue;
+      for (int i = 0; i < j; i++) h[i] -= cj[i] * hj;
+    }
+    memset(col, 0, sizeof *col * (size_t)N);
+    for (int a = 0; a < k; a++)
+      if (h[a] != 0.0) struct_axpy(ws, ws->head[sl[a]], h[a], col);
+    double *bc = ws->Binv + (size_t)rl[b] * N;
+    for (int p = 0; p < N; p++) {
+      int v = ws->head[p];
+      bc[p] = v >= nf && v < nf + n ? col[v] : 0.0;
+    }
+    for (int a = 0; a < k; a++) bc[sl[a]] = h[a];
+  }
+  ws->n_nonunit = 0;
+  for (int i = 0; i < N; i++) {
+    int p = i < nf ? -1 : ws->pos[i];
+    if (p >= 0) {
+      double *bc = ws->Binv + (size_t)i * N;
+      memset(bc, 0, sizeof *bc * (size_t)N);
+      bc[p] = 1.0;
+    }
+    ws->unit[i] = p == i;
+    if (p != i) ws->nonunit[ws->n_nonunit++] = i;
+  }
   return 0;
-}
-
-/* x := B^-1 x with the LU of dense_lu. */
-static void dense_lu_solve(const wham_lcp_workspace *ws, double *x) {
-  int N = ws->P->N;
-  const double *A = ws->LU;
-  for (int k = 0; k < N; k++) {
-    int p = ws->perm[k];
-    if (p != k) { double t = x[k]; x[k] = x[p]; x[p] = t; }
-  }
-  for (int j = 0; j < N; j++) {
-    double xj = x[j];
-    if (xj == 0.0) continue;
-    const double *cj = A + (size_t)j * N;
-    for (int i = j + 1; i < N; i++) x[i] -= cj[i] * xj;
-  }
-  for (int j = N - 1; j >= 0; j--) {
-    const double *cj = A + (size_t)j * N;
-    x[j] /= cj[j];
-    double xj = x[j];
-    if (xj == 0.0) continue;
-    for (int i = 0; i < j; i++) x[i] -= cj[i] * xj;
-  }
-}
-
-/* Binv from the LU. */
-static void dense_invert(wham_lcp_workspace *ws) {
-  int N = ws->P->N;
-  double *e = ws->tmp;
-  for (int k = 0; k < N; k++) {
-    memset(e, 0, sizeof *e * (size_t)N);
-    e[k] = 1.0;
-    dense_lu_solve(ws, e);
-    memcpy(ws->Binv + (size_t)k * N, e, sizeof *e * (size_t)N);
-    ws->unit[k] = 0;
-    ws->nonunit[k] = k;
-  }
-  ws->n_nonunit = N;
 }
 
 /* ---- sparse back end ----------------------------------------------------- */
@@ -522,9 +591,6 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
   return 0;
 }
 
-static void dense_pattern_reset(wham_lcp_workspace *ws, int N);
-static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count);
-
 /* ---- back-end neutral operations ---------------------------------------- */
 
 /* Factor the current basis (and, dense, invert it). 0, 1 singular, <0 status. */
@@ -532,9 +598,7 @@ static int basis_factor(wham_lcp_workspace *ws) {
   ws->refactors++;
   ws->since_refactor = 0;
   if (ws->sparse) return sparse_factor(ws);
-  if (dense_lu(ws)) return 1;
-  dense_invert(ws);
-  return 0;
+  return dense_factor(ws);
 }
 
 /* x := B^-1 x */
@@ -896,6 +960,11 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
         ws->cand[nc++] = p;
         z0tied |= p == z0pos;
       }
+    /* z0 leaving ends the method with an answer that is checked anyway: it
+     * counts as tied within a wider margin, since the drift of the values
+     * the updates carry (5e-10 of the ratio on a stack of 20 boxes) can part
+     * a true tie by more than the margin for the others */
+    if (!z0tied && z0pos >= 0 && rat[z0pos] <= minr + 1000.0 * ttol) z0tied = 1;
     if (z0tied) {
       r = z0pos;
     } else if (nc == 1) {
@@ -1570,15 +1639,9 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
         if (!all_finite_flat(ws->mc_src, (size_t)N * (size_t)N)) return LATE_BAD_INPUT;
         ws->m_unchecked = 0;
       }
-      /* the check needs only an LU; the inverse only if Lemke continues */
       dense_need_mc(ws);
-      ws->refactors++;
-      ws->since_refactor = 0;
-      f = dense_lu(ws);
-      if (!f) {
-        memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
-        dense_lu_solve(ws, ws->xB);
-      }
+      f = basis_factor(ws);
+      if (!f) basis_xb(ws);
     } else {
       f = basis_factor(ws);
       if (!f) basis_xb(ws);
@@ -1594,7 +1657,6 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       }
       if (out != WHAM_LCP_SOLVED) {
         /* continue Lemke from this basis with d = B 1 on the complementarity rows */
-        if (!sparse) dense_invert(ws);
         double *one = ws->row1;
         for (int p = 0; p < N; p++) one[p] = p < nf ? 0.0 : 1.0;
         memset(ws->dvec, 0, sizeof *ws->dvec * (size_t)N);
@@ -1792,6 +1854,35 @@ static int scale_columns(wham_lcp_workspace *ws, prob *P) {
   return 1;
 }
 
+/* The same for the dense back end's column-major copy, scaled in place
+ * (undo: back to the caller's values, exactly, by the same powers of two).
+ * Returns 1 when scaled, 0 when no column needs it. */
+static int scale_dense_columns(wham_lcp_workspace *ws, prob *P, int undo) {
+  int N = P->N;
+  double *Mc = ws->Mc;
+  if (undo) {
+    for (int j = 0; j < N; j++) {
+      double c = 1.0 / ws->cscale[j], *m = Mc + (size_t)j * N;
+      for (int i = 0; i < N; i++) m[i] *= c;
+    }
+    return 0;
+  }
+  int need = 0;
+  for (int j = 0; j < N; j++) {
+    const double *m = Mc + (size_t)j * N;
+    double mx = 0;
+    for (int i = 0; i < N; i++) mx = dmax(mx, fabs(m[i]));
+    ws->cscale[j] = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
+    need |= mx > 0 && (mx < 0.5 || mx >= 4.0);
+  }
+  if (!need) return 0;
+  for (int j = 0; j < N; j++) {
+    double c = ws->cscale[j], *m = Mc + (size_t)j * N;
+    for (int i = 0; i < N; i++) m[i] *= c;
+  }
+  return 1;
+}
+
 /* Back to the caller's units after a scaled solve: z_j = c_j z'_j (w is the
  * same), the ray likewise, and the natural-map residual of the answer in
  * those units (from w = M z + q as extract computed it, which is the same
@@ -1848,7 +1939,7 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
   if (N > ws->dense_cap) return 1;
-  int dmax = opt->dense_max > 0 ? opt->dense_max : 100;
+  int dmax = opt->dense_max > 0 ? opt->dense_max : DENSE_MAX;
   if (N <= dmax) return 0;
   return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
 }
@@ -1881,7 +1972,7 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
      * check every entry without a branch. The nonzeros matter only where
      * the back end depends on the density. */
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
-                (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : 100));
+                (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : DENSE_MAX));
     double pr[4] = {0, 0, 0, 0};
     /* a warm start on the dense back end leaves the check to the solve
      * (see m_unchecked) */
@@ -1971,12 +2062,17 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   }
   int scaled = 0, q_nonneg = 0;
   const double *Mx_given = P.Mx;
-  if (sparse) {
+  /* the dense back end scales a cold solve's columns too when it is large
+   * enough for their sizes to matter (unscaled, stacks of 8-10 boxes with
+   * columns times 1e-4..1e4 ended in false rays) and the matrix is in hand
+   * (not yet for a warm start, whose check reads the caller's) */
+  int scaling = sparse || (N > DENSE_SCALE_MIN && !basis_in && (P.Mp || !ws->mc_src));
+  if (scaling) {
     q_nonneg = p->nfree == 0;
     for (int i = 0; i < N && q_nonneg; i++) q_nonneg = p->q[i] >= 0.0;
   }
-  if (sparse && !q_nonneg) { /* q >= 0 is answered by z = 0 without a pivot */
-    int f = scale_columns(ws, &P);
+  if (scaling && !q_nonneg) { /* q >= 0 is answered by z = 0 without a pivot */
+    int f = P.Mc ? scale_dense_columns(ws, &P, 0) : scale_columns(ws, &P);
     if (f < 0) {
       rep->outcome = WHAM_LCP_SINGULAR_BASIS;
       copy_out(ws, &P, z, w, basis_out, 0);
@@ -1987,7 +2083,9 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
   if (scaled) unscale(ws, &P, rep);
   if (st == WHAM_OK && finer_needed(opt, rep)) {
-    P.Mx = Mx_given; /* the columns as the caller gave them */
+    /* the columns as the caller gave them */
+    if (scaled && P.Mc) scale_dense_columns(ws, &P, 1);
+    P.Mx = Mx_given;
     scaled = 0;
     st = solve_finer(ws, &P, opt, sparse, rep);
   }

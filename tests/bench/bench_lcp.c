@@ -548,12 +548,13 @@ static void bench_fc2d(const char *dir, int siconos_max) {
 }
 
 int main(int argc, char **argv) {
-  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0;
+  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0, max_k = 1000;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
     else if (!strcmp(argv[a], "--fc2d-only")) only_fc2d = 1;
     else if (!strcmp(argv[a], "--small")) small = 1;
+    else if (!strcmp(argv[a], "--max-k") && a + 1 < argc) max_k = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--mlcp")) only_mlcp = 1;
     else fc2d = argv[a];
   }
@@ -582,6 +583,7 @@ int main(int argc, char **argv) {
   static const int Ks[] = {1, 10, 100, 1000};
   for (int i = 0; i < 4; i++) {
     int K = Ks[i];
+    if (K > max_k) break;
     int count = K <= 10 ? 20 : (K == 100 ? 3 : 1);
     int r = K <= 10 ? reps : 1;
     char cls[64];

@@ -15,9 +15,10 @@
 /// ratio test, on a revised basis: a dense back end (explicit basis inverse,
 /// no allocation inside a solve) for small problems and a sparse back end
 /// (KLU factorization of the basis with a product-form eta file between
-/// refactorizations) for large block-sparse ones. The sparse back end
-/// scales the columns of M by powers of two inside a solve; answers, rays
-/// and residuals are in the caller's units.
+/// refactorizations) for large block-sparse ones. The sparse back end, and
+/// the dense one on a cold solve of more than 100 rows, scale the columns of
+/// M by powers of two inside a solve; answers, rays and residuals are in the
+/// caller's units.
 #ifndef WHAM_LCP_H
 #define WHAM_LCP_H
 
@@ -78,7 +79,7 @@ typedef struct wham_lcp_options {
   double residual_tol;      ///< accept when each row's natural-map residual <= residual_tol * (1 + |q_i| + sum_j |M_ij z_j|) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)
   int refactor_every;       ///< refactor the basis after this many pivots (default 100)
-  int dense_max;            ///< AUTO picks dense up to this N, and above it when denser than 20% (default 100)
+  int dense_max;            ///< AUTO picks dense up to this N, and above it when denser than 20% (default 200)
   int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
   int ray_retries;          ///< after a ray, try this many other covering vectors (default 2)
 } wham_lcp_options;
