@@ -83,6 +83,41 @@
 #endif
 
 
+/* The dense back end's column updates, y -= a x over N entries, also built
+ * for AVX2 and chosen at load time where the processor has it: four lanes
+ * instead of SSE2's two, the same multiply and subtract in each (no fused
+ * multiply-add), so the results are the same bits on every machine. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
+#define WIDE_CLONES __attribute__((target_clones("avx2", "default"), noinline))
+#else
+#define WIDE_CLONES
+#endif
+
+WIDE_CLONES static void wide_axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
+  for (int i = 0; i < n; i++) y[i] -= x[i] * a;
+}
+
+WIDE_CLONES static void wide_axpy(double *restrict y, const double *restrict x, double a, int n) {
+  for (int i = 0; i < n; i++) y[i] += x[i] * a;
+}
+
+/* Short columns stay inline: a call would cost more than the lanes save. */
+static inline void col_axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
+  if (n >= 64) {
+    wide_axpy_neg(y, x, a, n);
+    return;
+  }
+  for (int i = 0; i < n; i++) y[i] -= x[i] * a;
+}
+
+static inline void col_axpy(double *restrict y, const double *restrict x, double a, int n) {
+  if (n >= 64) {
+    wide_axpy(y, x, a, n);
+    return;
+  }
+  for (int i = 0; i < n; i++) y[i] += x[i] * a;
+}
+
 /* max and min without libm's NaN rules, which keep them from inlining */
 static inline double dmax(double a, double b) { return a > b ? a : b; }
 static inline double dmin(double a, double b) { return a < b ? a : b; }
@@ -355,7 +390,7 @@ static void struct_axpy(wham_lcp_workspace *ws, int v, double s, double *t) {
  * unit when that is the row's own position, so that the updates after the
  * factorization still pass it by. Returns 0, or 1 when singular: a pivot
  * of A_RS below 1e-14 of the basis' largest entry (unit columns included). */
-static int dense_factor(wham_lcp_workspace *ws) {
+WIDE_CLONES static int dense_factor(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   int *rl = ws->rl, *sl = ws->sl, k = 0, s = 0;
@@ -615,7 +650,7 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
     double tk = t[k];
     if (tk == 0.0) continue;
     const double *b = ws->Binv + (size_t)k * N;
-    for (int p = 0; p < N; p++) x[p] += b[p] * tk;
+    col_axpy(x, b, tk, N);
   }
 }
 
@@ -643,7 +678,7 @@ HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col
         continue;
       }
       const double *b = Bi + (size_t)k * N;
-      for (int p = 0; p < N; p++) col[p] += b[p] * mk;
+      col_axpy(col, b, mk, N);
     }
   } else if (c >= 0) {
     int cnt;
@@ -660,7 +695,7 @@ HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col
         continue;
       }
       const double *b = Bi + (size_t)k * N;
-      for (int p = 0; p < N; p++) col[p] += b[p] * mk;
+      col_axpy(col, b, mk, N);
     }
   } else if (v == P->nf + 2 * P->n) {
     const double *d = ws->dvec;
@@ -673,7 +708,7 @@ HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col
         continue;
       }
       const double *b = Bi + (size_t)k * N;
-      for (int p = 0; p < N; p++) col[p] += b[p] * dk;
+      col_axpy(col, b, dk, N);
     }
   } else {
     memcpy(col, Bi + (size_t)v * N, sizeof *col * (size_t)N);
@@ -711,7 +746,7 @@ static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
     double *b = ws->Binv + (size_t)nu[i] * N;
     double t = b[r] * inv;
     if (t == 0.0) continue;
-    for (int p = 0; p < N; p++) b[p] -= c[p] * t;
+    col_axpy_neg(b, c, t, N);
     b[r] = t;
   }
   return 0;
