@@ -62,6 +62,14 @@
 
 #define DENSE_CAP 1024
 
+/* A pivot below PIVOT_SUSPECT of its column's largest entry is checked by
+ * factoring the basis it would make (sparse back end), for at most REJ_MAX
+ * rows a pivot, until REJ_BUDGET of them were refused in one run of Lemke
+ * (past that the path is lost, and each check costs a factorization). */
+#define PIVOT_SUSPECT 1e-9
+#define REJ_MAX 8
+#define REJ_BUDGET 100
+
 /* A hot function starts on a cache line of its own, so that its loops'
  * alignment (and speed) does not move with the code before it. */
 #if defined(__GNUC__)
@@ -117,6 +125,8 @@ struct wham_lcp_workspace {
   int *head;    /* n_max: variable basic at each position */
   int *pos;     /* 2 n_max + 1: position of each variable or -1 */
   int *cand;    /* n_max */
+  int rej[REJ_MAX]; /* positions whose pivot would make a singular basis, this pivot */
+  int rejects;  /* pivots refused so in this run of Lemke */
   double ray_z0;
   int has_ray;
   int ray_lost; /* the last ray was met on a basis whose fresh values are infeasible */
@@ -399,12 +409,11 @@ static int grow_pair(int **ip, double **dp, int *cap, int need) {
   return 0;
 }
 
-/* Factor the basis with KLU. Returns 0, 1 singular, or a negative status. */
-static int sparse_factor(wham_lcp_workspace *ws) {
+/* Factor the basis of the variables in head with KLU into *sym and *num.
+ * Returns 0, 1 singular (nothing kept), or a negative status. */
+static int sparse_lu(wham_lcp_workspace *ws, klu_symbolic **sym, klu_numeric **num) {
   const prob *P = ws->P;
   int N = P->N;
-  sparse_release(ws);
-  ws->eta.count = 0;
   int nnz = 0;
   for (int p = 0; p < N; p++) {
     int v = ws->head[p], c = var_mcol(P, v);
@@ -438,28 +447,47 @@ static int sparse_factor(wham_lcp_workspace *ws) {
   }
   ws->Bp[N] = k;
   ws->kc.halt_if_singular = 1;
-  ws->sym = klu_analyze(N, ws->Bp, ws->Bi, &ws->kc);
-  if (!ws->sym) return ws->kc.status == KLU_OUT_OF_MEMORY ? WHAM_ERR_NO_MEMORY : 1;
-  ws->num = klu_factor(ws->Bp, ws->Bi, ws->Bx, ws->sym, &ws->kc);
-  if (!ws->num) {
-    int oom = ws->kc.status == KLU_OUT_OF_MEMORY;
-    sparse_release(ws);
-    return oom ? WHAM_ERR_NO_MEMORY : 1;
-  }
+  *sym = klu_analyze(N, ws->Bp, ws->Bi, &ws->kc);
+  if (!*sym) return ws->kc.status == KLU_OUT_OF_MEMORY ? WHAM_ERR_NO_MEMORY : 1;
+  *num = klu_factor(ws->Bp, ws->Bi, ws->Bx, *sym, &ws->kc);
+  int bad = !*num;
+  int oom = bad && ws->kc.status == KLU_OUT_OF_MEMORY;
   /* KLU's rcond (smallest over largest pivot) is cheap but only a hint: a
    * basis of columns of very different sizes has a tiny one while being
    * well conditioned. A small one is settled by the 1-norm estimate. */
-  if (!klu_rcond(ws->sym, ws->num, &ws->kc)) {
-    sparse_release(ws);
-    return 1;
-  }
-  if (!(ws->kc.rcond > 1e-14)) {
-    if (!klu_condest(ws->Bp, ws->Bx, ws->sym, ws->num, &ws->kc) || !(ws->kc.condest < 1e13)) {
-      sparse_release(ws);
-      return 1;
-    }
+  if (!bad && !klu_rcond(*sym, *num, &ws->kc)) bad = 1;
+  if (!bad && !(ws->kc.rcond > 1e-14))
+    bad = !klu_condest(ws->Bp, ws->Bx, *sym, *num, &ws->kc) || !(ws->kc.condest < 1e13);
+  if (bad) {
+    if (*num) klu_free_numeric(num, &ws->kc);
+    klu_free_symbolic(sym, &ws->kc);
+    *num = NULL;
+    *sym = NULL;
+    return oom ? WHAM_ERR_NO_MEMORY : 1;
   }
   return 0;
+}
+
+/* Factor the basis with KLU. Returns 0, 1 singular, or a negative status. */
+static int sparse_factor(wham_lcp_workspace *ws) {
+  sparse_release(ws);
+  ws->eta.count = 0;
+  return sparse_lu(ws, &ws->sym, &ws->num);
+}
+
+/* Whether the basis with v at position r in place of its variable is one
+ * that sparse_factor accepts: 0 yes, 1 singular, <0 a status. The current
+ * factors and etas stay as they are. */
+static int sparse_trial(wham_lcp_workspace *ws, int r, int v) {
+  int old = ws->head[r];
+  ws->head[r] = v;
+  klu_symbolic *sym = NULL;
+  klu_numeric *num = NULL;
+  int f = sparse_lu(ws, &sym, &num);
+  ws->head[r] = old;
+  if (num) klu_free_numeric(&num, &ws->kc);
+  if (sym) klu_free_symbolic(&sym, &ws->kc);
+  return f;
 }
 
 static void sparse_ftran(wham_lcp_workspace *ws, double *x) {
@@ -789,6 +817,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
   ws->hash = 0;
   for (int p = 0; p < N; p++) ws->hash ^= var_key(ws->head[p]);
   ws->ring_len = 0;
+  ws->rejects = 0;
 
   /* z0 enters */
   basis_ftran_var(ws, z0, col);
@@ -819,7 +848,9 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
     int entering = (leaving < nf + n) ? leaving + n : leaving - n;
     basis_ftran_var(ws, entering, col);
     int confirmed = ws->since_refactor == 0;
+    int nrej = 0;
   ratio_test:;
+    for (int t = 0; t < nrej; t++) col[ws->rej[t]] = 0.0;
     double cmax = 0, xmax = 0;
 #pragma omp simd reduction(max : cmax, xmax)
     for (int p = nf; p < N; p++) {
@@ -909,6 +940,21 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       for (int t = 0; t < nc; t++)
         if (col[ws->cand[t]] >= 1e-6 * cbig) ws->cand[m++] = ws->cand[t];
       r = m > 1 ? lex_pick(ws, ws->cand, m, col) : ws->cand[0];
+    }
+    if (ws->sparse && col[r] < PIVOT_SUSPECT * cmax && nrej < REJ_MAX && ws->rejects < REJ_BUDGET) {
+      /* A pivot this small against its column may be a zero that the
+       * rounding of an ill-conditioned basis made positive: entering on it
+       * would make the basis singular in exact arithmetic (the next
+       * refactorization finds it so, and the path is lost). It is taken
+       * only when the basis it makes is one the factorization accepts,
+       * else counted as zero and the ratio test run again. */
+      int f = sparse_trial(ws, r, entering);
+      if (f < 0) return f;
+      if (f > 0) {
+        ws->rej[nrej++] = r;
+        ws->rejects++;
+        goto ratio_test;
+      }
     }
     double step = dmax(xB[r], 0.0) / col[r];
     st = do_pivot(ws, r, entering, col, &leaving);
