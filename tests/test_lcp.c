@@ -758,6 +758,41 @@ START_TEST(granular_flow_step) {
 }
 END_TEST
 
+/* Stacks of boxes between two walls (lcpgen_stack), tall enough that the
+ * impulses grow by orders of magnitude up the stack (each box pushed up
+ * along the walls' friction) and Lemke's bases reach condition estimates
+ * of 1e11. The stack of 150 boxes of seed 0 met, at pivot 1885, an entry
+ * of 6.2e-11 in a column whose largest is 4.9: a zero in exact arithmetic
+ * that rounding had made positive. Taken as the pivot, it made the basis
+ * singular and the solve ended singular (5504 pivots, the retries
+ * included); the sparse back end now checks so small a pivot by factoring
+ * the basis it would make. */
+static const struct {
+  int K;
+  uint64_t seed;
+} TALL_STACKS[] = {{150, 0}};
+
+START_TEST(tall_stack_rounded_zero_pivot) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_stack(TALL_STACKS[_i].seed, TALL_STACKS[_i].K, &g), 0);
+  double *z = malloc(sizeof *z * (size_t)g.n);
+  ck_assert_ptr_nonnull(z);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(g.n);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp p = {g.n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "stack K=%d seed %d: %s after %d pivots", TALL_STACKS[_i].K,
+                (int)TALL_STACKS[_i].seed, wham_lcp_outcome_name(r.outcome), r.pivots);
+  ck_assert_int_eq(r.backend_used, WHAM_LCP_BACKEND_SPARSE);
+  double v = check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z);
+  ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
+  wham_lcp_workspace_destroy(ws);
+  free(z);
+  lcpgen_free(&g);
+}
+END_TEST
+
 START_TEST(bad_inputs) {
   wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
   double M[4] = {1, 0, 0, 1}, q[2] = {-1, -1}, z[2], w[2];
@@ -1327,6 +1362,7 @@ static Suite *lcp_suite(void) {
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
   CASE(granular_flow_step, 1, 600);
+  CASE(tall_stack_rounded_zero_pivot, (int)(sizeof TALL_STACKS / sizeof TALL_STACKS[0]), 60);
   CASE(bad_inputs, 10, 10);
   CASE(warm_bad_input, 1, 30);
   CASE(csc_dense_cold, 60, 60);
