@@ -20,7 +20,11 @@ add_library(wham
 # the pivoting loops of the LCP solver gain from vectorization; the ratio
 # test's maxima and minimum are simd reductions (exact for numbers in any
 # order; -fopenmp-simd reads only the simd pragmas, no OpenMP runtime)
-if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+  # clang says so where it cannot vectorize one (under the fuzzers' coverage
+  # instrumentation); the loop is right either way
+  set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd;-Wno-pass-failed")
+elseif(CMAKE_C_COMPILER_ID MATCHES "GNU")
   set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
 else()
   set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
