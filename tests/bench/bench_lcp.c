@@ -1,10 +1,11 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--mlcp]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--mlcp] [--max-k K]
  *
  * --small runs only the classes with n <= 20 (one polygon, the sliding box,
- * the stack and the chain of one box).
+ * the stack and the chain of one box); --max-k K leaves out the stacks and
+ * chains of more than K boxes (--max-k 10: up to n = 160, in seconds).
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
