@@ -608,13 +608,22 @@ static const sic SICONOS[] = {
   {"lcp_trivial.dat", WHAM_LCP_SOLVED}, {"lcp_trivial_block.dat", WHAM_LCP_SOLVED},
 };
 
-START_TEST(siconos_instances) {
-  const sic *c = &SICONOS[_i];
+/* The problem set of a file under tests/data (rel: "lcp/x.dat"), read and
+ * checked to hold count problems. */
+static wham_lcp_set *read_data_set(const char *rel, int count) {
   char path[512], err[256];
-  snprintf(path, sizeof path, "%s/lcp/%s", WHAM_TEST_DATA, c->file);
+  snprintf(path, sizeof path, "%s/%s", WHAM_TEST_DATA, rel);
   wham_lcp_set *s;
   ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
-  ck_assert_int_eq(wham_lcp_set_count(s), 1);
+  ck_assert_int_eq(wham_lcp_set_count(s), count);
+  return s;
+}
+
+START_TEST(siconos_instances) {
+  const sic *c = &SICONOS[_i];
+  char rel[256];
+  snprintf(rel, sizeof rel, "lcp/%s", c->file);
+  wham_lcp_set *s = read_data_set(rel, 1);
   const wham_lcp *p = wham_lcp_set_get(s, 0);
   wham_lcp_outcome o = solve_all_ways(c->file, p->n, 0, p->M, p->q, NULL, NULL);
   ck_assert_msg(o == c->expect, "%s: %s", c->file, wham_lcp_outcome_name(o));
@@ -1055,11 +1064,7 @@ END_TEST
 /* ---- the reader -------------------------------------------------------------- */
 
 START_TEST(text_format) {
-  char path[512], err[256];
-  snprintf(path, sizeof path, "%s/lcp/text_sample.lcp", WHAM_TEST_DATA);
-  wham_lcp_set *s;
-  ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
-  ck_assert_int_eq(wham_lcp_set_count(s), 3);
+  wham_lcp_set *s = read_data_set("lcp/text_sample.lcp", 3);
   ck_assert_str_eq(wham_lcp_set_name(s, 1), "the same in sparse triplets");
   ck_assert_str_eq(wham_lcp_set_name(s, 2), "trivial: q >= 0");
   wham_lcp_workspace *ws = wham_lcp_workspace_create(2);
@@ -1135,11 +1140,9 @@ static const sicm SICONOS_MLCP[] = {
 
 START_TEST(siconos_mlcp_instances) {
   const sicm *c = &SICONOS_MLCP[_i];
-  char path[512], err[256];
-  snprintf(path, sizeof path, "%s/mlcp/%s", WHAM_TEST_DATA, c->file);
-  wham_lcp_set *s;
-  ck_assert_msg(wham_lcp_set_read(path, &s, err, sizeof err) == WHAM_OK, "%s", err);
-  ck_assert_int_eq(wham_lcp_set_count(s), 1);
+  char rel[256];
+  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
+  wham_lcp_set *s = read_data_set(rel, 1);
   const wham_lcp *p = wham_lcp_set_get(s, 0);
   ck_assert_int_eq(p->nfree, c->nfree);
   ck_assert_int_eq(p->n, c->n);

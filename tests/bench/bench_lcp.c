@@ -325,6 +325,19 @@ static void bench_slide(int steps, int reps) {
   free(s.t);
 }
 
+/* The problems of a file under tests/data/SUB, or NULL (the reader's message
+ * printed); the file's path into path. */
+static wham_lcp_set *read_data_set(const char *sub, const char *file, char *path, size_t len) {
+  char err[256];
+  snprintf(path, len, "%s/%s/%s", WHAM_TEST_DATA, sub, file);
+  wham_lcp_set *set;
+  if (wham_lcp_set_read(path, &set, err, sizeof err)) {
+    printf("%s\n", err);
+    return NULL;
+  }
+  return set;
+}
+
 /* The Siconos LCP instances. */
 static void bench_siconos_files(int reps) {
   static const char *files[] = {"lcp_CPS_1.dat", "lcp_CPS_2.dat", "lcp_CPS_3.dat", "lcp_CPS_4.dat",
@@ -333,13 +346,9 @@ static void bench_siconos_files(int reps) {
                                 "lcp_exp_murty.dat", "lcp_exp_murty2.dat", "lcp_inf_sol_perturbed.dat", "lcp_mmc.dat",
                                 "lcp_ortiz.dat", "lcp_tobenna.dat", "lcp_trivial.dat"};
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
-    char path[512], err[256];
-    snprintf(path, sizeof path, "%s/lcp/%s", WHAM_TEST_DATA, files[f]);
-    wham_lcp_set *set;
-    if (wham_lcp_set_read(path, &set, err, sizeof err)) {
-      printf("%s\n", err);
-      continue;
-    }
+    char path[512];
+    wham_lcp_set *set = read_data_set("lcp", files[f], path, sizeof path);
+    if (!set) continue;
     const wham_lcp *lp = wham_lcp_set_get(set, 0);
     int n = lp->n;
     /* to the bench's CSC */
@@ -421,13 +430,9 @@ static void bench_mlcp_files(int reps) {
                                 "m2n1_mlcp.dat",    "m3n2_mlcp.dat",          "relay2_mlcp.dat",
                                 "relay3_mlcp.dat"};
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
-    char path[512], err[256];
-    snprintf(path, sizeof path, "%s/mlcp/%s", WHAM_TEST_DATA, files[f]);
-    wham_lcp_set *set;
-    if (wham_lcp_set_read(path, &set, err, sizeof err)) {
-      printf("%s\n", err);
-      continue;
-    }
+    char path[512];
+    wham_lcp_set *set = read_data_set("mlcp", files[f], path, sizeof path);
+    if (!set) continue;
     const wham_lcp *lp = wham_lcp_set_get(set, 0);
     int N = lp->n + lp->nfree, nnz = 0;
     for (size_t k = 0; k < (size_t)N * (size_t)N; k++) nnz += lp->M[k] != 0.0;
