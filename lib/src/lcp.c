@@ -1141,19 +1141,9 @@ static void basis_mul(wham_lcp_workspace *ws, const double *x, double *out) {
   for (int p = 0; p < N; p++) {
     double xp = x[p];
     if (xp == 0.0) continue;
-    int v = ws->head[p], c = var_mcol(P, v);
-    if (c >= 0) {
-      if (P->Mc) {
-        const double *m = P->Mc + (size_t)c * N;
-        for (int k = 0; k < N; k++) out[k] -= m[k] * xp;
-      } else {
-        for (int k = P->Mp[c]; k < P->Mp[c + 1]; k++) out[P->Mi[k]] -= P->Mx[k] * xp;
-      }
-    } else if (v == P->nf + 2 * P->n) {
-      for (int k = 0; k < N; k++) out[k] -= ws->dvec[k] * xp;
-    } else {
-      out[v] += xp;
-    }
+    int v = ws->head[p];
+    if (v >= P->nf && v < P->nf + P->n) out[v] += xp;
+    else struct_axpy(ws, v, -xp, out);
   }
 }
 
@@ -1911,15 +1901,20 @@ static const int *dense_col_pattern(wham_lcp_workspace *ws, int j, int *count) {
  * lexicographic comparisons too); powers of two add no rounding. Returns 1
  * when P now points at the scaled copy, 0 when no column needs it, <0 when
  * out of memory. */
+/* The scale of a column whose largest magnitude is mx (into *c), and 1 when
+ * it is worth applying: outside [0.5, 4). */
+static int column_scale(double mx, double *c) {
+  *c = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
+  return mx > 0 && (mx < 0.5 || mx >= 4.0);
+}
+
 static int scale_columns(wham_lcp_workspace *ws, prob *P) {
   int N = P->N;
   int need = 0;
   for (int j = 0; j < N; j++) {
     double mx = 0;
     for (int t = P->Mp[j]; t < P->Mp[j + 1]; t++) mx = dmax(mx, fabs(P->Mx[t]));
-    double c = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
-    ws->cscale[j] = c;
-    need |= mx > 0 && (mx < 0.5 || mx >= 4.0);
+    need |= column_scale(mx, &ws->cscale[j]);
   }
   if (!need) return 0;
   int nnz = P->Mp[N];
@@ -1953,8 +1948,7 @@ static int scale_dense_columns(wham_lcp_workspace *ws, prob *P, int undo) {
     const double *m = Mc + (size_t)j * N;
     double mx = 0;
     for (int i = 0; i < N; i++) mx = dmax(mx, fabs(m[i]));
-    ws->cscale[j] = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
-    need |= mx > 0 && (mx < 0.5 || mx >= 4.0);
+    need |= column_scale(mx, &ws->cscale[j]);
   }
   if (!need) return 0;
   for (int j = 0; j < N; j++) {
