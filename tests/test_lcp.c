@@ -1325,6 +1325,274 @@ START_TEST(random_singular_free_block) {
 }
 END_TEST
 
+/* ---- mixed LCPs with redundant equality rows ------------------------------- */
+
+/* An MLCP solved every way the library offers: wham_lcp_solve dense and
+ * sparse, cold and warm-started from the dense answer's basis, and
+ * wham_mlcp_solve from the blocks, cold and warm. Each must end in expect
+ * with rep.redundant_rows == rows; a solved answer must pass check_answer
+ * on the whole problem (the dropped rows too), and its z and w, which are
+ * unique for these problems, must agree between the ways (u is not unique
+ * and is not compared here). z_out (N entries, optional) gets the dense
+ * cold answer. */
+static void redundant_ways(const char *what, int n, int nf, const double *M, const double *q, wham_lcp_outcome expect,
+                           int rows, double *z_out) {
+  int N = n + nf;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+  ck_assert_ptr_nonnull(ws);
+  double *z0 = malloc(sizeof(double) * N), *w0 = malloc(sizeof(double) * N);
+  double *z = malloc(sizeof(double) * N), *w = malloc(sizeof(double) * N);
+  int *basis = malloc(sizeof(int) * (n + 1)), *basis2 = malloc(sizeof(int) * (n + 1));
+  csc c = to_csc(N, M);
+  double *A = malloc(sizeof(double) * (nf * nf + 1)), *C = malloc(sizeof(double) * (nf * n + 1));
+  double *D = malloc(sizeof(double) * (n * nf + 1)), *B = malloc(sizeof(double) * (n * n + 1));
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double v = M[i * N + j];
+      if (i < nf && j < nf) A[i * nf + j] = v;
+      else if (i < nf) C[i * n + j - nf] = v;
+      else if (j < nf) D[(i - nf) * nf + j] = v;
+      else B[(i - nf) * n + j - nf] = v;
+    }
+  wham_mlcp mb = {nf, n, A, C, D, B, q, q + nf};
+  wham_lcp pd = {n, nf, M, NULL, NULL, NULL, q}, ps = {n, nf, NULL, c.p, c.i, c.x, q};
+  static const char *way[6] = {"dense cold", "sparse cold", "blocks cold", "dense warm", "sparse warm", "blocks warm"};
+  for (int k = 0; k < 6; k++) {
+    wham_lcp_options o = wham_lcp_options_default();
+    o.backend = k % 3 == 1 ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+    const int *bin = k >= 3 ? basis : NULL;
+    if (k >= 3 && expect != WHAM_LCP_SOLVED) break;
+    wham_lcp_report r;
+    for (int i = 0; i < n; i++) basis2[i] = -1;
+    if (k % 3 == 2) {
+      ck_assert_int_eq(wham_mlcp_solve(ws, &mb, &o, bin, z, z + nf, w + nf, basis2, &r), WHAM_OK);
+      /* w on the equality rows, from the answer */
+      for (int i = 0; i < nf; i++) {
+        long double s = q[i];
+        for (int j = 0; j < N; j++) s += (long double)M[i * N + j] * z[j];
+        w[i] = (double)s;
+      }
+    } else {
+      ck_assert_int_eq(wham_lcp_solve(ws, k % 3 ? &ps : &pd, &o, bin, z, w, basis2, &r), WHAM_OK);
+    }
+    ck_assert_msg(r.outcome == expect, "%s, %s: %s, expected %s", what, way[k], wham_lcp_outcome_name(r.outcome),
+                  wham_lcp_outcome_name(expect));
+    ck_assert_msg(r.redundant_rows == rows, "%s, %s: %d redundant rows, expected %d", what, way[k], r.redundant_rows,
+                  rows);
+    ck_assert_int_eq(r.backend_used, k % 3 == 1 ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE);
+    if (expect != WHAM_LCP_SOLVED) {
+      if (expect == WHAM_LCP_RAY_TERMINATION) ck_assert_ptr_null(wham_lcp_workspace_ray(ws, NULL));
+      for (int i = 0; i < n; i++) ck_assert_int_eq(basis2[i], 0);
+      continue;
+    }
+    double v = check_answer(n, nf, M, q, z);
+    ck_assert_msg(v < 1e-9, "%s, %s: the answer violates the whole problem by %g", what, way[k], v);
+    ck_assert_msg(r.residual <= 1e-9 * 1e6, "%s, %s: residual %g", what, way[k], r.residual);
+    for (int i = 0; i < n; i++) ck_assert_msg(basis2[i] == 0 || basis2[i] == 1, "%s: basis", what);
+    if (k == 0) {
+      memcpy(z0, z, sizeof(double) * N);
+      memcpy(w0, w, sizeof(double) * N);
+      memcpy(basis, basis2, sizeof(int) * n);
+      if (z_out) memcpy(z_out, z, sizeof(double) * N);
+      continue;
+    }
+    if (k >= 3) ck_assert_msg(r.warm_used == 1, "%s, %s: warm start not used", what, way[k]);
+    for (int i = nf; i < N; i++) {
+      double sz = 1e-8 * (1 + fabs(z0[i])), sw = 1e-8 * (1 + fabs(w0[i]));
+      ck_assert_msg(fabs(z[i] - z0[i]) <= sz, "%s, %s: z_%d = %.17g, dense cold %.17g", what, way[k], i - nf, z[i],
+                    z0[i]);
+      ck_assert_msg(fabs(w[i] - w0[i]) <= sw, "%s, %s: w_%d = %.17g, dense cold %.17g", what, way[k], i - nf, w[i],
+                    w0[i]);
+    }
+  }
+  csc_free(&c);
+  free(A); free(C); free(D); free(B);
+  free(z0); free(w0); free(z); free(w); free(basis); free(basis2);
+  wham_lcp_workspace_destroy(ws);
+}
+
+/* y proves the equality rows inconsistent: y'M[0:nf, :] = 0 (to rounding)
+ * and y'q[0:nf] far from 0, so no (u, z) satisfies them. */
+static int equality_certificate(int n, int nf, const double *M, const double *q, const double *y) {
+  int N = n + nf;
+  double ymax = 0, mmax = 0, g = 0;
+  for (int i = 0; i < nf; i++) ymax = fmax(ymax, fabs(y[i]));
+  for (int k = 0; k < nf * N; k++) mmax = fmax(mmax, fabs(M[k]));
+  for (int j = 0; j < N; j++) {
+    long double s = 0;
+    for (int i = 0; i < nf; i++) s += (long double)y[i] * M[i * N + j];
+    if (fabsl(s) > 1e-12L * mmax * ymax * nf) return 0;
+  }
+  for (int i = 0; i < nf; i++) g += y[i] * q[i];
+  return ymax > 0 && fabs(g) > 1e-6 * ymax;
+}
+
+/* A hand-built MLCP with its constraint row written twice: free u = (v,
+ * l1, l2), rows 2v - l1 - l2 - z - 1 = 0, v - 1 = 0 twice, and w = v + z -
+ * 3. So v = 1, w = z - 2 forces z = 2, w = 0, and l1 + l2 = -1, whose
+ * minimum-norm choice is l1 = l2 = -1/2. With the copy's constant changed
+ * (v - 1.5 = 0) the rows contradict each other: (0, 1, -1) proves it. */
+typedef struct dup_case {
+  const char *name;
+  double q2;
+  wham_lcp_outcome outcome;
+} dup_case;
+
+static const dup_case DUP_CASES[] = {
+  {"duplicated_row_consistent", -1.0, WHAM_LCP_SOLVED},
+  {"duplicated_row_inconsistent", -1.5, WHAM_LCP_RAY_TERMINATION},
+  {"duplicated_row_off_by_rounding", -1.0 - 1e-13, WHAM_LCP_SOLVED},
+};
+
+START_TEST(mlcp_duplicated_row) {
+  const dup_case *c = &DUP_CASES[_i];
+  const double M[16] = {2, -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
+  double q[4] = {-1, -1, c->q2, -3}, z[4];
+  redundant_ways(c->name, 1, 3, M, q, c->outcome, 1, z);
+  if (c->outcome == WHAM_LCP_SOLVED) {
+    const double expect[4] = {1.0, -0.5, -0.5, 2.0};
+    for (int i = 0; i < 4; i++)
+      ck_assert_msg(fabs(z[i] - expect[i]) < 1e-12, "%s: x_%d = %.17g, expected %g", c->name, i, z[i], expect[i]);
+    /* the blocks give the same minimum-norm u */
+    const double A[9] = {2, -1, -1, 1, 0, 0, 1, 0, 0}, Cb[3] = {-1, 0, 0}, D[3] = {1, 0, 0}, B[1] = {1};
+    wham_mlcp mb = {3, 1, A, Cb, D, B, q, q + 3};
+    wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
+    double u[3], zz[1], w[1];
+    wham_lcp_report r;
+    ck_assert_int_eq(wham_mlcp_solve(ws, &mb, NULL, NULL, u, zz, w, NULL, &r), WHAM_OK);
+    ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+    for (int i = 0; i < 3; i++) ck_assert_double_eq_tol(u[i], expect[i], 1e-12);
+    ck_assert_double_eq_tol(zz[0], 2.0, 1e-12);
+    ck_assert_double_eq_tol(w[0], 0.0, 1e-12);
+    wham_lcp_workspace_destroy(ws);
+  } else {
+    const double y[3] = {0, 1, -1};
+    ck_assert(equality_certificate(1, 3, M, q, y));
+  }
+}
+END_TEST
+
+/* Random monotone MLCPs (A = K K' + I/5, D = -C', B = L L' + I/10: M + M'
+ * is positive definite, so z and w are unique) with d equality rows added
+ * that are random combinations of the others (some plain copies), and as
+ * many free variables whose columns are combinations of the others: M =
+ * L0 M0 R0 with L0 = [I; S'] on the rows and R0 = [I T] on the columns,
+ * then the free rows and free columns shuffled. q = L0 q0 is consistent;
+ * the odd cases change one added row's constant, which the combination y
+ * = (-S_t, 1) then shows inconsistent. */
+START_TEST(mlcp_random_combination_rows) {
+  rng_state = 7100 + _i;
+  int inconsistent = _i % 2;
+  int nf0 = 1 + (_i / 2) % 5, n = 2 + (_i * 7) % 9, d = 1 + (_i / 3) % 3;
+  int N0 = nf0 + n, nf = nf0 + d, N = nf + n;
+  double *M0 = calloc((size_t)N0 * N0, sizeof(double)), *q0 = malloc(sizeof(double) * N0);
+  double *K = malloc(sizeof(double) * nf0 * nf0), *L = malloc(sizeof(double) * n * n);
+  for (int k = 0; k < nf0 * nf0; k++) K[k] = urand(-1, 1);
+  for (int k = 0; k < n * n; k++) L[k] = urand(-1, 1);
+  for (int i = 0; i < nf0; i++)
+    for (int j = 0; j < nf0; j++) {
+      double v = i == j ? 0.2 : 0.0;
+      for (int k = 0; k < nf0; k++) v += K[i * nf0 + k] * K[j * nf0 + k];
+      M0[i * N0 + j] = v;
+    }
+  for (int i = 0; i < nf0; i++)
+    for (int j = 0; j < n; j++) {
+      double cv = urand(-1, 1);
+      M0[i * N0 + nf0 + j] = cv;
+      M0[(nf0 + j) * N0 + i] = -cv;
+    }
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      double v = i == j ? 0.1 : 0.0;
+      for (int k = 0; k < n; k++) v += L[i * n + k] * L[j * n + k];
+      M0[(nf0 + i) * N0 + nf0 + j] = v;
+    }
+  for (int i = 0; i < N0; i++) q0[i] = urand(-2, 2);
+  /* S (nf0 x d) for the rows, T (nf0 x d) for the columns: a copy of one
+   * row (column) for the first added one of every third case, else random */
+  double *S = calloc((size_t)nf0 * d, sizeof(double)), *T = calloc((size_t)nf0 * d, sizeof(double));
+  for (int t = 0; t < d; t++)
+    for (int k = 0; k < nf0; k++) {
+      int copy = t == 0 && _i % 3 == 0;
+      S[k * d + t] = copy ? (k == _i % nf0) : urand(-1.5, 1.5);
+      T[k * d + t] = copy ? (k == (_i + 1) % nf0) : urand(-1.5, 1.5);
+    }
+  /* Lrow (N x N0) and Rcol (N0 x N) in the unshuffled order: free rows
+   * (base, then added), complementarity rows */
+  double *Lr = calloc((size_t)N * N0, sizeof(double)), *Rc = calloc((size_t)N0 * N, sizeof(double));
+  for (int i = 0; i < nf0; i++) Lr[i * N0 + i] = 1;
+  for (int t = 0; t < d; t++)
+    for (int k = 0; k < nf0; k++) Lr[(nf0 + t) * N0 + k] = S[k * d + t];
+  for (int i = 0; i < n; i++) Lr[(nf + i) * N0 + nf0 + i] = 1;
+  for (int j = 0; j < nf0; j++) Rc[j * N + j] = 1;
+  for (int t = 0; t < d; t++)
+    for (int k = 0; k < nf0; k++) Rc[k * N + nf0 + t] = T[k * d + t];
+  for (int j = 0; j < n; j++) Rc[(nf0 + j) * N + nf + j] = 1;
+  /* a random order of the free rows and another of the free columns */
+  int *pr = malloc(sizeof(int) * nf), *pc = malloc(sizeof(int) * nf);
+  for (int i = 0; i < nf; i++) pr[i] = pc[i] = i;
+  for (int i = nf - 1; i > 0; i--) {
+    int a = (int)urand(0, i + 1), b = (int)urand(0, i + 1), x;
+    if (a > i) a = i;
+    if (b > i) b = i;
+    x = pr[i]; pr[i] = pr[a]; pr[a] = x;
+    x = pc[i]; pc[i] = pc[b]; pc[b] = x;
+  }
+  double *M = malloc(sizeof(double) * N * N), *q = malloc(sizeof(double) * N), *LM = malloc(sizeof(double) * N * N0);
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N0; j++) {
+      double v = 0;
+      for (int k = 0; k < N0; k++) v += Lr[i * N0 + k] * M0[k * N0 + j];
+      LM[i * N0 + j] = v;
+    }
+  for (int i = 0; i < N; i++) {
+    int si = i < nf ? pr[i] : i;
+    double v = 0;
+    for (int k = 0; k < N0; k++) v += Lr[si * N0 + k] * q0[k];
+    q[i] = v;
+    for (int j = 0; j < N; j++) {
+      int sj = j < nf ? pc[j] : j;
+      double s = 0;
+      for (int k = 0; k < N0; k++) s += LM[si * N0 + k] * Rc[k * N + sj];
+      M[i * N + j] = s;
+    }
+  }
+  /* where the first added row went, and the combination that gives it */
+  int row_t = -1;
+  for (int i = 0; i < nf; i++)
+    if (pr[i] == nf0) row_t = i;
+  double *y = calloc((size_t)nf, sizeof(double));
+  for (int i = 0; i < nf; i++) {
+    if (pr[i] < nf0) y[i] = -S[pr[i] * d + 0];
+    if (pr[i] == nf0) y[i] = 1;
+  }
+  if (inconsistent) q[row_t] += 1e-3 * (1 + fabs(q[row_t]));
+  char name[96];
+  snprintf(name, sizeof name, "random_combination_%d_nf%d+%d_n%d_%s", _i, nf0, d, n,
+           inconsistent ? "inconsistent" : "consistent");
+  if (inconsistent) ck_assert_msg(equality_certificate(n, nf, M, q, y), "%s: no certificate", name);
+  double *x = malloc(sizeof(double) * N);
+  redundant_ways(name, n, nf, M, q, inconsistent ? WHAM_LCP_RAY_TERMINATION : WHAM_LCP_SOLVED, d, x);
+  if (!inconsistent) {
+    /* u is the minimum-norm choice: orthogonal to every null vector of the
+     * free columns, (-T_t, e_t) in the shuffled order */
+    for (int t = 0; t < d; t++) {
+      double dot = 0, nu = 0, nv = 0;
+      for (int j = 0; j < nf; j++) {
+        double v = pc[j] < nf0 ? -T[pc[j] * d + t] : (pc[j] == nf0 + t ? 1.0 : 0.0);
+        dot += v * x[j];
+        nu += x[j] * x[j];
+        nv += v * v;
+      }
+      ck_assert_msg(fabs(dot) <= 1e-9 * (1 + sqrt(nu * nv)), "%s: u . null vector %d = %g", name, t, dot);
+    }
+  }
+  free(x);
+  free(M0); free(q0); free(K); free(L); free(S); free(T); free(Lr); free(Rc); free(pr); free(pc);
+  free(M); free(q); free(LM); free(y);
+}
+END_TEST
+
 /* A text the reader must refuse, and the start of its message. */
 typedef struct bad_text {
   const char *text, *expect;
@@ -1437,6 +1705,8 @@ static Suite *lcp_suite(void) {
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
   CASE(mixed_singular_free_block, 1, 10);
   CASE(random_singular_free_block, 48, 30);
+  CASE(mlcp_duplicated_row, (int)(sizeof DUP_CASES / sizeof DUP_CASES[0]), 10);
+  CASE(mlcp_random_combination_rows, 48, 30);
   CASE(mlcp_bad_inputs, 1, 10);
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);

@@ -2019,9 +2019,14 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
   return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
 }
 
-wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
-                           const int *basis_in, double *z, double *w, int *basis_out,
-                           wham_lcp_report *rep) {
+static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const double *Mcol, const wham_lcp_options *opt,
+                           int sparse, const int *basis_in, int *basis_out, wham_lcp_report *rep, wham_status *st);
+
+/* wham_lcp_solve; reduce: 0 inside redundant_solve (the reduced problem's
+ * rows are independent), else 1. */
+static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
+                             const int *basis_in, double *z, double *w, int *basis_out, wham_lcp_report *rep,
+                             int reduce) {
   if (!rep) return WHAM_ERR_INVALID_ARG;
   report_init(rep);
   if (!ws || !p) return WHAM_ERR_INVALID_ARG;
@@ -2164,6 +2169,9 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     scaled = 0;
     st = solve_finer(ws, &P, opt, sparse, rep);
   }
+  int reduced = 0;
+  if (st == WHAM_OK && reduce && p->nfree > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS)
+    reduced = redundant_solve(ws, p, NULL, opt, sparse, basis_in, basis_out, rep, &st);
   if (st == LATE_BAD_INPUT) {
     report_init(rep);
     return WHAM_OK; /* outcome bad_input */
@@ -2173,8 +2181,313 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
     copy_out(ws, &P, z, w, basis_out, 0);
     return st;
   }
-  copy_out(ws, &P, z, w, basis_out, rep->outcome == WHAM_LCP_SOLVED);
+  copy_out(ws, &P, z, w, reduced ? NULL : basis_out, rep->outcome == WHAM_LCP_SOLVED);
   return WHAM_OK;
+}
+
+wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
+                           const int *basis_in, double *z, double *w, int *basis_out,
+                           wham_lcp_report *rep) {
+  return lcp_solve(ws, p, opt, basis_in, z, w, basis_out, rep, 1);
+}
+
+/* ---- mixed LCPs with redundant equality rows ------------------------------ */
+
+/* A row (or free column) depends on those taken before it when its part
+ * outside their span is at most this much of its own norm. */
+#define REDUNDANT_TOL 1e-10
+
+/* Householder QR with column pivoting of the m x k column-major X: each
+ * step takes the column whose part outside the span of the columns taken
+ * is largest against its own norm, and the factorization stops when that
+ * is at most tol (every column left depends on those taken; a zero column
+ * does). perm receives the columns' order (X's columns are permuted
+ * alike); X holds R on and above its diagonal, R11 in its first r columns
+ * and R12 beside it, and zeros below. Returns the rank r. nrm0: k doubles,
+ * work: m doubles. */
+static int qr_pivoted(double *X, int m, int k, double tol, int *perm, double *nrm0, double *work) {
+  for (int c = 0; c < k; c++) {
+    const double *x = X + (size_t)c * m;
+    double s = 0;
+    for (int i = 0; i < m; i++) s += x[i] * x[i];
+    perm[c] = c;
+    nrm0[c] = sqrt(s);
+  }
+  int r = 0;
+  for (; r < k && r < m; r++) {
+    int best = -1;
+    double bv = 0;
+    for (int c = r; c < k; c++) {
+      const double *x = X + (size_t)c * m;
+      double s = 0;
+      for (int i = r; i < m; i++) s += x[i] * x[i];
+      double rel = nrm0[c] > 0 ? sqrt(s) / nrm0[c] : 0.0;
+      if (rel > bv) {
+        bv = rel;
+        best = c;
+      }
+    }
+    if (!(bv > tol)) break;
+    if (best != r) {
+      double *a = X + (size_t)r * m, *b = X + (size_t)best * m;
+      for (int i = 0; i < m; i++) {
+        double t = a[i];
+        a[i] = b[i];
+        b[i] = t;
+      }
+      double t = nrm0[r];
+      nrm0[r] = nrm0[best];
+      nrm0[best] = t;
+      int pi = perm[r];
+      perm[r] = perm[best];
+      perm[best] = pi;
+    }
+    /* the reflection I - 2 v v' / v'v taking x[r..m) to alpha e_r */
+    double *x = X + (size_t)r * m;
+    double s = 0;
+    for (int i = r; i < m; i++) s += x[i] * x[i];
+    double alpha = -copysign(sqrt(s), x[r]);
+    double vv = 0;
+    for (int i = r; i < m; i++) {
+      work[i] = x[i] - (i == r ? alpha : 0.0);
+      vv += work[i] * work[i];
+    }
+    x[r] = alpha;
+    for (int i = r + 1; i < m; i++) x[i] = 0.0;
+    if (!(vv > 0)) continue;
+    for (int c = r + 1; c < k; c++) {
+      double *y = X + (size_t)c * m, dot = 0;
+      for (int i = r; i < m; i++) dot += work[i] * y[i];
+      double f = 2.0 * dot / vv;
+      for (int i = r; i < m; i++) y[i] -= f * work[i];
+    }
+  }
+  return r;
+}
+
+/* b = R11^-1 (column c of X)[0..r): the coefficients of a dependent column
+ * on the columns taken (R11 upper triangular, leading dimension m). */
+static void qr_coefficients(const double *X, int m, int r, int c, double *b) {
+  const double *y = X + (size_t)c * m;
+  for (int k = r - 1; k >= 0; k--) {
+    double s = y[k];
+    for (int l = k + 1; l < r; l++) s -= X[(size_t)l * m + k] * b[l];
+    b[k] = s / X[(size_t)k * m + k];
+  }
+}
+
+/* w = M z + q on the column-major N x N M, and the worst row residual
+ * against 1 + |q_i| + sum_j |M_ij z_j| (the test of extract), NaN and
+ * infinite values counting as infinitely wrong. abs: N doubles. */
+static double full_check(const double *M, const double *q, int N, int nf, const double *z, double *w, double *abs) {
+  for (int i = 0; i < N; i++) {
+    w[i] = q[i];
+    abs[i] = fabs(q[i]);
+  }
+  for (int j = 0; j < N; j++) {
+    double zj = z[j];
+    if (zj == 0.0) continue;
+    const double *m = M + (size_t)j * N;
+    for (int i = 0; i < N; i++) {
+      w[i] += m[i] * zj;
+      abs[i] += fabs(m[i] * zj);
+    }
+  }
+  double rel = 0;
+  for (int i = 0; i < N; i++) {
+    double ri = row_residual(i, nf, z[i], w[i]) / (1.0 + abs[i]);
+    if (!(ri <= rel)) rel = ri;
+  }
+  return rel;
+}
+
+static int cmp_int(const void *a, const void *b) {
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
+/* After a solve of a mixed LCP ended singular: whether its equality rows
+ * [A C] are dependent, and then the answer of the problem without them
+ * (see wham_lcp_solve in lcp.h for what is done and why). p is the problem
+ * in the caller's units (M row-major, or compressed columns, or, when Mcol
+ * is given, that column-major matrix; p->q), sparse the back end the solve
+ * used. Returns 0 when nothing was changed but rep->redundant_rows (no
+ * dependent row, or the free columns lose another rank, or the problem is
+ * beyond this path's limits), 1 when rep holds the new outcome (ws->zf and
+ * ws->wf then hold u, z and w = M z + q of the whole problem when solved,
+ * basis_out, when given, the basis of the reduced problem's answer, or
+ * zeros). *st receives a status other than WHAM_OK on a failure of memory
+ * or of the sparse factorization. */
+static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const double *Mcol, const wham_lcp_options *opt,
+                           int sparse, const int *basis_in, int *basis_out, wham_lcp_report *rep, wham_status *st) {
+  int nf = p->nfree, n = p->n, N = nf + n;
+  *st = WHAM_OK;
+  if (nf <= 0 || N > ws->dense_cap || (double)N * nf * nf > 4e9) return 0;
+  size_t NN = (size_t)N * N;
+  double *M0 = wham_malloc(sizeof *M0 * (2 * NN + (size_t)N * nf + (size_t)nf * nf + 9 * (size_t)N + 4));
+  int *iw = wham_malloc(sizeof *iw * (4 * (size_t)N + (size_t)n + 4));
+  if (!M0 || !iw) {
+    wham_free(M0);
+    wham_free(iw);
+    *st = WHAM_ERR_NO_MEMORY;
+    return 1;
+  }
+  double *X = M0 + NN, *Mr = X + (size_t)N * nf, *Qn = Mr + NN, *q0 = Qn + (size_t)nf * nf;
+  double *work = q0 + N, *nrm0 = work + N, *coef = nrm0 + N, *qr = coef + N, *zr = qr + N, *wr = zr + N;
+  double *u0 = wr + N, *absr = u0 + N;
+  int *prow = iw, *pcol = prow + N, *rowmap = pcol + N, *colmap = rowmap + N, *basis_r = colmap + N;
+  int *Rp = NULL, *Ri = NULL;
+  double *Rx = NULL;
+  /* the original problem, column-major: the inner solve overwrites ws->Mc */
+  if (Mcol) {
+    memcpy(M0, Mcol, sizeof *M0 * NN);
+  } else if (p->M) {
+    for (int i = 0; i < N; i++)
+      for (int j = 0; j < N; j++) M0[(size_t)j * N + i] = p->M[(size_t)i * N + j];
+  } else {
+    memset(M0, 0, sizeof *M0 * NN);
+    for (int j = 0; j < N; j++)
+      for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) M0[(size_t)j * N + p->Mi[k]] += p->Mx[k];
+  }
+  memcpy(q0, p->q, sizeof *q0 * (size_t)N);
+  double tol = opt->residual_tol > 0 ? opt->residual_tol : 1e-9;
+  int handled = 0;
+  /* the equality rows as the columns of X (N x nf) */
+  for (int i = 0; i < nf; i++)
+    for (int j = 0; j < N; j++) X[(size_t)i * N + j] = M0[(size_t)j * N + i];
+  int r = qr_pivoted(X, N, nf, REDUNDANT_TOL, prow, nrm0, work), d = nf - r;
+  if (d == 0) goto done;
+  rep->redundant_rows = d;
+  /* each dependent row is y' times the rows taken: its constant must be y'a */
+  int consistent = 1;
+  for (int t = r; t < nf && consistent; t++) {
+    qr_coefficients(X, N, r, t, coef);
+    double g = q0[prow[t]], s = fabs(q0[prow[t]]);
+    for (int k = 0; k < r; k++) {
+      g -= coef[k] * q0[prow[k]];
+      s += fabs(coef[k] * q0[prow[k]]);
+    }
+    consistent = fabs(g) <= tol * (1.0 + s);
+  }
+  if (!consistent) {
+    /* no (u, z) satisfies the equality rows: no solution, and no ray */
+    rep->outcome = WHAM_LCP_RAY_TERMINATION;
+    rep->residual = NAN;
+    ws->has_ray = 0;
+    handled = 1;
+    goto done;
+  }
+  /* the free columns [A; D]: as many must depend on the others */
+  memcpy(X, M0, sizeof *X * (size_t)N * nf);
+  if (qr_pivoted(X, N, nf, REDUNDANT_TOL, pcol, nrm0, work) != r) goto done;
+  /* an orthonormal basis Qn (nf x d) of their null space, for the minimum-norm u */
+  for (int t = 0; t < d; t++) {
+    double *x = Qn + (size_t)t * nf;
+    qr_coefficients(X, N, r, r + t, coef);
+    memset(x, 0, sizeof *x * (size_t)nf);
+    x[pcol[r + t]] = 1.0;
+    for (int k = 0; k < r; k++) x[pcol[k]] = -coef[k];
+    for (int pass = 0; pass < 2; pass++) /* Gram-Schmidt, twice */
+      for (int o = 0; o < t; o++) {
+        const double *y = Qn + (size_t)o * nf;
+        double dot = 0;
+        for (int k = 0; k < nf; k++) dot += y[k] * x[k];
+        for (int k = 0; k < nf; k++) x[k] -= dot * y[k];
+      }
+    double nx = 0;
+    for (int k = 0; k < nf; k++) nx += x[k] * x[k];
+    nx = sqrt(nx);
+    for (int k = 0; k < nf; k++) x[k] /= nx;
+  }
+  /* the reduced problem: the independent equality rows and free columns in
+   * their order, then every complementarity row and column */
+  qsort(prow, (size_t)r, sizeof *prow, cmp_int);
+  qsort(pcol, (size_t)r, sizeof *pcol, cmp_int);
+  int Nr = N - d;
+  for (int k = 0; k < Nr; k++) {
+    rowmap[k] = k < r ? prow[k] : k + d;
+    colmap[k] = k < r ? pcol[k] : k + d;
+  }
+  for (int i = 0; i < Nr; i++) {
+    qr[i] = q0[rowmap[i]];
+    for (int j = 0; j < Nr; j++) Mr[(size_t)i * Nr + j] = M0[(size_t)colmap[j] * N + rowmap[i]];
+  }
+  wham_lcp red = {n, r, Mr, NULL, NULL, NULL, qr};
+  if (sparse) {
+    /* the back end the solve chose, fed as it is fed: compressed columns */
+    Rp = wham_malloc(sizeof *Rp * (size_t)(Nr + 1));
+    Ri = wham_malloc(sizeof *Ri * ((size_t)Nr * Nr + 1));
+    Rx = wham_malloc(sizeof *Rx * ((size_t)Nr * Nr + 1));
+    if (!Rp || !Ri || !Rx) {
+      *st = WHAM_ERR_NO_MEMORY;
+      handled = 1;
+      goto done;
+    }
+    int k = 0;
+    for (int j = 0; j < Nr; j++) {
+      Rp[j] = k;
+      for (int i = 0; i < Nr; i++) {
+        double v = Mr[(size_t)i * Nr + j];
+        if (v != 0.0) {
+          Ri[k] = i;
+          Rx[k++] = v;
+        }
+      }
+    }
+    Rp[Nr] = k;
+    red.M = NULL;
+    red.Mp = Rp;
+    red.Mi = Ri;
+    red.Mx = Rx;
+  }
+  wham_lcp_options o2 = *opt;
+  o2.backend = sparse ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r2;
+  *st = lcp_solve(ws, &red, &o2, basis_in, zr, wr, basis_r, &r2, 0);
+  handled = 1;
+  if (*st != WHAM_OK) goto done;
+  r2.pivots += rep->pivots;
+  r2.refactorizations += rep->refactorizations;
+  r2.redundant_rows = d;
+  *rep = r2;
+  if (rep->outcome == WHAM_LCP_RAY_TERMINATION && ws->has_ray) {
+    /* the reduced ray with the fixed free variables at 0 is one of the
+     * whole problem: the dropped rows are combinations of the others */
+    memcpy(work, ws->ray, sizeof *work * (size_t)Nr);
+    memset(ws->ray, 0, sizeof *ws->ray * (size_t)N);
+    for (int j = 0; j < Nr; j++) ws->ray[colmap[j]] = work[j];
+  }
+  if (rep->outcome != WHAM_LCP_SOLVED) goto done;
+  double *zf = ws->zf, *wf = ws->wf;
+  memset(zf, 0, sizeof *zf * (size_t)N);
+  for (int j = 0; j < Nr; j++) zf[colmap[j]] = zr[j];
+  memcpy(u0, zf, sizeof *u0 * (size_t)nf);
+  for (int t = 0; t < d; t++) {
+    const double *x = Qn + (size_t)t * nf;
+    double dot = 0;
+    for (int k = 0; k < nf; k++) dot += x[k] * zf[k];
+    for (int k = 0; k < nf; k++) zf[k] -= dot * x[k];
+  }
+  double rel = full_check(M0, q0, N, nf, zf, wf, absr);
+  if (!(rel <= tol)) {
+    memcpy(zf, u0, sizeof *zf * (size_t)nf); /* the fixed ones at 0 */
+    rel = full_check(M0, q0, N, nf, zf, wf, absr);
+  }
+  if (rel <= tol) {
+    rep->residual = natural_residual(N, nf, zf, wf);
+    if (basis_out) memcpy(basis_out, basis_r, sizeof *basis_out * (size_t)n);
+  } else {
+    rep->outcome = WHAM_LCP_SINGULAR_BASIS;
+  }
+done:
+  if (handled && basis_out && rep->outcome != WHAM_LCP_SOLVED)
+    for (int i = 0; i < n; i++) basis_out[i] = 0;
+  wham_free(M0);
+  wham_free(iw);
+  wham_free(Rp);
+  wham_free(Ri);
+  wham_free(Rx);
+  return handled;
 }
 
 wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wham_lcp_options *opt,
@@ -2212,13 +2525,18 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
   if (st == WHAM_OK && finer_needed(opt, rep)) st = solve_finer(ws, &P, opt, 0, rep);
+  int reduced = 0;
+  if (st == WHAM_OK && nf > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS) {
+    wham_lcp lp = {n, nf, NULL, NULL, NULL, NULL, q};
+    reduced = redundant_solve(ws, &lp, Mc, opt, 0, basis_in, basis_out, rep, &st);
+  }
   int ok = st == WHAM_OK && rep->outcome == WHAM_LCP_SOLVED;
   if (st != WHAM_OK) rep->outcome = WHAM_LCP_SINGULAR_BASIS;
   for (int i = 0; i < nf; i++) if (u) u[i] = ok ? ws->zf[i] : NAN;
   for (int i = 0; i < n; i++) {
     if (z) z[i] = ok ? ws->zf[nf + i] : NAN;
     if (w) w[i] = ok ? ws->wf[nf + i] : NAN;
-    if (basis_out) basis_out[i] = ok ? (ws->pos[nf + n + i] >= 0) : 0;
+    if (basis_out && !(reduced && ok)) basis_out[i] = ok ? (ws->pos[nf + n + i] >= 0) : 0;
   }
   return st;
 }

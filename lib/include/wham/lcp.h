@@ -59,7 +59,7 @@ typedef struct wham_mlcp {
 /// What the solver found.
 typedef enum wham_lcp_outcome {
   WHAM_LCP_SOLVED = 0,          ///< z, w solve the problem within residual_tol
-  WHAM_LCP_RAY_TERMINATION = 1, ///< Lemke ended on an unbounded ray (see wham_lcp_workspace_ray)
+  WHAM_LCP_RAY_TERMINATION = 1, ///< Lemke ended on an unbounded ray (see wham_lcp_workspace_ray); or, with redundant_rows > 0 and no ray, the equality rows contradict each other (see wham_lcp_solve)
   WHAM_LCP_PIVOT_LIMIT = 2,     ///< max_pivots reached without an answer
   WHAM_LCP_SINGULAR_BASIS = 3,  ///< a basis could not be factored or the answer stayed inaccurate
   WHAM_LCP_BAD_INPUT = 4        ///< NaN/Inf entries, negative or inconsistent sizes
@@ -96,6 +96,7 @@ typedef struct wham_lcp_report {
   int warm_used;                 ///< 1 when the given basis was accepted or Lemke continued from it to the answer
   int refactorizations;          ///< basis factorizations performed
   int refined;                   ///< 1 when the answer was refined on its final basis
+  int redundant_rows;            ///< equality rows of a mixed LCP found to be combinations of the others (see wham_lcp_solve); 0 when none was looked for or found
 } wham_lcp_report;
 
 /// Opaque solver memory.
@@ -104,7 +105,8 @@ typedef struct wham_lcp_workspace wham_lcp_workspace;
 /// Create a workspace for problems of up to n_max rows in all (nfree + n);
 /// the caller owns it and frees it with wham_lcp_workspace_destroy. One
 /// workspace serves one thread at a time.
-/// The dense back end allocates nothing after this call; the sparse back end
+/// The dense back end allocates nothing after this call (but on the path of
+/// redundant equality rows, see wham_lcp_solve); the sparse back end
 /// allocates (through KLU) inside each solve. Returns NULL when out of memory
 /// or n_max < 0. The dense buffers hold up to min(n_max, 1024) rows
 /// (3 N^2 doubles); larger problems go to the sparse back end.
@@ -124,13 +126,52 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 /// WHAM_ERR_LIMIT when N exceeds the workspace or dense storage is forced
 /// beyond it, WHAM_ERR_NO_MEMORY or WHAM_ERR_SOLVER for failures of the
 /// sparse factorization's memory.
+///
+/// Redundant equality rows. When every basis holding all the free
+/// variables is singular because the equality rows [A C] are dependent (a
+/// closed kinematic loop written twice, a row that is a combination of
+/// others), the solve that ended singular is followed by this, and only
+/// then (an ordinary LCP or MLCP never runs it):
+/// - the rank of the rows [A C] and of the free columns [A; D] is found by
+///   Householder QR with column pivoting, each step taking the row (column)
+///   whose part outside the span of those taken is largest against its own
+///   norm; a row (column) is dependent when that part is at most 1e-10 of
+///   its norm (a zero row is dependent);
+/// - each dependent row i is y'[A C] with y its coefficients on the
+///   independent rows R; it is consistent when |a_i - y'a_R| <=
+///   residual_tol (1 + |a_i| + sum_k |y_k a_k|). If one is not, no (u, z)
+///   satisfies the equality rows at all: the outcome is ray termination
+///   with no ray (wham_lcp_workspace_ray gives NULL), which is what a ray
+///   of Lemke's method tells a caller of a copositive-plus problem: there
+///   is no solution;
+/// - when all are consistent and the free columns lose as much rank as the
+///   rows (the usual case: M symmetric on the free block, or D = -C' with A
+///   symmetric), the d dependent rows are dropped and d free variables,
+///   those whose columns are combinations of the others, are fixed at 0;
+///   the square MLCP that remains (nfree - d free variables) is solved by
+///   the same solver, warm-started from basis_in when given;
+/// - u is then made the minimum-norm choice among the u that give the same
+///   z and w (its part in the null space of the free columns removed, so
+///   that it depends neither on the order of the rows nor on which free
+///   variables were fixed); if that costs accuracy, the u with the fixed
+///   ones at 0 is kept;
+/// - the answer is called solved only when the ORIGINAL problem, every row
+///   including the dropped ones, passes the residual test of residual_tol.
+/// rep->redundant_rows counts the dependent rows found (also when the
+/// outcome stays singular: the free columns lost a different rank, or the
+/// reduced problem failed). This path needs N <= 1024 and allocates (about
+/// 3 N^2 doubles, through wham_malloc), unlike the rest of a dense solve.
+/// Still singular: free columns dependent while the rows are not (a free
+/// variable that no row sees), and rows dependent while the free columns
+/// are not (a rectangular problem in disguise).
 wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
                            const int *basis_in, double *z, double *w, int *basis_out,
                            wham_lcp_report *rep);
 
 /// Solve the mixed LCP of eq. (13) given by its blocks: u (nf) and z (n)
 /// come back separately, w (n) for the complementarity rows. Same rules as
-/// wham_lcp_solve; the workspace must hold nf + n rows.
+/// wham_lcp_solve (redundant equality rows included); the workspace must
+/// hold nf + n rows.
 wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wham_lcp_options *opt,
                             const int *basis_in, double *u, double *z, double *w, int *basis_out,
                             wham_lcp_report *rep);
