@@ -227,10 +227,9 @@ static contact mk(const body *B, int a, int b, double lx, double ly, double nx, 
   return c;
 }
 
-int lcpgen_polygon(uint64_t seed, int ncontacts, lcpgen_problem *out) {
-  if (ncontacts < 1 || ncontacts > 5) return -1;
+/* The box and contacts of lcpgen_polygon. */
+static void polygon_scene(uint64_t seed, int ncontacts, body *B, contact *C) {
   uint64_t s = seed * 2654435761u + 17;
-  body B[1];
   box_init(B, 0, 0, uni(&s, 0.02, 0.06), uni(&s, 0.02, 0.06), uni(&s, 0.1, 1.0));
   B->th = uni(&s, -0.3, 0.3);
   for (int k = 0; k < 2; k++) B->v[k] = uni(&s, -0.2, 0.2);
@@ -238,7 +237,6 @@ int lcpgen_polygon(uint64_t seed, int ncontacts, lcpgen_problem *out) {
   B->f[0] = uni(&s, -5, 5);
   B->f[1] += uni(&s, -5, 5);
   B->f[2] = uni(&s, -0.2, 0.2);
-  contact C[5];
   double hx = B->hx, hy = B->hy;
   for (int i = 0; i < ncontacts; i++) {
     /* bottom, bottom, left, right, top: which face of the box, a point on it,
@@ -256,7 +254,80 @@ int lcpgen_polygon(uint64_t seed, int ncontacts, lcpgen_problem *out) {
     double phi = face == 0 ? uni(&s, -1e-4, 1e-4) : uni(&s, -2e-5, 2e-4);
     C[i] = mk(B, 0, -1, lx, ly, cs * nx - sn * ny, sn * nx + cs * ny, uni(&s, 0, 1), phi);
   }
+}
+
+int lcpgen_polygon(uint64_t seed, int ncontacts, lcpgen_problem *out) {
+  if (ncontacts < 1 || ncontacts > 5) return -1;
+  body B[1];
+  contact C[5];
+  polygon_scene(seed, ncontacts, B, C);
   return build(B, 1, C, ncontacts, out);
+}
+
+int lcpgen_polygon_loop(uint64_t seed, int ncontacts, int copies, double drift, lcpgen_mlcp *out) {
+  memset(out, 0, sizeof *out);
+  if (ncontacts < 1 || ncontacts > 5 || copies < 1) return -1;
+  body B[1];
+  contact C[5];
+  polygon_scene(seed, ncontacts, B, C);
+  int nc = ncontacts, nf = 3 + copies, n = 4 * nc, N = nf + n;
+  out->M = calloc((size_t)N * N, sizeof *out->M);
+  out->q = calloc((size_t)N, sizeof *out->q);
+  if (!out->M || !out->q) {
+    lcpgen_mlcp_free(out);
+    return -1;
+  }
+  out->nf = nf;
+  out->n = n;
+  double *M = out->M, *q = out->q;
+#define MM(i, j) M[(size_t)(i) * N + (j)]
+  /* the slider: the box's point at (lx, ly) keeps its velocity along s at 0 */
+  uint64_t r = seed * 2654435761u + 101;
+  double lx = uni(&r, -0.5, 0.5) * B->hx, ly = uni(&r, -0.5, 0.5) * B->hy, ang = uni(&r, -0.4, 0.4);
+  double cs = cos(B->th), sn = sin(B->th), sx = cos(ang), sy = sin(ang);
+  double rx = cs * lx - sn * ly, ry = sn * lx + cs * ly;
+  double G[3] = {sx, sy, -sx * ry + sy * rx};
+  double mass[3] = {B->m, B->m, B->I};
+  for (int k = 0; k < 3; k++) {
+    MM(k, k) = mass[k];
+    q[k] = -(mass[k] * B->v[k] + H_STEP * B->f[k]);
+  }
+  for (int c = 0; c < copies; c++) {
+    double sg = c % 2 ? -1.0 : 1.0; /* every other copy goes round the other way */
+    for (int k = 0; k < 3; k++) {
+      MM(k, 3 + c) = -sg * G[k];
+      MM(3 + c, k) = sg * G[k];
+    }
+    q[3 + c] = sg * (c > 0 ? drift : 0.0);
+  }
+  for (int i = 0; i < nc; i++) {
+    double jn[3], jt[3];
+    jac(B, &C[i], 1, jn, jt);
+    int rn = nf + i, rp = nf + nc + 2 * i, rm = rp + 1, rs = nf + 3 * nc + i;
+    for (int k = 0; k < 3; k++) {
+      MM(k, rn) = -jn[k];
+      MM(k, rp) = -jt[k];
+      MM(k, rm) = jt[k];
+      MM(rn, k) = jn[k];
+      MM(rp, k) = jt[k];
+      MM(rm, k) = -jt[k];
+    }
+    q[rn] = C[i].phi / H_STEP;
+    MM(rp, rs) = 1.0;
+    MM(rm, rs) = 1.0;
+    MM(rs, rn) = C[i].mu;
+    MM(rs, rp) = -1.0;
+    MM(rs, rm) = -1.0;
+  }
+#undef MM
+  return 0;
+}
+
+void lcpgen_mlcp_free(lcpgen_mlcp *p) {
+  if (!p) return;
+  free(p->M);
+  free(p->q);
+  memset(p, 0, sizeof *p);
 }
 
 int lcpgen_stack(uint64_t seed, int K, lcpgen_problem *out) {

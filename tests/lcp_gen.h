@@ -32,6 +32,27 @@ typedef struct lcpgen_problem {
  * [-2e-5, 2e-4] m (sides, top) and mu in [0, 1]. */
 int lcpgen_polygon(uint64_t seed, int ncontacts, lcpgen_problem *out);
 
+/* A mixed LCP in the velocity form of eq. (13), row-major (nf + n)^2 M
+ * and q; the caller frees it with lcpgen_mlcp_free. */
+typedef struct lcpgen_mlcp {
+  int nf, n;
+  double *M, *q;
+} lcpgen_mlcp;
+
+/* lcpgen_polygon's box and contacts as an MLCP whose free variables are the
+ * velocity after the step v+ (3) and the multipliers of a slider closing a
+ * loop through the world (a point of the box may not move along a
+ * direction s: G v+ = 0), the loop written `copies` times, every other
+ * copy going round the other way (-G v+ = 0) and every copy but the first
+ * with the constant drift (0: the copies agree). Rows: momentum
+ * Mass v+ - J' p - G' lambda = Mass v + h f, the loop rows, then
+ * [p_n, p_f, sigma] as in lcpgen_polygon with w_n = Jn v+ + phi / h,
+ * w_f = +-Jt v+ + sigma, w_sigma = mu p_n - p_f+ - p_f-. Returns 0, or -1
+ * (bad arguments, no memory; out empty). */
+int lcpgen_polygon_loop(uint64_t seed, int ncontacts, int copies, double drift, lcpgen_mlcp *out);
+
+void lcpgen_mlcp_free(lcpgen_mlcp *p);
+
 /* K boxes stacked between two walls, 4 contacts each (n = 16 K). */
 int lcpgen_stack(uint64_t seed, int K, lcpgen_problem *out);
 

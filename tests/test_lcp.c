@@ -1333,10 +1333,11 @@ END_TEST
  * with rep.redundant_rows == rows; a solved answer must pass check_answer
  * on the whole problem (the dropped rows too), and its z and w, which are
  * unique for these problems, must agree between the ways (u is not unique
- * and is not compared here). z_out (N entries, optional) gets the dense
- * cold answer. */
+ * and is not compared here). contradicts: the rows contradict each other,
+ * so a ray outcome comes with no ray. z_out (N entries, optional) gets the
+ * dense cold answer. */
 static void redundant_ways(const char *what, int n, int nf, const double *M, const double *q, wham_lcp_outcome expect,
-                           int rows, double *z_out) {
+                           int rows, int contradicts, double *z_out) {
   int N = n + nf;
   wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
   ck_assert_ptr_nonnull(ws);
@@ -1381,7 +1382,7 @@ static void redundant_ways(const char *what, int n, int nf, const double *M, con
                   rows);
     ck_assert_int_eq(r.backend_used, k % 3 == 1 ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE);
     if (expect != WHAM_LCP_SOLVED) {
-      if (expect == WHAM_LCP_RAY_TERMINATION) ck_assert_ptr_null(wham_lcp_workspace_ray(ws, NULL));
+      if (contradicts) ck_assert_ptr_null(wham_lcp_workspace_ray(ws, NULL));
       for (int i = 0; i < n; i++) ck_assert_int_eq(basis2[i], 0);
       continue;
     }
@@ -1448,7 +1449,7 @@ START_TEST(mlcp_duplicated_row) {
   const dup_case *c = &DUP_CASES[_i];
   const double M[16] = {2, -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
   double q[4] = {-1, -1, c->q2, -3}, z[4];
-  redundant_ways(c->name, 1, 3, M, q, c->outcome, 1, z);
+  redundant_ways(c->name, 1, 3, M, q, c->outcome, 1, c->outcome != WHAM_LCP_SOLVED, z);
   if (c->outcome == WHAM_LCP_SOLVED) {
     const double expect[4] = {1.0, -0.5, -0.5, 2.0};
     for (int i = 0; i < 4; i++)
@@ -1572,7 +1573,7 @@ START_TEST(mlcp_random_combination_rows) {
            inconsistent ? "inconsistent" : "consistent");
   if (inconsistent) ck_assert_msg(equality_certificate(n, nf, M, q, y), "%s: no certificate", name);
   double *x = malloc(sizeof(double) * N);
-  redundant_ways(name, n, nf, M, q, inconsistent ? WHAM_LCP_RAY_TERMINATION : WHAM_LCP_SOLVED, d, x);
+  redundant_ways(name, n, nf, M, q, inconsistent ? WHAM_LCP_RAY_TERMINATION : WHAM_LCP_SOLVED, d, inconsistent, x);
   if (!inconsistent) {
     /* u is the minimum-norm choice: orthogonal to every null vector of the
      * free columns, (-T_t, e_t) in the shuffled order */
@@ -1590,6 +1591,64 @@ START_TEST(mlcp_random_combination_rows) {
   free(x);
   free(M0); free(q0); free(K); free(L); free(S); free(T); free(Lr); free(Rc); free(pr); free(pc);
   free(M); free(q); free(LM); free(y);
+}
+END_TEST
+
+/* lcpgen_polygon's box in the velocity form with a slider closing a loop
+ * through the world, the loop written once and twice (the copy going round
+ * the other way, -G v+ = 0): twice, the outcome, z, w and the velocity v+
+ * must be those of once (the second multiplier only splits the first's
+ * impulse, and the minimum-norm split is half each); with the copy's
+ * constant off by 1e-2 m/s the rows contradict each other: (0.., 1, 1)
+ * proves it. */
+START_TEST(mlcp_contact_loop_twice) {
+  int nc = 4 + _i % 2, seed = 300 + _i;
+  lcpgen_mlcp once, twice, off;
+  ck_assert_int_eq(lcpgen_polygon_loop((uint64_t)seed, nc, 1, 0.0, &once), 0);
+  ck_assert_int_eq(lcpgen_polygon_loop((uint64_t)seed, nc, 2, 0.0, &twice), 0);
+  ck_assert_int_eq(lcpgen_polygon_loop((uint64_t)seed, nc, 2, 1e-2, &off), 0);
+  int n = once.n, N1 = once.nf + n, N2 = twice.nf + n;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N1);
+  double *z1 = malloc(sizeof(double) * N1), *w1 = malloc(sizeof(double) * N1);
+  double *z2 = malloc(sizeof(double) * N2), *w2 = malloc(sizeof(double) * N2);
+  wham_lcp p1 = {n, once.nf, once.M, NULL, NULL, NULL, once.q};
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p1, NULL, NULL, z1, w1, NULL, &r), WHAM_OK);
+  wham_lcp_outcome o1 = r.outcome;
+  ck_assert_int_eq(r.redundant_rows, 0);
+  ck_assert_msg(o1 == WHAM_LCP_SOLVED || o1 == WHAM_LCP_RAY_TERMINATION, "once: %s", wham_lcp_outcome_name(o1));
+  char name[64];
+  snprintf(name, sizeof name, "contact_loop_twice_%d_c%d", seed, nc);
+  redundant_ways(name, n, twice.nf, twice.M, twice.q, o1, 1, 0, z2);
+  if (o1 == WHAM_LCP_SOLVED) {
+    ck_assert_msg(check_answer(n, once.nf, once.M, once.q, z1) < 1e-9, "%s: once", name);
+    for (int i = 0; i < N2; i++) {
+      long double s = twice.q[i];
+      for (int j = 0; j < N2; j++) s += (long double)twice.M[(size_t)i * N2 + j] * z2[j];
+      w2[i] = (double)s;
+    }
+    for (int k = 0; k < 3; k++)
+      ck_assert_msg(fabs(z2[k] - z1[k]) <= 1e-9 * (1 + fabs(z1[k])), "%s: v+_%d %.17g, once %.17g", name, k, z2[k],
+                    z1[k]);
+    ck_assert_msg(fabs(z2[3] - 0.5 * z1[3]) <= 1e-9 * (1 + fabs(z1[3])) &&
+                      fabs(z2[4] + 0.5 * z1[3]) <= 1e-9 * (1 + fabs(z1[3])),
+                  "%s: multipliers %g, %g of once's %g", name, z2[3], z2[4], z1[3]);
+    for (int i = 0; i < n; i++) {
+      ck_assert_msg(fabs(z2[twice.nf + i] - z1[once.nf + i]) <= 1e-9 * (1 + fabs(z1[once.nf + i])), "%s: z_%d", name,
+                    i);
+      ck_assert_msg(fabs(w2[twice.nf + i] - w1[once.nf + i]) <= 1e-9 * (1 + fabs(w1[once.nf + i])), "%s: w_%d", name,
+                    i);
+    }
+  }
+  double y[5] = {0, 0, 0, 1, 1};
+  ck_assert(equality_certificate(n, off.nf, off.M, off.q, y));
+  snprintf(name, sizeof name, "contact_loop_contradicting_%d_c%d", seed, nc);
+  redundant_ways(name, n, off.nf, off.M, off.q, WHAM_LCP_RAY_TERMINATION, 1, 1, NULL);
+  free(z1); free(w1); free(z2); free(w2);
+  wham_lcp_workspace_destroy(ws);
+  lcpgen_mlcp_free(&once);
+  lcpgen_mlcp_free(&twice);
+  lcpgen_mlcp_free(&off);
 }
 END_TEST
 
@@ -1707,6 +1766,7 @@ static Suite *lcp_suite(void) {
   CASE(random_singular_free_block, 48, 30);
   CASE(mlcp_duplicated_row, (int)(sizeof DUP_CASES / sizeof DUP_CASES[0]), 10);
   CASE(mlcp_random_combination_rows, 48, 30);
+  CASE(mlcp_contact_loop_twice, 40, 60);
   CASE(mlcp_bad_inputs, 1, 10);
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
