@@ -287,6 +287,11 @@ add_test(NAME lcp_tool_json COMMAND sh -c "$<TARGET_FILE:wham-lcp> --json ${_lcp
 # a rectangular one refused with its file and line, exit 2.
 set(_mlcpd ${CMAKE_CURRENT_SOURCE_DIR}/data/mlcp)
 add_test(NAME lcp_tool_mlcp COMMAND sh -c "$<TARGET_FILE:wham-lcp> --json ${_mlcpd}/diodeBridge_mlcp.dat ${_mlcpd}/m2n1_mlcp.dat > lcp_tool_mlcp.json && grep -c '\"n\":7,\"nfree\":3,\"outcome\":\"solved\"' lcp_tool_mlcp.json | grep -qx 1 && grep -c '\"n\":3,\"nfree\":1,\"outcome\":\"solved\"' lcp_tool_mlcp.json | grep -qx 1")
+# hand-made MLCPs with an equality row that is the sum of two others: solved
+# by both back ends with the row found redundant (exit 0); with the row's
+# constant changed, the rows contradict each other: a ray, exit 1.
+add_test(NAME lcp_tool_mlcp_redundant COMMAND sh -c "for b in dense sparse; do $<TARGET_FILE:wham-lcp> --json --backend $b ${_mlcpd}/handmade_redundant_row.dat || exit 1; done > lcp_tool_mlcp_redundant.json && grep -c '\"n\":4,\"nfree\":3,\"outcome\":\"solved\".*\"redundant_rows\":1,\"z\":\\[' lcp_tool_mlcp_redundant.json | grep -qx 2")
+add_test(NAME lcp_tool_mlcp_contradicting COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_mlcpd}/handmade_contradicting_rows.dat > lcp_tool_mlcp_contra.txt; test $? -eq 1 && grep -q ' ray pivots=0 .* redundant_rows=1' lcp_tool_mlcp_contra.txt")
 add_test(NAME lcp_tool_mlcp_rectangular COMMAND sh -c "$<TARGET_FILE:wham-lcp> ${_mlcpd}/Rectangular_mlcp.dat 2> lcp_tool_mlcp_err.txt; test $? -eq 2 && grep -q 'Rectangular_mlcp.dat:9: a rectangular MLCP (3 rows, 2 columns) is not supported' lcp_tool_mlcp_err.txt")
 
 # The processes of a run, end to end (each case on its own private LCM URL).

@@ -122,6 +122,7 @@ int main(int argc, char **argv) {
         if (repeat > 0) wham_json_number(&jw, med);
         else wham_json_null(&jw);
         wham_json_key(&jw, "backend"); wham_json_string(&jw, rep.backend_used == WHAM_LCP_BACKEND_SPARSE ? "sparse" : "dense");
+        wham_json_key(&jw, "redundant_rows"); wham_json_int(&jw, rep.redundant_rows);
         wham_json_key(&jw, "z");
         wham_json_begin_array(&jw);
         for (int k = 0; k < N && rep.outcome == WHAM_LCP_SOLVED; k++) wham_json_number(&jw, z[k]);
@@ -133,6 +134,7 @@ int main(int argc, char **argv) {
         if (p->nfree > 0) printf(" nfree=%d", p->nfree);
         printf(" %s pivots=%d residual=%.3g backend=%s", oname, rep.pivots, rep.residual,
                rep.backend_used == WHAM_LCP_BACKEND_SPARSE ? "sparse" : "dense");
+        if (rep.redundant_rows > 0) printf(" redundant_rows=%d", rep.redundant_rows);
         if (repeat > 0) printf(" us_median=%.3f (of %d)", med, repeat);
         printf("\n");
       }
