@@ -391,6 +391,31 @@ START_TEST(mlcp_singular_free_block) {
 }
 END_TEST
 
+/* A mixed LCP with an equality row that is the sum of two others: the
+ * solve that ends singular, then the reduced problem's (wham_lcp_solve's
+ * redundant-row path), dense and sparse, cold then warm. */
+START_TEST(mlcp_redundant_rows) {
+  wham_lcp_set *set;
+  char err[256];
+  ck_assert_msg(wham_lcp_set_read(WHAM_TEST_DATA "/mlcp/handmade_redundant_row.dat", &set, err, sizeof err) == WHAM_OK,
+                "%s", err);
+  const wham_lcp *p = wham_lcp_set_get(set, 0);
+  static lcp_ctx c;
+  memset(&c, 0, sizeof c);
+  c.lcp = *p;
+  c.n_max = p->n + p->nfree;
+  c.backend = WHAM_LCP_BACKEND_DENSE;
+  c.warm = 1;
+  install();
+  ck_assert_int_gt(walk("MLCP dense, redundant row", path_lcp, &c, WHAM_OK), 20);
+  c.backend = WHAM_LCP_BACKEND_SPARSE;
+  c.have_ref = 0;
+  ck_assert_int_gt(walk("MLCP sparse, redundant row", path_lcp, &c, WHAM_OK), 20);
+  uninstall();
+  wham_lcp_set_destroy(set);
+}
+END_TEST
+
 /* ---- dynamics ---- */
 
 typedef struct dyn_ctx {
@@ -616,6 +641,7 @@ int main(void) {
                {"lcp_sparse", lcp_sparse},
                {"lcp_read", lcp_read},
                {"mlcp_singular_free_block", mlcp_singular_free_block},
+               {"mlcp_redundant_rows", mlcp_redundant_rows},
                {"dynamics", dynamics},
                {"sim", sim},
                {"plan", plan},
