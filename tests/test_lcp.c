@@ -1473,7 +1473,8 @@ START_TEST(mlcp_duplicated_row) {
 }
 END_TEST
 
-/* Random monotone MLCPs (A = K K' + I/5, D = -C', B = L L' + I/10: M + M'
+/* Random monotone MLCPs (sizes nf0 1-5, n 2-10, d 1-3 dependent rows; the
+ * last 8 cases nf0 10-45, n 20-90, d 2-6) (A = K K' + I/5, D = -C', B = L L' + I/10: M + M'
  * is positive definite, so z and w are unique) with d equality rows added
  * that are random combinations of the others (some plain copies), and as
  * many free variables whose columns are combinations of the others: M =
@@ -1483,8 +1484,13 @@ END_TEST
  * = (-S_t, 1) then shows inconsistent. */
 START_TEST(mlcp_random_combination_rows) {
   rng_state = 7100 + _i;
-  int inconsistent = _i % 2;
+  int inconsistent = _i % 2, big = _i >= 48;
   int nf0 = 1 + (_i / 2) % 5, n = 2 + (_i * 7) % 9, d = 1 + (_i / 3) % 3;
+  if (big) { /* the dense back end scales the columns of the larger ones (N > 100) */
+    nf0 = 10 + 5 * (_i - 48);
+    n = 20 + 10 * (_i - 48);
+    d = 2 + (_i - 48) % 5;
+  }
   int N0 = nf0 + n, nf = nf0 + d, N = nf + n;
   double *M0 = calloc((size_t)N0 * N0, sizeof(double)), *q0 = malloc(sizeof(double) * N0);
   double *K = malloc(sizeof(double) * nf0 * nf0), *L = malloc(sizeof(double) * n * n);
@@ -1652,6 +1658,29 @@ START_TEST(mlcp_contact_loop_twice) {
 }
 END_TEST
 
+/* Dependent rows the solver leaves singular, as lcp.h says. Rows
+ * dependent, free columns not: u1 + u2 = 1 written twice and w = u1 + z
+ * (dropping the copy leaves two free variables for one equality row).
+ * Free column dependent, rows not: u appears nowhere, z = 1, w = z. The
+ * first counts its redundant row, the second has none. */
+typedef struct unsup_case {
+  const char *name;
+  int nf, n;
+  double M[9], q[3];
+  int rows;
+} unsup_case;
+
+static const unsup_case UNSUP_CASES[] = {
+  {"rows_dependent_columns_not", 2, 1, {1, 1, 0, 1, 1, 0, 1, 0, 1}, {-1, -1, 0}, 1},
+  {"free_column_nowhere", 1, 1, {0, 1, 0, 1}, {-1, 0}, 0},
+};
+
+START_TEST(mlcp_dependent_unsupported) {
+  const unsup_case *c = &UNSUP_CASES[_i];
+  redundant_ways(c->name, c->n, c->nf, c->M, c->q, WHAM_LCP_SINGULAR_BASIS, c->rows, 0, NULL);
+}
+END_TEST
+
 /* A text the reader must refuse, and the start of its message. */
 typedef struct bad_text {
   const char *text, *expect;
@@ -1765,8 +1794,9 @@ static Suite *lcp_suite(void) {
   CASE(mixed_singular_free_block, 1, 10);
   CASE(random_singular_free_block, 48, 30);
   CASE(mlcp_duplicated_row, (int)(sizeof DUP_CASES / sizeof DUP_CASES[0]), 10);
-  CASE(mlcp_random_combination_rows, 48, 30);
+  CASE(mlcp_random_combination_rows, 56, 60);
   CASE(mlcp_contact_loop_twice, 40, 60);
+  CASE(mlcp_dependent_unsupported, (int)(sizeof UNSUP_CASES / sizeof UNSUP_CASES[0]), 10);
   CASE(mlcp_bad_inputs, 1, 10);
   CASE(residual_not_finite, 1, 10);
   CASE(column_scaled_sparse, 12, 60);
