@@ -139,15 +139,16 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 ///   its norm (a zero row is dependent);
 /// - each dependent row i is y'[A C] with y its coefficients on the
 ///   independent rows R; it is consistent when |a_i - y'a_R| <=
-///   residual_tol (1 + |a_i| + sum_k |y_k a_k|). If one is not, no (u, z)
+///   residual_tol (1 + |a_i| + sum_k |y_k a_{R_k}|). If one is not, no (u, z)
 ///   satisfies the equality rows at all: the outcome is ray termination
 ///   with no ray (wham_lcp_workspace_ray gives NULL), which is what a ray
 ///   of Lemke's method tells a caller of a copositive-plus problem: there
 ///   is no solution;
 /// - when all are consistent and the free columns lose as much rank as the
-///   rows (the usual case: M symmetric on the free block, or D = -C' with A
-///   symmetric), the d dependent rows are dropped and d free variables,
-///   those whose columns are combinations of the others, are fixed at 0;
+///   rows (so whenever A is symmetric and D = C' or D = -C', as in the
+///   MLCPs of mechanics and circuits), the d dependent rows are dropped and
+///   d free variables, those whose columns are combinations of the others,
+///   are fixed at 0;
 ///   the square MLCP that remains (nfree - d free variables) is solved by
 ///   the same solver, warm-started from basis_in when given;
 /// - u is then made the minimum-norm choice among the u that give the same
