@@ -1398,6 +1398,9 @@ static void redundant_ways(const char *what, int n, int nf, const double *M, con
       continue;
     }
     if (k >= 3) ck_assert_msg(r.warm_used == 1, "%s, %s: warm start not used", what, way[k]);
+    /* the dense warm start takes the answer by elimination on the reduced
+     * problem's principal block, without a pivot */
+    if (k == 3 || k == 5) ck_assert_msg(r.pivots == 0, "%s, %s: %d pivots", what, way[k], r.pivots);
     for (int i = nf; i < N; i++) {
       double sz = 1e-8 * (1 + fabs(z0[i])), sw = 1e-8 * (1 + fabs(w0[i]));
       ck_assert_msg(fabs(z[i] - z0[i]) <= sz, "%s, %s: z_%d = %.17g, dense cold %.17g", what, way[k], i - nf, z[i],
