@@ -428,7 +428,9 @@ static void bench_mlcp_files(int reps) {
                                 "RLCD_mlcp.dat",    "deltasigma_mlcp.dat",    "deudeu_mlcp.dat",
                                 "diodeBridge20_mlcp.dat", "diodeBridge40_mlcp.dat", "diodeBridge_mlcp.dat",
                                 "m2n1_mlcp.dat",    "m3n2_mlcp.dat",          "relay2_mlcp.dat",
-                                "relay3_mlcp.dat"};
+                                "relay3_mlcp.dat",
+                                /* hand-made: a row the sum of two others, and contradicting them */
+                                "handmade_redundant_row.dat", "handmade_contradicting_rows.dat"};
   for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
     char path[512];
     wham_lcp_set *set = read_data_set("mlcp", files[f], path, sizeof path);
