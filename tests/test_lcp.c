@@ -1435,30 +1435,36 @@ static int equality_certificate(int n, int nf, const double *M, const double *q,
  * l1, l2), rows 2v - l1 - l2 - z - 1 = 0, v - 1 = 0 twice, and w = v + z -
  * 3. So v = 1, w = z - 2 forces z = 2, w = 0, and l1 + l2 = -1, whose
  * minimum-norm choice is l1 = l2 = -1/2. With the copy's constant changed
- * (v - 1.5 = 0) the rows contradict each other: (0, 1, -1) proves it. */
+ * (v - 1.5 = 0) the rows contradict each other: (0, 1, -1) proves it. The
+ * copy may be written times s2, constant included. */
 typedef struct dup_case {
   const char *name;
   double q2;
+  double s2; /* the copy written times s2 (its constant too) */
   wham_lcp_outcome outcome;
 } dup_case;
 
 static const dup_case DUP_CASES[] = {
-  {"duplicated_row_consistent", -1.0, WHAM_LCP_SOLVED},
-  {"duplicated_row_inconsistent", -1.5, WHAM_LCP_RAY_TERMINATION},
-  {"duplicated_row_off_by_rounding", -1.0 - 1e-13, WHAM_LCP_SOLVED},
+  {"duplicated_row_consistent", -1.0, 1.0, WHAM_LCP_SOLVED},
+  {"duplicated_row_inconsistent", -1.5, 1.0, WHAM_LCP_RAY_TERMINATION},
+  {"duplicated_row_off_by_rounding", -1.0 - 1e-13, 1.0, WHAM_LCP_SOLVED},
+  /* squares of such entries overflow: the rank search scales each row */
+  {"duplicated_row_times_1e180", -1.0, 1e180, WHAM_LCP_SOLVED},
+  {"duplicated_row_times_1e180_inconsistent", -1.5, 1e180, WHAM_LCP_RAY_TERMINATION},
 };
 
 START_TEST(mlcp_duplicated_row) {
   const dup_case *c = &DUP_CASES[_i];
-  const double M[16] = {2, -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
-  double q[4] = {-1, -1, c->q2, -3}, z[4];
+  double M[16] = {2, -1, -1, -1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
+  M[8] = c->s2;
+  double q[4] = {-1, -1, c->q2 * c->s2, -3}, z[4];
   redundant_ways(c->name, 1, 3, M, q, c->outcome, 1, c->outcome != WHAM_LCP_SOLVED, z);
   if (c->outcome == WHAM_LCP_SOLVED) {
     const double expect[4] = {1.0, -0.5, -0.5, 2.0};
     for (int i = 0; i < 4; i++)
       ck_assert_msg(fabs(z[i] - expect[i]) < 1e-12, "%s: x_%d = %.17g, expected %g", c->name, i, z[i], expect[i]);
     /* the blocks give the same minimum-norm u */
-    const double A[9] = {2, -1, -1, 1, 0, 0, 1, 0, 0}, Cb[3] = {-1, 0, 0}, D[3] = {1, 0, 0}, B[1] = {1};
+    const double A[9] = {2, -1, -1, 1, 0, 0, c->s2, 0, 0}, Cb[3] = {-1, 0, 0}, D[3] = {1, 0, 0}, B[1] = {1};
     wham_mlcp mb = {3, 1, A, Cb, D, B, q, q + 3};
     wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
     double u[3], zz[1], w[1];
@@ -1470,7 +1476,7 @@ START_TEST(mlcp_duplicated_row) {
     ck_assert_double_eq_tol(w[0], 0.0, 1e-12);
     wham_lcp_workspace_destroy(ws);
   } else {
-    const double y[3] = {0, 1, -1};
+    const double y[3] = {0, 1, -1 / c->s2};
     ck_assert(equality_certificate(1, 3, M, q, y));
   }
 }

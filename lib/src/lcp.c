@@ -2201,15 +2201,22 @@ wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham
  * step takes the column whose part outside the span of the columns taken
  * is largest against its own norm, and the factorization stops when that
  * is at most tol (every column left depends on those taken; a zero column
- * does). perm receives the columns' order (X's columns are permuted
+ * does). The columns are first scaled by powers of two to a largest
+ * magnitude in [1, 2) (scale: k doubles; no square over- or underflows).
+ * perm receives the columns' order (X's columns and scale are permuted
  * alike); X holds R on and above its diagonal, R11 in its first r columns
  * and R12 beside it, and zeros below. Returns the rank r. nrm0: k doubles,
  * work: m doubles. */
-static int qr_pivoted(double *X, int m, int k, double tol, int *perm, double *nrm0, double *work) {
+static int qr_pivoted(double *X, int m, int k, double tol, int *perm, double *scale, double *nrm0, double *work) {
   for (int c = 0; c < k; c++) {
-    const double *x = X + (size_t)c * m;
-    double s = 0;
-    for (int i = 0; i < m; i++) s += x[i] * x[i];
+    double *x = X + (size_t)c * m;
+    double mx = 0, s = 0;
+    for (int i = 0; i < m; i++) mx = dmax(mx, fabs(x[i]));
+    scale[c] = mx > 0 ? ldexp(1.0, -ilogb(mx)) : 1.0;
+    for (int i = 0; i < m; i++) {
+      x[i] *= scale[c];
+      s += x[i] * x[i];
+    }
     perm[c] = c;
     nrm0[c] = sqrt(s);
   }
@@ -2238,6 +2245,9 @@ static int qr_pivoted(double *X, int m, int k, double tol, int *perm, double *nr
       double t = nrm0[r];
       nrm0[r] = nrm0[best];
       nrm0[best] = t;
+      t = scale[r];
+      scale[r] = scale[best];
+      scale[best] = t;
       int pi = perm[r];
       perm[r] = perm[best];
       perm[best] = pi;
@@ -2265,15 +2275,18 @@ static int qr_pivoted(double *X, int m, int k, double tol, int *perm, double *nr
   return r;
 }
 
-/* b = R11^-1 (column c of X)[0..r): the coefficients of a dependent column
- * on the columns taken (R11 upper triangular, leading dimension m). */
-static void qr_coefficients(const double *X, int m, int r, int c, double *b) {
+/* The coefficients b of the dependent column c (after qr_pivoted) on the
+ * columns taken, in the columns' own units: R11 b' = (column c)[0..r)
+ * (R11 upper triangular, leading dimension m), b_k = b'_k scale_k /
+ * scale_c. */
+static void qr_coefficients(const double *X, int m, int r, int c, const double *scale, double *b) {
   const double *y = X + (size_t)c * m;
   for (int k = r - 1; k >= 0; k--) {
     double s = y[k];
     for (int l = k + 1; l < r; l++) s -= X[(size_t)l * m + k] * b[l];
     b[k] = s / X[(size_t)k * m + k];
   }
+  for (int k = 0; k < r; k++) b[k] *= scale[k] / scale[c];
 }
 
 /* w = M z + q on the column-major N x N M, and the worst row residual
@@ -2324,7 +2337,7 @@ static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const doub
   *st = WHAM_OK;
   if (nf <= 0 || N > ws->dense_cap || (double)N * nf * nf > 4e9) return 0;
   size_t NN = (size_t)N * N;
-  double *M0 = wham_malloc(sizeof *M0 * (2 * NN + (size_t)N * nf + (size_t)nf * nf + 9 * (size_t)N + 4));
+  double *M0 = wham_malloc(sizeof *M0 * (2 * NN + (size_t)N * nf + (size_t)nf * nf + 10 * (size_t)N + 4));
   int *iw = wham_malloc(sizeof *iw * (4 * (size_t)N + (size_t)n + 4));
   if (!M0 || !iw) {
     wham_free(M0);
@@ -2334,7 +2347,7 @@ static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const doub
   }
   double *X = M0 + NN, *Mr = X + (size_t)N * nf, *Qn = Mr + NN, *q0 = Qn + (size_t)nf * nf;
   double *work = q0 + N, *nrm0 = work + N, *coef = nrm0 + N, *qr = coef + N, *zr = qr + N, *wr = zr + N;
-  double *u0 = wr + N, *absr = u0 + N;
+  double *u0 = wr + N, *absr = u0 + N, *cs = absr + N;
   int *prow = iw, *pcol = prow + N, *rowmap = pcol + N, *colmap = rowmap + N, *basis_r = colmap + N;
   int *Rp = NULL, *Ri = NULL;
   double *Rx = NULL;
@@ -2355,13 +2368,13 @@ static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const doub
   /* the equality rows as the columns of X (N x nf) */
   for (int i = 0; i < nf; i++)
     for (int j = 0; j < N; j++) X[(size_t)i * N + j] = M0[(size_t)j * N + i];
-  int r = qr_pivoted(X, N, nf, REDUNDANT_TOL, prow, nrm0, work), d = nf - r;
+  int r = qr_pivoted(X, N, nf, REDUNDANT_TOL, prow, cs, nrm0, work), d = nf - r;
   if (d == 0) goto done;
   rep->redundant_rows = d;
   /* each dependent row is y' times the rows taken: its constant must be y'a */
   int consistent = 1;
   for (int t = r; t < nf && consistent; t++) {
-    qr_coefficients(X, N, r, t, coef);
+    qr_coefficients(X, N, r, t, cs, coef);
     double g = q0[prow[t]], s = fabs(q0[prow[t]]);
     for (int k = 0; k < r; k++) {
       g -= coef[k] * q0[prow[k]];
@@ -2379,11 +2392,11 @@ static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const doub
   }
   /* the free columns [A; D]: as many must depend on the others */
   memcpy(X, M0, sizeof *X * (size_t)N * nf);
-  if (qr_pivoted(X, N, nf, REDUNDANT_TOL, pcol, nrm0, work) != r) goto done;
+  if (qr_pivoted(X, N, nf, REDUNDANT_TOL, pcol, cs, nrm0, work) != r) goto done;
   /* an orthonormal basis Qn (nf x d) of their null space, for the minimum-norm u */
   for (int t = 0; t < d; t++) {
     double *x = Qn + (size_t)t * nf;
-    qr_coefficients(X, N, r, r + t, coef);
+    qr_coefficients(X, N, r, r + t, cs, coef);
     memset(x, 0, sizeof *x * (size_t)nf);
     x[pcol[r + t]] = 1.0;
     for (int k = 0; k < r; k++) x[pcol[k]] = -coef[k];

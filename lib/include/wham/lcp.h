@@ -161,7 +161,7 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 /// rep->redundant_rows counts the dependent rows found (also when the
 /// outcome stays singular: the free columns lost a different rank, or the
 /// reduced problem failed). This path needs N <= 1024 and allocates
-/// through wham_malloc (2 N^2 + nfree (N + nfree) + 9 N doubles, and a
+/// through wham_malloc (2 N^2 + nfree (N + nfree) + 10 N doubles, and a
 /// compressed copy of the reduced matrix for the sparse back end), unlike
 /// the rest of a dense solve.
 /// Still singular: free columns dependent while the rows are not (a free
