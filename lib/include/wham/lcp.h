@@ -133,10 +133,11 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 /// others), the solve that ended singular is followed by this, and only
 /// then (an ordinary LCP or MLCP never runs it):
 /// - the rank of the rows [A C] and of the free columns [A; D] is found by
-///   Householder QR with column pivoting, each step taking the row (column)
-///   whose part outside the span of those taken is largest against its own
-///   norm; a row (column) is dependent when that part is at most 1e-10 of
-///   its norm (a zero row is dependent);
+///   Householder QR with column pivoting (each row or column first scaled
+///   by a power of two to a largest entry in [1, 2)), each step taking the
+///   row (column) whose part outside the span of those taken is largest
+///   against its own norm; a row (column) is dependent when that part is
+///   at most 1e-10 of its norm (a zero row is dependent);
 /// - each dependent row i is y'[A C] with y its coefficients on the
 ///   independent rows R; it is consistent when |a_i - y'a_R| <=
 ///   residual_tol (1 + |a_i| + sum_k |y_k a_{R_k}|). If one is not, no (u, z)
@@ -164,9 +165,11 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 /// through wham_malloc (2 N^2 + nfree (N + nfree) + 10 N doubles, and a
 /// compressed copy of the reduced matrix for the sparse back end), unlike
 /// the rest of a dense solve.
-/// Still singular: free columns dependent while the rows are not (a free
-/// variable that no row sees), and rows dependent while the free columns
-/// are not (a rectangular problem in disguise).
+/// Still singular, both rectangular problems in disguise: free columns
+/// dependent while the rows are not (a free variable that no row sees:
+/// fixing it leaves more equality rows than free variables), and rows
+/// dependent while the free columns are not (dropping them leaves more free
+/// variables than equality rows).
 wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
                            const int *basis_in, double *z, double *w, int *basis_out,
                            wham_lcp_report *rep);
