@@ -1,7 +1,8 @@
 /* LCP solver: known answers, random P and positive definite matrices,
  * frictional contact LCPs, degenerate and exponential families, ray
  * termination with an independent infeasibility check, the Siconos
- * instances, bad inputs, mixed LCPs, back-end agreement and warm starts.
+ * instances, bad inputs, mixed LCPs (redundant and contradicting equality
+ * rows too), back-end agreement and warm starts.
  *
  * Every answer is checked by check_answer(), which recomputes w = M z + q in
  * long double from the problem data and shares no code with the solver. */
