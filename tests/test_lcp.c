@@ -914,7 +914,9 @@ START_TEST(bad_inputs) {
                * z basic beside u, where the equality row forces z = -1 < 0:
                * no solution, a ray (settled by enumeration, n = 1); with the
                * equality row all zero (0 = 1) every basis holding u is
-               * singular */
+               * singular, and the row contradicts itself: no solution, a ray
+               * with no ray vector; as 0 = 0 the row is redundant, but u's
+               * column is not, so the solve stays singular */
       double A[1] = {0}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
       wham_mlcp m = {1, 1, A, C, D, B, a, b};
       ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
@@ -922,7 +924,14 @@ START_TEST(bad_inputs) {
       double C0[1] = {0};
       m.C = C0;
       ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
-      ck_assert_int_eq(r.outcome, WHAM_LCP_SINGULAR_BASIS); break; }
+      ck_assert_int_eq(r.outcome, WHAM_LCP_RAY_TERMINATION);
+      ck_assert_int_eq(r.redundant_rows, 1);
+      ck_assert_ptr_null(wham_lcp_workspace_ray(ws, NULL));
+      double a0[1] = {0};
+      m.a = a0;
+      ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
+      ck_assert_int_eq(r.outcome, WHAM_LCP_SINGULAR_BASIS);
+      ck_assert_int_eq(r.redundant_rows, 1); break; }
     case 9: { double An[1] = {NAN}, C[1] = {1}, D[1] = {1}, B[1] = {1}, a[1] = {1}, b[1] = {-1}, u[1];
       wham_mlcp m = {1, 1, An, C, D, B, a, b};
       ck_assert_int_eq(wham_mlcp_solve(ws, &m, NULL, NULL, u, z, w, NULL, &r), WHAM_OK);
