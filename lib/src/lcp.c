@@ -97,8 +97,10 @@
  * multiply-add), so the results are the same bits on every machine. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
 #define WIDE_CLONES __attribute__((target_clones("avx2", "default"), noinline))
+#define PIVOT_INLINE __attribute__((always_inline)) inline
 #else
 #define WIDE_CLONES
+#define PIVOT_INLINE inline
 #endif
 
 WIDE_CLONES static void wide_axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
@@ -810,11 +812,47 @@ static int lex_cmp(const double *a, double ca, const double *b, double cb, int N
   return 0;
 }
 
+/* lex_cmp of rows p and b of the dense B^-1, read in place (its column k
+ * at Binv + k N): the same arithmetic, without copying the rows out. */
+static int lex_cmp_dense(const double *Bi, int p, double ca, int b, double cb, int N) {
+  double ia = 1.0 / ca, ib = 1.0 / cb;
+  double s0 = 0, s1 = 0;
+  for (int k = 0; k < N; k++) {
+    s0 = dmax(s0, fabs(Bi[(size_t)k * N + p]));
+    s1 = dmax(s1, fabs(Bi[(size_t)k * N + b]));
+  }
+  double tol = 1e-11 * dmax(s0 * ia, s1 * ib);
+  for (int k = 0; k < N; k++) {
+    double x = Bi[(size_t)k * N + p] * ia, y = Bi[(size_t)k * N + b] * ib;
+    if (x < y - tol) return -1;
+    if (x > y + tol) return 1;
+  }
+  return 0;
+}
+
 /* Among candidate positions cand[0..nc) pick the lexicographic minimum of
  * (B^-1)_p / scale_p, where scale_p = |col_p|. */
 static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
   int N = ws->P->N;
   int best = cand[0];
+  if (!ws->sparse) {
+    const double *Bi = ws->Binv;
+    if (ws->n_nonunit == 0) {
+      /* B^-1 = I: the rows are e_p / |col_p|, and of two (p > b) the one
+       * with the later unit entry is the smaller unless |col_p| is so far
+       * below |col_b| that lex_cmp's tolerance hides e_b's entry */
+      for (int t = 1; t < nc; t++) {
+        double ia = 1.0 / fabs(col[cand[t]]), ib = 1.0 / fabs(col[best]);
+        if (0.0 < ib - 1e-11 * dmax(ia, ib)) best = cand[t];
+      }
+      return best;
+    }
+    for (int t = 1; t < nc; t++) {
+      int p = cand[t];
+      if (lex_cmp_dense(Bi, p, fabs(col[p]), best, fabs(col[best]), N) < 0) best = p;
+    }
+    return best;
+  }
   basis_row(ws, best, ws->row1);
   for (int t = 1; t < nc; t++) {
     int p = cand[t];
@@ -831,10 +869,11 @@ static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const doubl
 HOT_ALIGN static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
   int N = ws->P->N;
   double t = ws->xB[r] / col[r];
-  double *x = ws->xB;
+  double *restrict x = ws->xB;
   /* values within rounding of zero are degenerate zeros: make them exact so
    * that ties are seen as ties and the lexicographic rule decides them */
   double snap = ws->snap;
+#pragma omp simd
   for (int p = 0; p < N; p++) {
     double y = x[p] - t * col[p];
     x[p] = fabs(y) <= snap ? 0.0 : y;
