@@ -220,7 +220,7 @@ wham_lcp_options wham_lcp_options_default(void) {
   o.zero_tol = 1e-11;
   o.residual_tol = 1e-9;
   o.backend = WHAM_LCP_BACKEND_AUTO;
-  o.refactor_every = 100;
+  o.refactor_every = 0;
   o.dense_max = DENSE_MAX;
   o.warm_fallback_cold = 1;
   o.ray_retries = 2;
@@ -1713,7 +1713,14 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->perturbed = 0;
   ws->refactors = 0;
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
-  ws->refactor_every = opt->refactor_every > 0 ? opt->refactor_every : 100;
+  /* The dense back end's refactorization costs about k^3 flops for k basic
+   * z (an LU of their block, its inverse and the rows below it) where a
+   * pivot's update costs k N: every 100 pivots at n = 160 it took half of a
+   * solve. Its explicit inverse is refactored every N pivots instead, which
+   * keeps that share under a quarter; an answer is checked and refined in
+   * any case, and a ray is confirmed on a fresh factorization. */
+  if (opt->refactor_every > 0) ws->refactor_every = opt->refactor_every;
+  else ws->refactor_every = sparse || N < 100 ? 100 : N;
   ws->eta.count = 0;
   double qm[4] = {1.0, 1.0, 1.0, 1.0};
   int i4 = 0;
