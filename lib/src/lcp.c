@@ -97,6 +97,7 @@
  * multiply-add), so the results are the same bits on every machine. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
 #define WIDE_CLONES __attribute__((target_clones("avx2", "default"), noinline))
+/* the pivoting's steps inline into lemke_run (3-9 % off a cold solve at n = 16) */
 #define PIVOT_INLINE __attribute__((always_inline)) inline
 #else
 #define WIDE_CLONES
@@ -685,7 +686,7 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
 }
 
 /* col = B^-1 a_v */
-HOT_ALIGN static void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
+static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const prob *P = ws->P;
   int N = P->N;
   if (ws->sparse) {
@@ -759,7 +760,7 @@ static const double *basis_row(wham_lcp_workspace *ws, int p, double *buf) {
 }
 
 /* Replace the basic variable at position r; col = B^-1 a_entering. */
-static int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
+static PIVOT_INLINE int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
   int N = ws->P->N;
   ws->since_refactor++;
   if (ws->sparse) return sparse_push_eta(ws, r, col);
@@ -814,7 +815,7 @@ static int lex_cmp(const double *a, double ca, const double *b, double cb, int N
 
 /* lex_cmp of rows p and b of the dense B^-1, read in place (its column k
  * at Binv + k N): the same arithmetic, without copying the rows out. */
-static int lex_cmp_dense(const double *Bi, int p, double ca, int b, double cb, int N) {
+static PIVOT_INLINE int lex_cmp_dense(const double *Bi, int p, double ca, int b, double cb, int N) {
   double ia = 1.0 / ca, ib = 1.0 / cb;
   double s0 = 0, s1 = 0;
   for (int k = 0; k < N; k++) {
@@ -832,7 +833,7 @@ static int lex_cmp_dense(const double *Bi, int p, double ca, int b, double cb, i
 
 /* Among candidate positions cand[0..nc) pick the lexicographic minimum of
  * (B^-1)_p / scale_p, where scale_p = |col_p|. */
-static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
+static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
   int N = ws->P->N;
   int best = cand[0];
   if (!ws->sparse) {
@@ -866,7 +867,7 @@ static int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const doubl
 }
 
 /* Pivot the entering variable v in at position r with column col. */
-HOT_ALIGN static int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
+static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
   int N = ws->P->N;
   double t = ws->xB[r] / col[r];
   double *restrict x = ws->xB;
