@@ -806,6 +806,45 @@ START_TEST(dense_refactor_often) {
 }
 END_TEST
 
+/* The dense back end's automatic schedule refactors every max(100, N)
+ * pivots (its refactorization costs about as much as N updates): stacks and
+ * chains of 7, 9, 11 and 8, 10, 12 boxes (n = 112-192, 100-200 pivots) solved as often as
+ * with a refactorization every 100 pivots and every 20, the same outcome,
+ * pivots within a few, and a right answer each time. */
+START_TEST(dense_refactor_schedule) {
+  lcpgen_problem g;
+  int K = 7 + _i % 6, seed = _i / 6;
+  ck_assert_int_eq((_i % 2 ? lcpgen_chain : lcpgen_stack)((uint64_t)seed, K, &g), 0);
+  int n = g.n;
+  double *z = malloc(sizeof *z * (size_t)n);
+  ck_assert(z);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp p = {n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_options o = wham_lcp_options_default();
+  ck_assert_int_eq(o.refactor_every, 0);
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  int every[3] = {0, 100, 20};
+  wham_lcp_report r[3];
+  for (int k = 0; k < 3; k++) {
+    o.refactor_every = every[k];
+    ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r[k]), WHAM_OK);
+    ck_assert_msg(r[k].outcome == WHAM_LCP_SOLVED, "case %d: every %d: %s", _i, every[k],
+                  wham_lcp_outcome_name(r[k].outcome));
+    double v = check_answer_csc(n, g.Mp, g.Mi, g.Mx, g.q, z);
+    ck_assert_msg(v < 1e-9, "case %d: every %d: answer violates the LCP by %g", _i, every[k], v);
+    int period = every[k] ? every[k] : (n < 100 ? 100 : n);
+    /* a refactorization after every period pivots but the first and the
+     * last, and one more for a refinement */
+    ck_assert_int_ge(r[k].refactorizations, (r[k].pivots - 2) / period);
+    ck_assert_int_le(r[k].refactorizations, r[k].pivots / period + (r[k].refined ? 1 : 0));
+  }
+  ck_assert_int_le(abs(r[0].pivots - r[1].pivots), 5);
+  wham_lcp_workspace_destroy(ws);
+  free(z);
+  lcpgen_free(&g);
+}
+END_TEST
+
 /* A step of Siconos' granular flow onto a wall (2020 contacts, n = 8080):
  * the pivoting drifts on it (factored afresh, hundreds of the basic values
  * it carried as zeros are near -1e-8), and the answer is polished on the
@@ -1442,6 +1481,7 @@ static Suite *lcp_suite(void) {
   CASE(column_scaled_sparse, 12, 60);
   CASE(column_scaled_dense, 24, 60);
   CASE(dense_refactor_often, 40, 30);
+  CASE(dense_refactor_schedule, 24, 60);
   CASE(granular_flow_step, 1, 600);
   CASE(tall_stack_rounded_zero_pivot, (int)(sizeof TALL_STACKS / sizeof TALL_STACKS[0]), 60);
   CASE(bad_inputs, 10, 10);
