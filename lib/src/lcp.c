@@ -1717,9 +1717,10 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   /* The dense back end's refactorization costs about k^3 flops for k basic
    * z (an LU of their block, its inverse and the rows below it) where a
    * pivot's update costs k N: every 100 pivots at n = 160 it took half of a
-   * solve. Its explicit inverse is refactored every N pivots instead, which
-   * keeps that share under a quarter; an answer is checked and refined in
-   * any case, and a ray is confirmed on a fresh factorization. */
+   * solve (one refactorization, about 90 updates' worth of instructions).
+   * Its explicit inverse is refactored every N pivots instead; an answer is
+   * checked and refined in any case, and a ray is confirmed on a fresh
+   * factorization. */
   if (opt->refactor_every > 0) ws->refactor_every = opt->refactor_every;
   else ws->refactor_every = sparse || N < 100 ? 100 : N;
   ws->eta.count = 0;
