@@ -345,8 +345,8 @@ static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
   }
 }
 
-/* w = M z + q, and (sparse M only; NULL for dense) absrow_i = sum_j
- * |M_ij z_j| + |q_i| (for the tolerance). */
+/* w = M z + q, and absrow_i = sum_j |M_ij z_j| + |q_i| (for the tolerance;
+ * required for compressed columns, NULL allowed for a dense M). */
 static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
   int N = P->N;
   memcpy(w, P->q, sizeof *w * (size_t)N);
@@ -358,6 +358,8 @@ static void prob_matvec(const prob *P, const double *z, double *w, double *absro
     if (P->Mc) {
       const double *m = P->Mc + (size_t)j * N;
       for (int i = 0; i < N; i++) w[i] += m[i] * zj;
+      if (absrow)
+        for (int i = 0; i < N; i++) absrow[i] += fabs(m[i] * zj);
     } else {
       for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) {
         w[P->Mi[k]] += P->Mx[k] * zj;
@@ -2341,19 +2343,8 @@ static void qr_coefficients(const double *X, int m, int r, int c, const double *
  * against 1 + |q_i| + sum_j |M_ij z_j| (the test of extract), NaN and
  * infinite values counting as infinitely wrong. abs: N doubles. */
 static double full_check(const double *M, const double *q, int N, int nf, const double *z, double *w, double *abs) {
-  for (int i = 0; i < N; i++) {
-    w[i] = q[i];
-    abs[i] = fabs(q[i]);
-  }
-  for (int j = 0; j < N; j++) {
-    double zj = z[j];
-    if (zj == 0.0) continue;
-    const double *m = M + (size_t)j * N;
-    for (int i = 0; i < N; i++) {
-      w[i] += m[i] * zj;
-      abs[i] += fabs(m[i] * zj);
-    }
-  }
+  prob P = {N, nf, N - nf, M, NULL, NULL, NULL, q};
+  prob_matvec(&P, z, w, abs);
   double rel = 0;
   for (int i = 0; i < N; i++) {
     double ri = row_residual(i, nf, z[i], w[i]) / (1.0 + abs[i]);
