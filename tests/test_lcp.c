@@ -1300,24 +1300,15 @@ START_TEST(residual_not_finite) {
 }
 END_TEST
 
-/* Random monotone mixed LCPs whose free block is singular, built like a
- * circuit's: A = K K' of rank r < nf (positive semidefinite), C random, D =
- * -C', B = L L' + I/10, so M + M' = [2A 0; 0 2B] is positive semidefinite;
- * M's free columns [A; -C'] are independent (C' is one to one on A's null
- * space when m >= nf), but the cold start's basis [A 0; D I] is singular.
- * q comes from a chosen answer (u*, z*, w*), z* and w* complementary, so a
- * solution exists, and Lemke on a monotone problem ends on one. */
-START_TEST(random_singular_free_block) {
-  rng_state = 5000 + _i;
-  int nf = 2 + _i % 6, m = nf + (_i / 6) % 6, N = nf + m;
-  int r = 1 + _i % (nf - 1); /* rank of A, below nf */
-  double *K = malloc(sizeof(double) * nf * r), *L = malloc(sizeof(double) * m * m);
-  double *M = calloc((size_t)N * N, sizeof(double)), *q = malloc(sizeof(double) * N), *x = malloc(sizeof(double) * N);
-  for (int k = 0; k < nf * r; k++) K[k] = urand(-1, 1);
-  for (int k = 0; k < m * m; k++) L[k] = urand(-1, 1);
+/* The row-major N x N M (N = nf + m) of a monotone mixed LCP built like a
+ * circuit's: A = K K' + a0 I (K nf x r), C random (drawn here), D = -C',
+ * B = L L' + I/10 (L m x m), so that M + M' = [2A 0; 0 2B] is positive
+ * semidefinite. */
+static void monotone_mlcp(double *M, int nf, int m, const double *K, int r, double a0, const double *L) {
+  int N = nf + m;
   for (int i = 0; i < nf; i++)
     for (int j = 0; j < nf; j++) {
-      double v = 0;
+      double v = i == j ? a0 : 0.0;
       for (int k = 0; k < r; k++) v += K[i * r + k] * K[j * r + k];
       M[i * N + j] = v;
     }
@@ -1333,6 +1324,24 @@ START_TEST(random_singular_free_block) {
       for (int k = 0; k < m; k++) v += L[i * m + k] * L[j * m + k];
       M[(nf + i) * N + nf + j] = v;
     }
+}
+
+/* Random monotone mixed LCPs whose free block is singular, built like a
+ * circuit's: A = K K' of rank r < nf (positive semidefinite), C random, D =
+ * -C', B = L L' + I/10, so M + M' = [2A 0; 0 2B] is positive semidefinite;
+ * M's free columns [A; -C'] are independent (C' is one to one on A's null
+ * space when m >= nf), but the cold start's basis [A 0; D I] is singular.
+ * q comes from a chosen answer (u*, z*, w*), z* and w* complementary, so a
+ * solution exists, and Lemke on a monotone problem ends on one. */
+START_TEST(random_singular_free_block) {
+  rng_state = 5000 + _i;
+  int nf = 2 + _i % 6, m = nf + (_i / 6) % 6, N = nf + m;
+  int r = 1 + _i % (nf - 1); /* rank of A, below nf */
+  double *K = malloc(sizeof(double) * nf * r), *L = malloc(sizeof(double) * m * m);
+  double *M = calloc((size_t)N * N, sizeof(double)), *q = malloc(sizeof(double) * N), *x = malloc(sizeof(double) * N);
+  for (int k = 0; k < nf * r; k++) K[k] = urand(-1, 1);
+  for (int k = 0; k < m * m; k++) L[k] = urand(-1, 1);
+  monotone_mlcp(M, nf, m, K, r, 0.0, L);
   /* the free block really is singular: its rank, by elimination here */
   {
     double A[64];
@@ -1554,24 +1563,7 @@ START_TEST(mlcp_random_combination_rows) {
   double *K = malloc(sizeof(double) * nf0 * nf0), *L = malloc(sizeof(double) * n * n);
   for (int k = 0; k < nf0 * nf0; k++) K[k] = urand(-1, 1);
   for (int k = 0; k < n * n; k++) L[k] = urand(-1, 1);
-  for (int i = 0; i < nf0; i++)
-    for (int j = 0; j < nf0; j++) {
-      double v = i == j ? 0.2 : 0.0;
-      for (int k = 0; k < nf0; k++) v += K[i * nf0 + k] * K[j * nf0 + k];
-      M0[i * N0 + j] = v;
-    }
-  for (int i = 0; i < nf0; i++)
-    for (int j = 0; j < n; j++) {
-      double cv = urand(-1, 1);
-      M0[i * N0 + nf0 + j] = cv;
-      M0[(nf0 + j) * N0 + i] = -cv;
-    }
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++) {
-      double v = i == j ? 0.1 : 0.0;
-      for (int k = 0; k < n; k++) v += L[i * n + k] * L[j * n + k];
-      M0[(nf0 + i) * N0 + nf0 + j] = v;
-    }
+  monotone_mlcp(M0, nf0, n, K, nf0, 0.2, L);
   for (int i = 0; i < N0; i++) q0[i] = urand(-2, 2);
   /* S (nf0 x d) for the rows, T (nf0 x d) for the columns: a copy of one
    * row (column) for the first added one of every third case, else random */
