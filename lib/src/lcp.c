@@ -1335,50 +1335,95 @@ static int mixed_start(wham_lcp_workspace *ws) {
   if ((double)nf * nf * nf * (nf > 8 ? 8 : nf) > 2e9) return 1;
   int *T = ws->cand, nt = nf;
   for (int i = 0; i < nf; i++) T[i] = i;
-  double *X, *Y, *c = ws->row2;
+  double *X, *Y, *c = ws->row2, *rowp = ws->row1;
   int rank = principal_null(ws, T, nt, &X, &Y);
   int def = rank < 0 ? 1 : nf - rank;
+  /* The null spaces follow the block as it grows: with a column c outside
+   * the range of G and a row r' outside its row space, [G c; r' m] has rank
+   * two more, its right null vectors are [x; 0] for the x of G's with
+   * r' x = 0 and its left ones [y; 0] for y' c = 0, so one elimination among
+   * the vectors (O(t d)) replaces an elimination of the block (O(t^3)).
+   * They are kept in ws->LU, stride ld = nf + def, the most rows the block
+   * can reach: 2 ld def <= N^2 since def <= min(nf, n). */
+  if (rank < 0 || def > n) { /* no room, or more than the complementarity rows could mend */
+    dense_pattern_reset(ws, N);
+    return 1;
+  }
+  int ld = nf + def;
+  double *Xs = ws->LU, *Ys = Xs + (size_t)ld * def;
+  for (int j = 0; j < def; j++) {
+    memcpy(Xs + (size_t)j * ld, X + (size_t)j * nt, sizeof *Xs * (size_t)nt);
+    memcpy(Ys + (size_t)j * ld, Y + (size_t)j * nt, sizeof *Ys * (size_t)nt);
+  }
+  double *ry = ws->rat, *rx = ws->tmp; /* y_j' c and r' x_j */
   /* a row p lowers the deficiency when its column M[T, p] leaves the
    * block's range and its row M[p, T] its row space: some left null
    * vector sees the column, some right one the row */
-  for (int p = nf; p < N && def > 0 && rank >= 0; p++) {
+  for (int p = nf; p < N && def > 0; p++) {
     var_column(ws, p + n, c); /* the basis column of z_p: -M[:, p] */
-    int col_out = 0, row_out = 0;
-    for (int j = 0; j < def && !col_out; j++) {
-      const double *y = Y + (size_t)j * nt;
-      double s = 0, a = 0;
+    int col_out = 0, row_out = 0, jy = -1, jx = -1;
+    double by = 0, bx = 0;
+    for (int j = 0; j < def; j++) {
+      const double *y = Ys + (size_t)j * ld;
+      double sum = 0, a = 0;
       for (int k = 0; k < nt; k++) {
-        s += y[k] * c[T[k]];
+        sum += y[k] * c[T[k]];
         a += fabs(y[k] * c[T[k]]);
       }
-      col_out = fabs(s) > 1e-10 * a && a > 0;
-    }
-    for (int j = 0; j < def && col_out && !row_out; j++) {
-      const double *x = X + (size_t)j * nt;
-      double s = 0, a = 0;
-      for (int k = 0; k < nt; k++) {
-        /* M[p, T[k]]: the basis column of T[k]'s variable, entry p */
-        int row = T[k];
-        int mc = var_mcol(P, row < nf ? row : row + n);
-        double m = 0;
-        if (P->Mc) m = P->Mc[(size_t)mc * N + p];
-        else
-          for (int q = P->Mp[mc]; q < P->Mp[mc + 1]; q++)
-            if (P->Mi[q] == p) m = P->Mx[q];
-        s += m * x[k];
-        a += fabs(m * x[k]);
+      ry[j] = sum;
+      if (fabs(sum) > 1e-10 * a && a > 0) {
+        col_out = 1;
+        if (fabs(sum) > by) { by = fabs(sum); jy = j; }
       }
-      row_out = fabs(s) > 1e-10 * a && a > 0;
     }
-    if (col_out && row_out) {
-      T[nt++] = p;
-      rank = principal_null(ws, T, nt, &X, &Y);
-      if (rank < 0) break;
-      def = nt - rank;
+    if (!col_out) continue;
+    for (int k = 0; k < nt; k++) {
+      /* M[p, T[k]]: the basis column of T[k]'s variable, entry p */
+      int row = T[k];
+      int mc = var_mcol(P, row < nf ? row : row + n);
+      double m = 0;
+      if (P->Mc) m = P->Mc[(size_t)mc * N + p];
+      else
+        for (int q = P->Mp[mc]; q < P->Mp[mc + 1]; q++)
+          if (P->Mi[q] == p) m = P->Mx[q];
+      rowp[k] = m;
+    }
+    for (int j = 0; j < def; j++) {
+      const double *x = Xs + (size_t)j * ld;
+      double sum = 0, a = 0;
+      for (int k = 0; k < nt; k++) {
+        sum += rowp[k] * x[k];
+        a += fabs(rowp[k] * x[k]);
+      }
+      rx[j] = sum;
+      if (fabs(sum) > 1e-10 * a && a > 0) {
+        row_out = 1;
+        if (fabs(sum) > bx) { bx = fabs(sum); jx = j; }
+      }
+    }
+    if (!row_out) continue;
+    T[nt++] = p;
+    /* x_j -= x_jx (r' x_j / r' x_jx), and x_jx goes; likewise y by c */
+    double *vx = Xs + (size_t)jx * ld, *vy = Ys + (size_t)jy * ld;
+    for (int j = 0; j < def; j++) {
+      if (j != jx && rx[j] != 0.0) {
+        double f = rx[j] / rx[jx], *x = Xs + (size_t)j * ld;
+        for (int k = 0; k < nt - 1; k++) x[k] -= f * vx[k];
+      }
+      if (j != jy && ry[j] != 0.0) {
+        double f = ry[j] / ry[jy], *y = Ys + (size_t)j * ld;
+        for (int k = 0; k < nt - 1; k++) y[k] -= f * vy[k];
+      }
+    }
+    def--;
+    if (jx != def) memcpy(vx, Xs + (size_t)def * ld, sizeof *vx * (size_t)(nt - 1));
+    if (jy != def) memcpy(vy, Ys + (size_t)def * ld, sizeof *vy * (size_t)(nt - 1));
+    for (int j = 0; j < def; j++) {
+      Xs[(size_t)j * ld + nt - 1] = 0.0;
+      Ys[(size_t)j * ld + nt - 1] = 0.0;
     }
   }
   dense_pattern_reset(ws, N);
-  if (rank < 0) return 1;
   if (def > 0) return 1;
   for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
   for (int p = 0; p < N; p++) {
