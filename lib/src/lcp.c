@@ -1331,7 +1331,8 @@ static int mixed_start(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
   if (nf == 0 || N > ws->dense_cap) return 1;
-  /* each row taken costs an elimination of about nf rows: up to a second's work */
+  /* the block's elimination with complete pivoting, about nf^3 flops, kept
+   * well below a second's work */
   if ((double)nf * nf * nf * (nf > 8 ? 8 : nf) > 2e9) return 1;
   int *T = ws->cand, nt = nf;
   for (int i = 0; i < nf; i++) T[i] = i;
