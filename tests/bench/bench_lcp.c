@@ -1,11 +1,14 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--mlcp] [--max-k K]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K]
  *
  * --small runs only the classes with n <= 20 (one polygon, the sliding box,
  * the stack and the chain of one box); --max-k K leaves out the stacks and
- * chains of more than K boxes (--max-k 10: up to n = 160, in seconds).
+ * chains of more than K boxes (--max-k 10: up to n = 160, in seconds);
+ * --files only the Siconos LCP instances and --mlcp only the MLCP ones.
+ * An unknown option, a K that is not a number or an FC2D_DIR that is not a
+ * directory is an error (exit 2) before anything runs.
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
  * a sliding box's consecutive time steps (cold and warm), stacks and chains
@@ -19,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "lcp_gen.h"
@@ -555,24 +559,48 @@ static void bench_fc2d(const char *dir, int siconos_max) {
   }
 }
 
+#define USAGE "usage: bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K]\n"
+
+static int usage(const char *why, const char *what) {
+  fprintf(stderr, "bench_lcp: %s%s\n" USAGE, why, what);
+  return 2;
+}
+
 int main(int argc, char **argv) {
-  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0, max_k = 1000;
+  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0, only_files = 0, max_k = 1000;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
     else if (!strcmp(argv[a], "--fc2d-only")) only_fc2d = 1;
     else if (!strcmp(argv[a], "--small")) small = 1;
-    else if (!strcmp(argv[a], "--max-k") && a + 1 < argc) max_k = atoi(argv[++a]);
-    else if (!strcmp(argv[a], "--mlcp")) only_mlcp = 1;
-    else fc2d = argv[a];
+    else if (!strcmp(argv[a], "--files")) only_files = 1;
+    else if (!strcmp(argv[a], "--max-k")) {
+      char *end = NULL;
+      long k = a + 1 < argc ? strtol(argv[a + 1], &end, 10) : -1;
+      if (a + 1 >= argc || end == argv[a + 1] || *end || k < 0) return usage("--max-k needs a number of boxes", "");
+      max_k = k > 1000 ? 1000 : (int)k;
+      a++;
+    } else if (!strcmp(argv[a], "--mlcp")) only_mlcp = 1;
+    else if (!strcmp(argv[a], "--help") || !strcmp(argv[a], "-h")) {
+      fputs(USAGE, stdout);
+      return 0;
+    } else if (argv[a][0] == '-') return usage("unknown option ", argv[a]);
+    else if (fc2d) return usage("more than one FC2D_DIR: ", argv[a]);
+    else {
+      struct stat st;
+      if (stat(argv[a], &st) != 0 || !S_ISDIR(st.st_mode)) return usage("not a directory: ", argv[a]);
+      fc2d = argv[a];
+    }
   }
+  if (only_fc2d && !fc2d) return usage("--fc2d-only needs FC2D_DIR", "");
   int reps = quick ? 5 : 21;
   measure_clock_cost();
   printf("times are net of the clock's own cost, %.1f ns per timed call (the median of 10,001 empty intervals)\n",
          1e3 * clock_cost);
   print_header();
-  if (only_mlcp) {
-    bench_mlcp_files(reps);
+  if (only_mlcp || only_files) {
+    if (only_files) bench_siconos_files(reps);
+    if (only_mlcp) bench_mlcp_files(reps);
     return 0;
   }
   if (fc2d && only_fc2d) {
