@@ -1255,6 +1255,38 @@ START_TEST(mlcp_storage2_equals_storage1) {
 }
 END_TEST
 
+/* A random monotone MLCP with a singular free block (nf = 4, n = 15; A =
+ * K K' with K of rank 1, D = -C', B = L L' + I/10), written out to the
+ * digit: the cold start's search for rows that complete A follows its null
+ * vectors, and rounding let it take a row that raises the rank of this
+ * nearly singular block by less than two, so that the block it chose was
+ * singular and the solve ended so without a pivot. The chosen block is now
+ * checked by an elimination of its own, and the search run again the slow
+ * way when it fails: solved, as before the null vectors. (Of 20,000 such
+ * random problems 17 mixed starts fell back; two other problems, nearly
+ * singular enough for the back ends to disagree on them, ended singular
+ * before and now in a ray and in an answer.) */
+typedef struct mstart {
+  const char *file;
+  wham_lcp_outcome outcome;
+} mstart;
+static const mstart MIXED_START[] = {
+    {"random_singular_free_2786_mlcp.dat", WHAM_LCP_SOLVED},
+};
+
+START_TEST(mixed_start_checked) {
+  const mstart *c = &MIXED_START[_i];
+  char rel[256];
+  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
+  wham_lcp_set *s = read_data_set(rel, 1);
+  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  wham_lcp_outcome o = solve_all_ways(c->file, p->n, p->nfree, p->M, p->q, NULL, NULL);
+  ck_assert_msg(o == c->outcome, "%s: %s, expected %s", c->file, wham_lcp_outcome_name(o),
+                wham_lcp_outcome_name(c->outcome));
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
 /* A mixed LCP whose free block is singular, A = [1 1; 1 1]: the cold
  * start's basis [A 0; D I] cannot be factored, but M's principal block on
  * the free rows and the complementarity row is (det 1). The one solution:
@@ -1842,6 +1874,7 @@ static Suite *lcp_suite(void) {
   CASE(siconos_mlcp_instances, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 120);
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
   CASE(mixed_singular_free_block, 1, 10);
+  CASE(mixed_start_checked, (int)(sizeof MIXED_START / sizeof MIXED_START[0]), 10);
   CASE(random_singular_free_block, 48, 30);
   CASE(mlcp_duplicated_row, (int)(sizeof DUP_CASES / sizeof DUP_CASES[0]), 10);
   CASE(mlcp_random_combination_rows, 56, 60);

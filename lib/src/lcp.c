@@ -1315,6 +1315,62 @@ static int principal_null(wham_lcp_workspace *ws, const int *T, int t, double **
   return r;
 }
 
+/* M[p, row]: entry p of the basis column of the variable of T's row. */
+static double mixed_row_entry(const wham_lcp_workspace *ws, int p, int row) {
+  const prob *P = ws->P;
+  int mc = var_mcol(P, row < P->nf ? row : row + P->n);
+  if (P->Mc) return P->Mc[(size_t)mc * P->N + p];
+  double m = 0;
+  for (int q = P->Mp[mc]; q < P->Mp[mc + 1]; q++)
+    if (P->Mi[q] == p) m = P->Mx[q];
+  return m;
+}
+
+/* The rows that complete the free block to a nonsingular principal block,
+ * found by eliminating the grown block M[T, T] again for every row taken
+ * (O(t^3) each): what mixed_start falls back on when the block its null
+ * vectors chose is not nonsingular by an elimination of its own. T[0..nf)
+ * are the free rows; returns the deficiency left (0: T[0..*nt) is the
+ * block), or -1 when the block does not fit. */
+static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n, nt = nf;
+  double *X, *Y, *c = ws->row2;
+  int rank = principal_null(ws, T, nt, &X, &Y);
+  int def = rank < 0 ? 1 : nf - rank;
+  for (int p = nf; p < N && def > 0 && rank >= 0; p++) {
+    var_column(ws, p + n, c);
+    int col_out = 0, row_out = 0;
+    for (int j = 0; j < def && !col_out; j++) {
+      const double *y = Y + (size_t)j * nt;
+      double sum = 0, a = 0;
+      for (int k = 0; k < nt; k++) {
+        sum += y[k] * c[T[k]];
+        a += fabs(y[k] * c[T[k]]);
+      }
+      col_out = fabs(sum) > 1e-10 * a && a > 0;
+    }
+    for (int j = 0; j < def && col_out && !row_out; j++) {
+      const double *x = X + (size_t)j * nt;
+      double sum = 0, a = 0;
+      for (int k = 0; k < nt; k++) {
+        double m = mixed_row_entry(ws, p, T[k]);
+        sum += m * x[k];
+        a += fabs(m * x[k]);
+      }
+      row_out = fabs(sum) > 1e-10 * a && a > 0;
+    }
+    if (col_out && row_out) {
+      T[nt++] = p;
+      rank = principal_null(ws, T, nt, &X, &Y);
+      if (rank < 0) break;
+      def = nt - rank;
+    }
+  }
+  *nt_out = nt;
+  return rank < 0 ? -1 : def;
+}
+
 /* The cold start of a mixed LCP keeps the free variables basic beside the
  * complementarity rows' w: the basis [A 0; D I], singular when the free
  * block A is (the circuit equations of a diode bridge, whose dependent rows
@@ -1378,17 +1434,7 @@ static int mixed_start(wham_lcp_workspace *ws) {
       }
     }
     if (!col_out) continue;
-    for (int k = 0; k < nt; k++) {
-      /* M[p, T[k]]: the basis column of T[k]'s variable, entry p */
-      int row = T[k];
-      int mc = var_mcol(P, row < nf ? row : row + n);
-      double m = 0;
-      if (P->Mc) m = P->Mc[(size_t)mc * N + p];
-      else
-        for (int q = P->Mp[mc]; q < P->Mp[mc + 1]; q++)
-          if (P->Mi[q] == p) m = P->Mx[q];
-      rowp[k] = m;
-    }
+    for (int k = 0; k < nt; k++) rowp[k] = mixed_row_entry(ws, p, T[k]);
     for (int j = 0; j < def; j++) {
       const double *x = Xs + (size_t)j * ld;
       double sum = 0, a = 0;
@@ -1424,8 +1470,14 @@ static int mixed_start(wham_lcp_workspace *ws) {
       Ys[(size_t)j * ld + nt - 1] = 0.0;
     }
   }
+  /* Rounding can let a row pass both tests where it raises the rank by
+   * less than two (near-singular blocks: 17 of the mixed starts of 20,000
+   * random monotone MLCPs with singular free blocks): the chosen block is
+   * checked by an elimination of its own, and when it is not nonsingular
+   * the search runs again the slow way. */
+  if (def == 0 && principal_null(ws, T, nt, &X, &Y) != nt) def = mixed_rows_by_elimination(ws, T, &nt);
   dense_pattern_reset(ws, N);
-  if (def > 0) return 1;
+  if (def != 0) return 1;
   for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
   for (int p = 0; p < N; p++) {
     ws->head[p] = p;
