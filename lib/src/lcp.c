@@ -1371,6 +1371,25 @@ static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out
   return rank < 0 ? -1 : def;
 }
 
+/* The basis of the mixed start: every free variable, the z of the rows
+ * T[nf..nt) and the w of the others; factored (basis_factor's result). */
+static int mixed_basis(wham_lcp_workspace *ws, const int *T, int nt) {
+  const prob *P = ws->P;
+  int N = P->N, nf = P->nf, n = P->n;
+  for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+  for (int p = 0; p < N; p++) {
+    ws->head[p] = p;
+    ws->pos[p] = p;
+  }
+  for (int k = nf; k < nt; k++) {
+    int p = T[k];
+    ws->pos[p] = -1;
+    ws->head[p] = p + n;
+    ws->pos[p + n] = p;
+  }
+  return basis_factor(ws);
+}
+
 /* The cold start of a mixed LCP keeps the free variables basic beside the
  * complementarity rows' w: the basis [A 0; D I], singular when the free
  * block A is (the circuit equations of a diode bridge, whose dependent rows
@@ -1470,26 +1489,20 @@ static int mixed_start(wham_lcp_workspace *ws) {
       Ys[(size_t)j * ld + nt - 1] = 0.0;
     }
   }
-  /* Rounding can let a row pass both tests where it raises the rank by
-   * less than two (near-singular blocks: 17 of the mixed starts of 20,000
-   * random monotone MLCPs with singular free blocks): the chosen block is
-   * checked by an elimination of its own, and when it is not nonsingular
-   * the search runs again the slow way. */
-  if (def == 0 && principal_null(ws, T, nt, &X, &Y) != nt) def = mixed_rows_by_elimination(ws, T, &nt);
   dense_pattern_reset(ws, N);
   if (def != 0) return 1;
-  for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
-  for (int p = 0; p < N; p++) {
-    ws->head[p] = p;
-    ws->pos[p] = p;
+  int f = mixed_basis(ws, T, nt);
+  if (f > 0) {
+    /* Rounding can let a row pass both tests where it raises the rank by
+     * less than two (near-singular blocks: 17 of the mixed starts of
+     * 20,000 random monotone MLCPs with singular free blocks), and the
+     * basis' factorization finds the block singular: the search runs
+     * again the slow way. */
+    def = mixed_rows_by_elimination(ws, T, &nt);
+    dense_pattern_reset(ws, N);
+    if (def != 0) return 1;
+    f = mixed_basis(ws, T, nt);
   }
-  for (int k = nf; k < nt; k++) {
-    int p = T[k];
-    ws->pos[p] = -1;
-    ws->head[p] = p + n;
-    ws->pos[p + n] = p;
-  }
-  int f = basis_factor(ws);
   if (f) return f;
   double *d0 = ws->row1;
   for (int p = 0; p < N; p++) d0[p] = p < nf ? 0.0 : ws->dvec[p];
