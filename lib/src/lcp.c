@@ -1315,7 +1315,8 @@ static int principal_null(wham_lcp_workspace *ws, const int *T, int t, double **
   return r;
 }
 
-/* M[p, row]: entry p of the basis column of the variable of T's row. */
+/* M[p, j], j the column of M of the variable of block row `row` (its u or
+ * its z). */
 static double mixed_row_entry(const wham_lcp_workspace *ws, int p, int row) {
   const prob *P = ws->P;
   int mc = var_mcol(P, row < P->nf ? row : row + P->n);
@@ -1328,8 +1329,8 @@ static double mixed_row_entry(const wham_lcp_workspace *ws, int p, int row) {
 
 /* The rows that complete the free block to a nonsingular principal block,
  * found by eliminating the grown block M[T, T] again for every row taken
- * (O(t^3) each): what mixed_start falls back on when the block its null
- * vectors chose is not nonsingular by an elimination of its own. T[0..nf)
+ * (O(t^3) each): what mixed_start falls back on when the basis' factorization
+ * finds the block its null vectors chose singular. T[0..nf)
  * are the free rows; returns the deficiency left (0: T[0..*nt) is the
  * block), or -1 when the block does not fit. */
 static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out) {
