@@ -1287,6 +1287,45 @@ START_TEST(mixed_start_checked) {
 }
 END_TEST
 
+/* A mixed start that finds no nonsingular block (the free block's
+ * deficiency is more than the complementarity rows can mend) is a search
+ * of fixed tolerances: the retries with more refactorizations and with a
+ * finer zero_tol would repeat it to the same end, and are not run; the
+ * redundant-row path then answers. Before, the hand-made files took 5 and
+ * 4 factorizations (four searches each), now 2 and 1. */
+typedef struct nostart {
+  const char *file;
+  wham_lcp_outcome outcome;
+  int max_refactorizations;
+} nostart;
+static const nostart NO_START[] = {
+    {"handmade_redundant_row.dat", WHAM_LCP_SOLVED, 2},
+    {"handmade_contradicting_rows.dat", WHAM_LCP_RAY_TERMINATION, 1},
+};
+
+START_TEST(mixed_no_start_not_retried) {
+  const nostart *c = &NO_START[_i];
+  char rel[256];
+  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
+  wham_lcp_set *s = read_data_set(rel, 1);
+  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  int N = p->n + p->nfree;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+  double *z = malloc(sizeof *z * (size_t)N);
+  ck_assert(ws && z);
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, p, NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == c->outcome, "%s: %s", c->file, wham_lcp_outcome_name(r.outcome));
+  ck_assert_int_eq(r.redundant_rows, 1);
+  ck_assert_msg(r.refactorizations <= c->max_refactorizations, "%s: %d factorizations", c->file,
+                r.refactorizations);
+  if (r.outcome == WHAM_LCP_SOLVED) ck_assert(check_answer(p->n, p->nfree, p->M, p->q, z) < 1e-9);
+  free(z);
+  wham_lcp_workspace_destroy(ws);
+  wham_lcp_set_destroy(s);
+}
+END_TEST
+
 /* A mixed LCP whose free block is singular, A = [1 1; 1 1]: the cold
  * start's basis [A 0; D I] cannot be factored, but M's principal block on
  * the free rows and the complementarity row is (det 1). The one solution:
@@ -1875,6 +1914,7 @@ static Suite *lcp_suite(void) {
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);
   CASE(mixed_singular_free_block, 1, 10);
   CASE(mixed_start_checked, (int)(sizeof MIXED_START / sizeof MIXED_START[0]), 10);
+  CASE(mixed_no_start_not_retried, (int)(sizeof NO_START / sizeof NO_START[0]), 10);
   CASE(random_singular_free_block, 48, 30);
   CASE(mlcp_duplicated_row, (int)(sizeof DUP_CASES / sizeof DUP_CASES[0]), 10);
   CASE(mlcp_random_combination_rows, 56, 60);

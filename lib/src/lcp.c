@@ -213,6 +213,10 @@ struct wham_lcp_workspace {
    * checks it before anything else */
   int m_unchecked;
   int refactor_every;
+  /* the last solve_prob's cold start of a mixed LCP found no nonsingular
+   * principal block: a search of fixed tolerances, which a retry with more
+   * refactorizations or a finer zero_tol repeats to the same end */
+  int no_start;
 };
 
 wham_lcp_options wham_lcp_options_default(void) {
@@ -1827,6 +1831,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   ws->ray_lost = 0;
   ws->perturbed = 0;
   ws->refactors = 0;
+  ws->no_start = 0;
   ws->zero_tol = opt->zero_tol > 0 ? opt->zero_tol : 1e-11;
   /* The dense back end's refactorization costs about k^3 flops for k basic
    * z (an LU of their block, its inverse and the rows below it) where a
@@ -1949,9 +1954,10 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
       if (f < 0) return (wham_status)f;
       if (f > 0) out = WHAM_LCP_SINGULAR_BASIS;
       else out = attempt(ws, max_piv, tol, &pivots, &res, &refined);
+      ws->no_start = f > 0;
     }
     if (out < 0) return (wham_status)out;
-    if ((out == WHAM_LCP_SINGULAR_BASIS || out == WHAM_LCP_PIVOT_LIMIT) && !numerics_retry &&
+    if ((out == WHAM_LCP_SINGULAR_BASIS || out == WHAM_LCP_PIVOT_LIMIT) && !numerics_retry && !ws->no_start &&
         !(out == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots > 0)) {
       /* rounding led the pivoting astray (a cycle the lexicographic rule
        * missed, a pivot on a rounded zero): once more from the start, with
@@ -2324,7 +2330,9 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
   }
   wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
   if (scaled) unscale(ws, &P, rep);
-  if (st == WHAM_OK && finer_needed(opt, rep)) {
+  /* a mixed start that found no block finds none again on the same
+   * columns (its tolerances are its own) */
+  if (st == WHAM_OK && finer_needed(opt, rep) && !(ws->no_start && !scaled)) {
     /* the columns as the caller gave them */
     if (scaled && P.Mc) scale_dense_columns(ws, &P, 1);
     P.Mx = Mx_given;
@@ -2688,7 +2696,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   dense_pattern_reset(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
-  if (st == WHAM_OK && finer_needed(opt, rep)) st = solve_finer(ws, &P, opt, 0, rep);
+  if (st == WHAM_OK && finer_needed(opt, rep) && !ws->no_start) st = solve_finer(ws, &P, opt, 0, rep); /* unscaled */
   int reduced = 0;
   if (st == WHAM_OK && nf > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS) {
     wham_lcp lp = {n, nf, NULL, NULL, NULL, NULL, q};
