@@ -1331,6 +1331,31 @@ static double mixed_row_entry(const wham_lcp_workspace *ws, int p, int row) {
   return m;
 }
 
+/* Whether some of the def null vectors (V, stride ld) sees v (nt entries):
+ * v'x_j off zero by more than 1e-10 of its terms. dot[j] = v'x_j; *best
+ * (optional) the j of the largest such |v'x_j|. */
+static int null_sees(const double *V, int ld, int def, const double *v, int nt, double *dot, int *best) {
+  int seen = 0;
+  double big = 0;
+  for (int j = 0; j < def; j++) {
+    const double *x = V + (size_t)j * ld;
+    double sum = 0, a = 0;
+    for (int k = 0; k < nt; k++) {
+      sum += v[k] * x[k];
+      a += fabs(v[k] * x[k]);
+    }
+    dot[j] = sum;
+    if (fabs(sum) > 1e-10 * a && a > 0) {
+      seen = 1;
+      if (fabs(sum) > big) {
+        big = fabs(sum);
+        if (best) *best = j;
+      }
+    }
+  }
+  return seen;
+}
+
 /* The rows that complete the free block to a nonsingular principal block,
  * found by eliminating the grown block M[T, T] again for every row taken
  * (O(t^3) each): what mixed_start falls back on when the basis' factorization
@@ -1340,30 +1365,16 @@ static double mixed_row_entry(const wham_lcp_workspace *ws, int p, int row) {
 static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n, nt = nf;
-  double *X, *Y, *c = ws->row2;
+  double *X, *Y, *c = ws->row2, *v = ws->row1, *dot = ws->rat;
   int rank = principal_null(ws, T, nt, &X, &Y);
   int def = rank < 0 ? 1 : nf - rank;
   for (int p = nf; p < N && def > 0 && rank >= 0; p++) {
     var_column(ws, p + n, c);
-    int col_out = 0, row_out = 0;
-    for (int j = 0; j < def && !col_out; j++) {
-      const double *y = Y + (size_t)j * nt;
-      double sum = 0, a = 0;
-      for (int k = 0; k < nt; k++) {
-        sum += y[k] * c[T[k]];
-        a += fabs(y[k] * c[T[k]]);
-      }
-      col_out = fabs(sum) > 1e-10 * a && a > 0;
-    }
-    for (int j = 0; j < def && col_out && !row_out; j++) {
-      const double *x = X + (size_t)j * nt;
-      double sum = 0, a = 0;
-      for (int k = 0; k < nt; k++) {
-        double m = mixed_row_entry(ws, p, T[k]);
-        sum += m * x[k];
-        a += fabs(m * x[k]);
-      }
-      row_out = fabs(sum) > 1e-10 * a && a > 0;
+    for (int k = 0; k < nt; k++) v[k] = c[T[k]];
+    int col_out = null_sees(Y, nt, def, v, nt, dot, NULL), row_out = 0;
+    if (col_out) {
+      for (int k = 0; k < nt; k++) v[k] = mixed_row_entry(ws, p, T[k]);
+      row_out = null_sees(X, nt, def, v, nt, dot, NULL);
     }
     if (col_out && row_out) {
       T[nt++] = p;
@@ -1442,37 +1453,11 @@ static int mixed_start(wham_lcp_workspace *ws) {
    * vector sees the column, some right one the row */
   for (int p = nf; p < N && def > 0; p++) {
     var_column(ws, p + n, c); /* the basis column of z_p: -M[:, p] */
-    int col_out = 0, row_out = 0, jy = -1, jx = -1;
-    double by = 0, bx = 0;
-    for (int j = 0; j < def; j++) {
-      const double *y = Ys + (size_t)j * ld;
-      double sum = 0, a = 0;
-      for (int k = 0; k < nt; k++) {
-        sum += y[k] * c[T[k]];
-        a += fabs(y[k] * c[T[k]]);
-      }
-      ry[j] = sum;
-      if (fabs(sum) > 1e-10 * a && a > 0) {
-        col_out = 1;
-        if (fabs(sum) > by) { by = fabs(sum); jy = j; }
-      }
-    }
-    if (!col_out) continue;
+    int jy = -1, jx = -1;
+    for (int k = 0; k < nt; k++) rowp[k] = c[T[k]];
+    if (!null_sees(Ys, ld, def, rowp, nt, ry, &jy)) continue;
     for (int k = 0; k < nt; k++) rowp[k] = mixed_row_entry(ws, p, T[k]);
-    for (int j = 0; j < def; j++) {
-      const double *x = Xs + (size_t)j * ld;
-      double sum = 0, a = 0;
-      for (int k = 0; k < nt; k++) {
-        sum += rowp[k] * x[k];
-        a += fabs(rowp[k] * x[k]);
-      }
-      rx[j] = sum;
-      if (fabs(sum) > 1e-10 * a && a > 0) {
-        row_out = 1;
-        if (fabs(sum) > bx) { bx = fabs(sum); jx = j; }
-      }
-    }
-    if (!row_out) continue;
+    if (!null_sees(Xs, ld, def, rowp, nt, rx, &jx)) continue;
     T[nt++] = p;
     /* x_j -= x_jx (r' x_j / r' x_jx), and x_jx goes; likewise y by c */
     double *vx = Xs + (size_t)jx * ld, *vy = Ys + (size_t)jy * ld;
