@@ -620,12 +620,19 @@ static wham_lcp_set *read_data_set(const char *rel, int count) {
   return s;
 }
 
+/* The one problem of tests/data/dir/file, in *p (valid until the set is destroyed). */
+static wham_lcp_set *read_data_problem(const char *dir, const char *file, const wham_lcp **p) {
+  char rel[256];
+  snprintf(rel, sizeof rel, "%s/%s", dir, file);
+  wham_lcp_set *s = read_data_set(rel, 1);
+  *p = wham_lcp_set_get(s, 0);
+  return s;
+}
+
 START_TEST(siconos_instances) {
   const sic *c = &SICONOS[_i];
-  char rel[256];
-  snprintf(rel, sizeof rel, "lcp/%s", c->file);
-  wham_lcp_set *s = read_data_set(rel, 1);
-  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  const wham_lcp *p;
+  wham_lcp_set *s = read_data_problem("lcp", c->file, &p);
   wham_lcp_outcome o = solve_all_ways(c->file, p->n, 0, p->M, p->q, NULL, NULL);
   ck_assert_msg(o == c->expect, "%s: %s", c->file, wham_lcp_outcome_name(o));
   if (o != WHAM_LCP_SOLVED && p->n <= 20) ck_assert_int_eq(enumerate_has_solution(p->n, p->M, p->q), 0);
@@ -1189,10 +1196,8 @@ static const sicm SICONOS_MLCP[] = {
 
 START_TEST(siconos_mlcp_instances) {
   const sicm *c = &SICONOS_MLCP[_i];
-  char rel[256];
-  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
-  wham_lcp_set *s = read_data_set(rel, 1);
-  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  const wham_lcp *p;
+  wham_lcp_set *s = read_data_problem("mlcp", c->file, &p);
   ck_assert_int_eq(p->nfree, c->nfree);
   ck_assert_int_eq(p->n, c->n);
   warm_may_pivot = c->warm_may_pivot;
@@ -1276,10 +1281,8 @@ static const mstart MIXED_START[] = {
 
 START_TEST(mixed_start_checked) {
   const mstart *c = &MIXED_START[_i];
-  char rel[256];
-  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
-  wham_lcp_set *s = read_data_set(rel, 1);
-  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  const wham_lcp *p;
+  wham_lcp_set *s = read_data_problem("mlcp", c->file, &p);
   wham_lcp_outcome o = solve_all_ways(c->file, p->n, p->nfree, p->M, p->q, NULL, NULL);
   ck_assert_msg(o == c->outcome, "%s: %s, expected %s", c->file, wham_lcp_outcome_name(o),
                 wham_lcp_outcome_name(c->outcome));
@@ -1305,10 +1308,8 @@ static const nostart NO_START[] = {
 
 START_TEST(mixed_no_start_not_retried) {
   const nostart *c = &NO_START[_i];
-  char rel[256];
-  snprintf(rel, sizeof rel, "mlcp/%s", c->file);
-  wham_lcp_set *s = read_data_set(rel, 1);
-  const wham_lcp *p = wham_lcp_set_get(s, 0);
+  const wham_lcp *p;
+  wham_lcp_set *s = read_data_problem("mlcp", c->file, &p);
   int N = p->n + p->nfree;
   wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
   double *z = malloc(sizeof *z * (size_t)N);
