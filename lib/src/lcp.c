@@ -800,37 +800,21 @@ static void basis_xb(wham_lcp_workspace *ws) {
 static inline int is_free_pos(const wham_lcp_workspace *ws, int p) { return ws->P->nf > 0 && ws->head[p] < ws->P->nf; }
 #define is_free_pos_ws is_free_pos
 
-/* Lexicographic comparison of rows a / ca and b / cb: <0 when a/ca is smaller.
- * Entries closer than a small fraction of the rows' size are taken as equal,
- * so that rounding noise in B^-1 does not decide. */
-static int lex_cmp(const double *a, double ca, const double *b, double cb, int N) {
+/* Lexicographic comparison of rows a / ca and b / cb, their k-th entries at
+ * a[k sa] and b[k sb] (stride 1 for a row copied out, N for a row of the
+ * dense B^-1 read in place, its column k at Binv + k N): <0 when a/ca is
+ * smaller. Entries closer than a small fraction of the rows' size are taken
+ * as equal, so that rounding noise in B^-1 does not decide. */
+static PIVOT_INLINE int lex_cmp(const double *a, size_t sa, double ca, const double *b, size_t sb, double cb, int N) {
   double ia = 1.0 / ca, ib = 1.0 / cb;
   double s0 = 0, s1 = 0;
   for (int k = 0; k < N; k++) {
-    s0 = dmax(s0, fabs(a[k]));
-    s1 = dmax(s1, fabs(b[k]));
+    s0 = dmax(s0, fabs(a[(size_t)k * sa]));
+    s1 = dmax(s1, fabs(b[(size_t)k * sb]));
   }
   double tol = 1e-11 * dmax(s0 * ia, s1 * ib);
   for (int k = 0; k < N; k++) {
-    double x = a[k] * ia, y = b[k] * ib;
-    if (x < y - tol) return -1;
-    if (x > y + tol) return 1;
-  }
-  return 0;
-}
-
-/* lex_cmp of rows p and b of the dense B^-1, read in place (its column k
- * at Binv + k N): the same arithmetic, without copying the rows out. */
-static PIVOT_INLINE int lex_cmp_dense(const double *Bi, int p, double ca, int b, double cb, int N) {
-  double ia = 1.0 / ca, ib = 1.0 / cb;
-  double s0 = 0, s1 = 0;
-  for (int k = 0; k < N; k++) {
-    s0 = dmax(s0, fabs(Bi[(size_t)k * N + p]));
-    s1 = dmax(s1, fabs(Bi[(size_t)k * N + b]));
-  }
-  double tol = 1e-11 * dmax(s0 * ia, s1 * ib);
-  for (int k = 0; k < N; k++) {
-    double x = Bi[(size_t)k * N + p] * ia, y = Bi[(size_t)k * N + b] * ib;
+    double x = a[(size_t)k * sa] * ia, y = b[(size_t)k * sb] * ib;
     if (x < y - tol) return -1;
     if (x > y + tol) return 1;
   }
@@ -856,7 +840,7 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
     }
     for (int t = 1; t < nc; t++) {
       int p = cand[t];
-      if (lex_cmp_dense(Bi, p, fabs(col[p]), best, fabs(col[best]), N) < 0) best = p;
+      if (lex_cmp(Bi + p, (size_t)N, fabs(col[p]), Bi + best, (size_t)N, fabs(col[best]), N) < 0) best = p;
     }
     return best;
   }
@@ -864,7 +848,7 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
   for (int t = 1; t < nc; t++) {
     int p = cand[t];
     basis_row(ws, p, ws->row2);
-    if (lex_cmp(ws->row2, fabs(col[p]), ws->row1, fabs(col[best]), N) < 0) {
+    if (lex_cmp(ws->row2, 1, fabs(col[p]), ws->row1, 1, fabs(col[best]), N) < 0) {
       best = p;
       memcpy(ws->row1, ws->row2, sizeof *ws->row1 * (size_t)N);
     }
