@@ -74,6 +74,10 @@
  * the sparse one does (below it the scan would cost more than it saves) */
 #define DENSE_SCALE_MIN 100
 
+/* Up to this size the dense back end reads a column of M whole instead of
+ * through its pattern of nonzeros */
+#define PATTERN_MIN 32
+
 /* A pivot below PIVOT_SUSPECT of its column's largest entry is checked by
  * factoring the basis it would make (sparse back end), for at most REJ_MAX
  * rows a pivot, until REJ_BUDGET of them were refused in one run of Lemke
@@ -691,6 +695,17 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
   }
 }
 
+/* col += mk B^-1 e_k, which is mk e_k while column k of B^-1 is a unit
+ * vector (never touched since the identity) */
+static PIVOT_INLINE void ftran_add(const wham_lcp_workspace *ws, double *col, int k, double mk) {
+  if (ws->unit[k]) {
+    col[k] += mk;
+    return;
+  }
+  int N = ws->P->N;
+  col_axpy(col, ws->Binv + (size_t)k * N, mk, N);
+}
+
 /* col = B^-1 a_v */
 static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const prob *P = ws->P;
@@ -701,54 +716,30 @@ static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *
     return;
   }
   int c = var_mcol(P, v);
-  const double *Bi = ws->Binv;
+  if (c < 0 && v != P->nf + 2 * P->n) {
+    memcpy(col, ws->Binv + (size_t)v * N, sizeof *col * (size_t)N);
+    return;
+  }
+  memset(col, 0, sizeof *col * (size_t)N);
   if (c >= 0 && !P->Mc) {
     /* M in compressed columns (a cold start needs no dense copy): its
      * entries, repeated rows adding up as they should */
-    memset(col, 0, sizeof *col * (size_t)N);
-    const unsigned char *unit = ws->unit;
-    for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) {
-      int k = P->Mi[t];
-      double mk = -P->Mx[t];
-      if (unit[k]) {
-        col[k] += mk;
-        continue;
-      }
-      const double *b = Bi + (size_t)k * N;
-      col_axpy(col, b, mk, N);
-    }
+    for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t]);
+  } else if (c >= 0 && N <= PATTERN_MIN) {
+    /* a short column is read whole: finding its pattern would cost more */
+    const double *m = P->Mc + (size_t)c * N;
+    for (int k = 0; k < N; k++)
+      if (m[k] != 0.0) ftran_add(ws, col, k, -m[k]);
   } else if (c >= 0) {
     int cnt;
     const int *di = dense_col_pattern(ws, c, &cnt);
     const double *m = P->Mc + (size_t)c * N;
-    memset(col, 0, sizeof *col * (size_t)N);
-    /* columns of B^-1 never touched since the identity are unit vectors */
-    const unsigned char *unit = ws->unit;
-    for (int t = 0; t < cnt; t++) {
-      int k = di[t];
-      double mk = -m[k];
-      if (unit[k]) {
-        col[k] += mk;
-        continue;
-      }
-      const double *b = Bi + (size_t)k * N;
-      col_axpy(col, b, mk, N);
-    }
-  } else if (v == P->nf + 2 * P->n) {
-    const double *d = ws->dvec;
-    memset(col, 0, sizeof *col * (size_t)N);
-    for (int k = 0; k < N; k++) {
-      double dk = -d[k];
-      if (dk == 0.0) continue;
-      if (ws->unit[k]) {
-        col[k] += dk;
-        continue;
-      }
-      const double *b = Bi + (size_t)k * N;
-      col_axpy(col, b, dk, N);
-    }
+    for (int t = 0; t < cnt; t++) ftran_add(ws, col, di[t], -m[di[t]]);
   } else {
-    memcpy(col, Bi + (size_t)v * N, sizeof *col * (size_t)N);
+    /* z0: its column is -d */
+    const double *d = ws->dvec;
+    for (int k = 0; k < N; k++)
+      if (d[k] != 0.0) ftran_add(ws, col, k, -d[k]);
   }
 }
 
