@@ -814,8 +814,9 @@ START_TEST(dense_refactor_often) {
 }
 END_TEST
 
-/* The dense back end's automatic schedule refactors every max(100, N)
- * pivots (its refactorization costs about as much as N updates): stacks and
+/* The dense back end's automatic schedule refactors every 100 pivots below
+ * N = 100 and every 2N from there (its refactorization costs about as much
+ * as N updates): stacks and
  * chains of 7, 9, 11 and 8, 10, 12 boxes (n = 112-192, 100-200 pivots) solved as often as
  * with a refactorization every 100 pivots and every 20, the same outcome,
  * pivots within a few, and a right answer each time. */
@@ -840,7 +841,7 @@ START_TEST(dense_refactor_schedule) {
                   wham_lcp_outcome_name(r[k].outcome));
     double v = check_answer_csc(n, g.Mp, g.Mi, g.Mx, g.q, z);
     ck_assert_msg(v < 1e-9, "case %d: every %d: answer violates the LCP by %g", _i, every[k], v);
-    int period = every[k] ? every[k] : (n < 100 ? 100 : n);
+    int period = every[k] ? every[k] : (n < 100 ? 100 : 2 * n);
     /* a refactorization after every period pivots but the first and the
      * last, and one more for a refinement */
     ck_assert_int_ge(r[k].refactorizations, (r[k].pivots - 2) / period);

@@ -1797,11 +1797,12 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
    * z (an LU of their block, its inverse and the rows below it) where a
    * pivot's update costs k N: every 100 pivots at n = 160 it took half of a
    * solve (one refactorization, about 90 updates' worth of instructions).
-   * Its explicit inverse is refactored every N pivots instead; an answer is
-   * checked and refined in any case, and a ray is confirmed on a fresh
-   * factorization. */
+   * Its explicit inverse is refactored every 2N pivots instead (every N, a
+   * quarter of the chains of 10 boxes paid for one refactorization near
+   * their end, 16 % of their instructions); an answer is checked and
+   * refined in any case, and a ray is confirmed on a fresh factorization. */
   if (opt->refactor_every > 0) ws->refactor_every = opt->refactor_every;
-  else ws->refactor_every = sparse || N < 100 ? 100 : N;
+  else ws->refactor_every = sparse || N < 100 ? 100 : 2 * N;
   ws->eta.count = 0;
   double qm[4] = {1.0, 1.0, 1.0, 1.0};
   int i4 = 0;
