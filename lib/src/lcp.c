@@ -58,6 +58,9 @@
 #include "wham/lcp.h"
 
 #include <klu.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <math.h>
 #include <stdlib.h>
 #include <stdint.h>
@@ -916,6 +919,47 @@ static void perturb(wham_lcp_workspace *ws, double scale) {
   ws->ring_len = 0;
 }
 
+/* The ratio test's pass over positions from..N-1: entries of col within
+ * ptol of zero become zeros, rat_p = max(x_p, 0) / col_p where col_p > ptol
+ * (else infinite), and the smallest ratio is returned. On x86-64 two
+ * positions a step in SSE2, which the compiler does not do by itself while
+ * floating-point traps are kept (the same operations, so the same bits). */
+static PIVOT_INLINE double ratio_pass(double *restrict col, const double *restrict x, double *restrict rat, int from,
+                                      int N, double ptol) {
+  double minr = INFINITY;
+  int p = from;
+#if defined(__SSE2__)
+  const __m128d vtol = _mm_set1_pd(ptol), vinf = _mm_set1_pd(INFINITY), one = _mm_set1_pd(1.0);
+  const __m128d zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+  __m128d vmin = vinf;
+  for (; p + 2 <= N; p += 2) {
+    __m128d c = _mm_loadu_pd(col + p);
+    /* |c| <= ptol: a zero */
+    c = _mm_andnot_pd(_mm_cmple_pd(_mm_andnot_pd(sign, c), vtol), c);
+    _mm_storeu_pd(col + p, c);
+    __m128d pos = _mm_cmpgt_pd(c, vtol);
+    __m128d den = _mm_or_pd(_mm_and_pd(pos, c), _mm_andnot_pd(pos, one));
+    __m128d t = _mm_div_pd(_mm_max_pd(_mm_loadu_pd(x + p), zero), den);
+    t = _mm_or_pd(_mm_and_pd(pos, t), _mm_andnot_pd(pos, vinf));
+    _mm_storeu_pd(rat + p, t);
+    vmin = _mm_min_pd(t, vmin);
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, vmin);
+  minr = dmin(lanes[0], lanes[1]);
+#endif
+  for (; p < N; p++) {
+    double c = col[p];
+    c = fabs(c) <= ptol ? 0.0 : c;
+    col[p] = c;
+    double t = dmax(x[p], 0.0) / (c > ptol ? c : 1.0);
+    t = c > ptol ? t : INFINITY;
+    rat[p] = t;
+    minr = t < minr ? t : minr;
+  }
+  return minr;
+}
+
 /* Run Lemke from the current factored basis with xB computed. Returns an
  * outcome (>= 0) or a negative status. */
 HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
@@ -985,17 +1029,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       if (fabs(col[p]) <= ptol) col[p] = 0.0;
     /* the smallest ratio; none below INFINITY is a ray (the row that
      * attains it is among the tied rows found below) */
-    double minr = INFINITY;
-#pragma omp simd reduction(min : minr)
-    for (int p = nf; p < N; p++) {
-      double c = col[p];
-      c = fabs(c) <= ptol ? 0.0 : c;
-      col[p] = c;
-      double t = dmax(xB[p], 0.0) / (c > ptol ? c : 1.0);
-      t = c > ptol ? t : INFINITY;
-      rat[p] = t;
-      minr = t < minr ? t : minr;
-    }
+    double minr = ratio_pass(col, xB, rat, nf, N, ptol);
     r = minr < INFINITY ? nf : -1;
     if (r < 0 && !confirmed) {
       /* A ray is reported only as seen from a basis factored afresh: after
