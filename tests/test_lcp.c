@@ -926,6 +926,33 @@ START_TEST(tall_stack_rounded_zero_pivot) {
 }
 END_TEST
 
+/* A non-finite entry anywhere in a dense M, of odd or even size (the copy
+ * into columns goes by 2 x 2 blocks, with a last row and column of their
+ * own), is bad input on a cold solve; one more on the warm start, whose
+ * check comes later; the same M with the entry finite is solved. */
+START_TEST(dense_nonfinite_anywhere) {
+  int n = 1 + _i % 5, at = _i / 5;
+  if (at >= n * n) return;
+  double M[25], q[5], z[5];
+  for (int k = 0; k < n * n; k++) M[k] = k % (n + 1) == 0 ? 2.0 : 0.25;
+  for (int i = 0; i < n; i++) q[i] = -1.0;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp p = {n, 0, M, NULL, NULL, NULL, q};
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r;
+  int basis[5];
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, basis, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  M[at] = at % 2 ? NAN : -INFINITY;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "n = %d, entry %d: %s", n, at, wham_lcp_outcome_name(r.outcome));
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, n = %d, entry %d: %s", n, at, wham_lcp_outcome_name(r.outcome));
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
 START_TEST(bad_inputs) {
   wham_lcp_workspace *ws = wham_lcp_workspace_create(4);
   double M[4] = {1, 0, 0, 1}, q[2] = {-1, -1}, z[2], w[2];
@@ -1931,6 +1958,7 @@ static Suite *lcp_suite(void) {
   CASE(granular_flow_step, 1, 600);
   CASE(tall_stack_rounded_zero_pivot, (int)(sizeof TALL_STACKS / sizeof TALL_STACKS[0]), 60);
   CASE(bad_inputs, 10, 10);
+  CASE(dense_nonfinite_anywhere, 125, 10);
   CASE(warm_bad_input, 1, 30);
   CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);

@@ -2185,6 +2185,44 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
 static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const double *Mcol, const wham_lcp_options *opt,
                            int sparse, const int *basis_in, int *basis_out, wham_lcp_report *rep, wham_status *st);
 
+/* Mc = the column-major copy of the row-major N x N M; returns the sum of
+ * v - v over its entries, 0 when every one is finite and NaN otherwise. On
+ * x86-64 a 2 x 2 block a step in SSE2 (two rows' pairs, unpacked into two
+ * columns' pairs), which the compiler does not do with the copy's stride. */
+static double copy_transposed(const double *M, double *Mc, int N) {
+  double pr = 0;
+  int i = 0;
+#if defined(__SSE2__)
+  __m128d acc0 = _mm_setzero_pd(), acc1 = _mm_setzero_pd();
+  for (; i + 2 <= N; i += 2) {
+    const double *r0 = M + (size_t)i * N, *r1 = r0 + N;
+    int j = 0;
+    for (; j + 2 <= N; j += 2) {
+      __m128d a = _mm_loadu_pd(r0 + j), b = _mm_loadu_pd(r1 + j);
+      acc0 = _mm_add_pd(acc0, _mm_sub_pd(a, a));
+      acc1 = _mm_add_pd(acc1, _mm_sub_pd(b, b));
+      _mm_storeu_pd(Mc + (size_t)j * N + i, _mm_unpacklo_pd(a, b));
+      _mm_storeu_pd(Mc + (size_t)(j + 1) * N + i, _mm_unpackhi_pd(a, b));
+    }
+    for (; j < N; j++) {
+      pr += (r0[j] - r0[j]) + (r1[j] - r1[j]);
+      Mc[(size_t)j * N + i] = r0[j];
+      Mc[(size_t)j * N + i + 1] = r1[j];
+    }
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, _mm_add_pd(acc0, acc1));
+  pr += lanes[0] + lanes[1];
+#endif
+  for (; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double v = M[(size_t)i * N + j];
+      pr += v - v;
+      Mc[(size_t)j * N + i] = v;
+    }
+  return pr;
+}
+
 /* wham_lcp_solve; reduce: 0 inside redundant_solve (the reduced problem's
  * rows are independent), else 1. */
 static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
@@ -2220,7 +2258,8 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
     /* a warm start on the dense back end leaves the check to the solve
      * (see m_unchecked) */
     if (!fits && !count) ws->m_unchecked = 1;
-    for (int i = 0; i < N && !ws->m_unchecked; i++) {
+    if (fits && !count) pr[0] = copy_transposed(p->M, ws->Mc, N);
+    for (int i = 0; i < N && !ws->m_unchecked && !(fits && !count); i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
       if (fits) {
