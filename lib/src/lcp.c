@@ -2258,8 +2258,11 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
     /* a warm start on the dense back end leaves the check to the solve
      * (see m_unchecked) */
     if (!fits && !count) ws->m_unchecked = 1;
-    if (fits && !count) pr[0] = copy_transposed(p->M, ws->Mc, N);
-    for (int i = 0; i < N && !ws->m_unchecked && !(fits && !count); i++) {
+    /* the copy and the check in one pass of their own when no count is
+     * needed; else row by row below */
+    int copied = fits && !count;
+    if (copied) pr[0] = copy_transposed(p->M, ws->Mc, N);
+    for (int i = 0; i < N && !ws->m_unchecked && !copied; i++) {
       const double *row = p->M + (size_t)i * N;
       int j = 0;
       if (fits) {
