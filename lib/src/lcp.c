@@ -356,8 +356,9 @@ static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
   }
 }
 
-/* w = M z + q, and absrow_i = sum_j |M_ij z_j| + |q_i| (for the tolerance;
- * required for compressed columns, NULL allowed for a dense M). */
+/* w = M z + q, and for a dense M absrow_i = sum_j |M_ij z_j| + |q_i| (for
+ * the tolerance) unless absrow is NULL; compressed columns leave absrow to
+ * csc_absrow. */
 static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
   int N = P->N;
   memcpy(w, P->q, sizeof *w * (size_t)N);
@@ -372,11 +373,19 @@ static void prob_matvec(const prob *P, const double *z, double *w, double *absro
       if (absrow)
         for (int i = 0; i < N; i++) absrow[i] += fabs(m[i] * zj);
     } else {
-      for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) {
-        w[P->Mi[k]] += P->Mx[k] * zj;
-        absrow[P->Mi[k]] += fabs(P->Mx[k] * zj);
-      }
+      for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) w[P->Mi[k]] += P->Mx[k] * zj;
     }
+  }
+}
+
+/* absrow_i = |q_i| + sum_j |M_ij z_j| over compressed columns */
+static void csc_absrow(const prob *P, const double *z, double *absrow) {
+  int N = P->N;
+  for (int i = 0; i < N; i++) absrow[i] = fabs(P->q[i]);
+  for (int j = 0; j < N; j++) {
+    double zj = z[j];
+    if (zj == 0.0) continue;
+    for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) absrow[P->Mi[k]] += fabs(P->Mx[k] * zj);
   }
 }
 
@@ -1166,8 +1175,8 @@ static double extract(wham_lcp_workspace *ws, double tol, double *rel_out) {
     if (v < nf) z[v] = ws->xB[p];
     else if (v >= nf + n && v < nf + 2 * n) z[v - n] = dmax(ws->xB[p], 0.0);
   }
-  int dense = P->Mc != NULL;
-  prob_matvec(P, z, ws->wf, dense ? NULL : ws->absrow);
+  int dense = P->Mc != NULL, have_abs = 0;
+  prob_matvec(P, z, ws->wf, NULL);
   double res = 0, rel = 0;
   for (int i = 0; i < N; i++) {
     double r = row_residual(i, nf, z[i], ws->wf[i]);
@@ -1179,6 +1188,10 @@ static double extract(wham_lcp_workspace *ws, double tol, double *rel_out) {
       for (int j = 0; j < N; j++)
         if (z[j] != 0.0) a += fabs(P->Mc[(size_t)j * N + i] * z[j]);
     } else {
+      /* the rows' sums from compressed columns, once and only when some
+       * row needs its own */
+      if (!have_abs) csc_absrow(P, z, ws->absrow);
+      have_abs = 1;
       a = ws->absrow[i];
     }
     double ri = r / (1.0 + a);
