@@ -928,8 +928,9 @@ END_TEST
 
 /* A non-finite entry anywhere in a dense M, of odd or even size (the copy
  * into columns goes by 2 x 2 blocks, with a last row and column of their
- * own), is bad input on a cold solve; one more on the warm start, whose
- * check comes later; the same M with the entry finite is solved. */
+ * own), is bad input on a cold solve; so on the warm start, whose check
+ * comes later, and on the sparse back end, which makes no copy; the same M
+ * with the entry finite is solved. */
 START_TEST(dense_nonfinite_anywhere) {
   int n = 1 + _i % 5, at = _i / 5;
   if (at >= n * n) return;
@@ -949,6 +950,10 @@ START_TEST(dense_nonfinite_anywhere) {
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "n = %d, entry %d: %s", n, at, wham_lcp_outcome_name(r.outcome));
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, n = %d, entry %d: %s", n, at, wham_lcp_outcome_name(r.outcome));
+  /* the sparse back end checks the rows as it counts their nonzeros */
+  o.backend = WHAM_LCP_BACKEND_SPARSE;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "sparse, n = %d, entry %d: %s", n, at, wham_lcp_outcome_name(r.outcome));
   wham_lcp_workspace_destroy(ws);
 }
 END_TEST

@@ -2259,53 +2259,24 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
   long nnz = 0;
   int transposed = 0;
   if (p->M) {
-    /* one pass: finiteness, nonzeros, and (when it fits) the column-major
-     * copy; a warm start leaves the copy until it needs it */
+    /* finiteness, nonzeros, and (when it fits) the column-major copy; a
+     * warm start leaves the copy until it needs it */
     int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE && !basis_in;
-    /* v - v is 0 for every finite v and NaN otherwise; four sums of them
-     * check every entry without a branch. The nonzeros matter only where
-     * the back end depends on the density. */
+    /* The nonzeros matter only where the back end depends on the density. */
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
                 (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : DENSE_MAX));
-    double pr[4] = {0, 0, 0, 0};
     /* a warm start on the dense back end leaves the check to the solve
      * (see m_unchecked) */
     if (!fits && !count) ws->m_unchecked = 1;
-    /* the copy and the check in one pass of their own when no count is
-     * needed; else row by row below */
-    int copied = fits && !count;
-    if (copied) pr[0] = copy_transposed(p->M, ws->Mc, N);
-    for (int i = 0; i < N && !ws->m_unchecked && !copied; i++) {
+    /* 0 while every entry is finite: the check rides along with the copy */
+    double nanprobe = fits ? copy_transposed(p->M, ws->Mc, N) : 0.0;
+    for (int i = 0; i < N && count; i++) {
       const double *row = p->M + (size_t)i * N;
-      int j = 0;
-      if (fits) {
-        /* the check rides along with the column-major copy */
-        double *mc = ws->Mc + i;
-        for (; j + 4 <= N; j += 4) {
-          double a = row[j], b = row[j + 1], c = row[j + 2], d = row[j + 3];
-          pr[0] += a - a;
-          pr[1] += b - b;
-          pr[2] += c - c;
-          pr[3] += d - d;
-          mc[(size_t)j * N] = a;
-          mc[(size_t)(j + 1) * N] = b;
-          mc[(size_t)(j + 2) * N] = c;
-          mc[(size_t)(j + 3) * N] = d;
-        }
-        for (; j < N; j++) {
-          pr[0] += row[j] - row[j];
-          mc[(size_t)j * N] = row[j];
-        }
-      } else if (!all_finite_flat(row, (size_t)N)) {
-        pr[0] = NAN;
-      }
-      if (count) {
-        int cnt = 0;
-        for (j = 0; j < N; j++) cnt += row[j] != 0.0;
-        nnz += cnt;
-      }
+      if (!fits && !all_finite_flat(row, (size_t)N)) nanprobe = NAN;
+      int cnt = 0;
+      for (int j = 0; j < N; j++) cnt += row[j] != 0.0;
+      nnz += cnt;
     }
-    double nanprobe = pr[0] + pr[1] + pr[2] + pr[3];
     if (nanprobe != 0.0 || nanprobe != nanprobe) return WHAM_OK;
     transposed = fits;
   } else {
