@@ -77,10 +77,6 @@
  * the sparse one does (below it the scan would cost more than it saves) */
 #define DENSE_SCALE_MIN 100
 
-/* Up to this size the dense back end reads a column of M whole instead of
- * through its pattern of nonzeros */
-#define PATTERN_MIN 32
-
 /* A pivot below PIVOT_SUSPECT of its column's largest entry is checked by
  * factoring the basis it would make (sparse back end), for at most REJ_MAX
  * rows a pivot, until REJ_BUDGET of them were refused in one run of Lemke
@@ -718,6 +714,31 @@ static PIVOT_INLINE void ftran_add(const wham_lcp_workspace *ws, double *col, in
   col_axpy(col, ws->Binv + (size_t)k * N, mk, N);
 }
 
+/* -m where u is 1, else +0, without a branch: which columns of B^-1 are
+ * still unit vectors is no pattern a predictor learns */
+static inline double unit_select(unsigned char u, double m) {
+  double v = 0.0 - m;
+  uint64_t b;
+  memcpy(&b, &v, sizeof b);
+  b &= (uint64_t)0 - (uint64_t)u;
+  memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+/* col = B^-1 (-m) for a dense column m of M: -m_k in row k for each unit
+ * column k of B^-1, in one pass that also clears the rest, then the
+ * non-unit columns from their list, those where m has a zero skipped. */
+static PIVOT_INLINE void dense_ftran_m(const wham_lcp_workspace *ws, const double *m, double *restrict col) {
+  int N = ws->P->N;
+  const unsigned char *u = ws->unit;
+  for (int k = 0; k < N; k++) col[k] = unit_select(u[k], m[k]);
+  const int *nu = ws->nonunit;
+  for (int i = 0, nn = ws->n_nonunit; i < nn; i++) {
+    int k = nu[i];
+    if (m[k] != 0.0) col_axpy(col, ws->Binv + (size_t)k * N, -m[k], N);
+  }
+}
+
 /* col = B^-1 a_v */
 static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
   const prob *P = ws->P;
@@ -737,16 +758,8 @@ static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *
     /* M in compressed columns (a cold start needs no dense copy): its
      * entries, repeated rows adding up as they should */
     for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t]);
-  } else if (c >= 0 && N <= PATTERN_MIN) {
-    /* a short column is read whole: finding its pattern would cost more */
-    const double *m = P->Mc + (size_t)c * N;
-    for (int k = 0; k < N; k++)
-      if (m[k] != 0.0) ftran_add(ws, col, k, -m[k]);
   } else if (c >= 0) {
-    int cnt;
-    const int *di = dense_col_pattern(ws, c, &cnt);
-    const double *m = P->Mc + (size_t)c * N;
-    for (int t = 0; t < cnt; t++) ftran_add(ws, col, di[t], -m[di[t]]);
+    dense_ftran_m(ws, P->Mc + (size_t)c * N, col);
   } else {
     /* z0: its column is -d */
     const double *d = ws->dvec;
