@@ -77,6 +77,13 @@
  * the sparse one does (below it the scan would cost more than it saves) */
 #define DENSE_SCALE_MIN 100
 
+/* Rows of B^-1 for the lexicographic rule solved together (sparse back end) */
+#define LEX_BATCH 4
+
+/* An eta column with more than this share of its entries nonzero is stored
+ * whole (sparse back end) */
+#define ETA_FULL_SHARE 0.5
+
 /* A pivot below PIVOT_SUSPECT of its column's largest entry is checked by
  * factoring the basis it would make (sparse back end), for at most REJ_MAX
  * rows a pivot, until REJ_BUDGET of them were refused in one run of Lemke
@@ -152,6 +159,7 @@ typedef struct eta_file {
   int *r;          /* pivot position of each eta */
   double *piv;     /* col[r] */
   int *start;      /* count+1 starts into idx/val */
+  unsigned char *full; /* the eta is stored whole: N values from start, its pivot row's a zero, no idx */
   int *idx;
   double *val;
 } eta_file;
@@ -171,6 +179,7 @@ struct wham_lcp_workspace {
   double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
+  double *lexrows; /* LEX_BATCH n_max: rows of B^-1 for the lexicographic rule */
   double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
   double *cscale;   /* n_max: column scales of the sparse back end (z = c z') */
   double *Cx;       /* the scaled values of M, C_cap entries */
@@ -273,6 +282,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->tmp, nv);
   ALLOC(ws->row1, nv);
   ALLOC(ws->row2, nv);
+  ALLOC(ws->lexrows, LEX_BATCH * nv);
   ALLOC(ws->dvec, nv);
   ALLOC(ws->zf, nv);
   ALLOC(ws->wf, nv);
@@ -305,11 +315,11 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
   wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->rl); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
-  wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2);
+  wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2); wham_free(ws->lexrows);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
   wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
-  wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.idx); wham_free(ws->eta.val);
+  wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.full); wham_free(ws->eta.idx); wham_free(ws->eta.val);
   wham_free(ws->Sp); wham_free(ws->Si); wham_free(ws->Sx);
   wham_free(ws);
 }
@@ -624,21 +634,60 @@ static void sparse_ftran(wham_lcp_workspace *ws, double *x) {
     double xr = x[r] / E->piv[e];
     x[r] = xr;
     if (xr == 0.0) continue;
+    if (E->full[e]) {
+      /* the same operations in the same order, contiguous: x[r] loses 0 */
+      col_axpy_neg(x, E->val + E->start[e], xr, N);
+      continue;
+    }
     for (int t = E->start[e]; t < E->start[e + 1]; t++) x[E->idx[t]] -= E->val[t] * xr;
   }
 }
 
-/* y := B^-T y */
-static void sparse_btran(wham_lcp_workspace *ws, double *y) {
+/* Rows p[0..m) of B^-1 (m <= LEX_BATCH) into Y, row j at Y + j N, that is
+ * Y_j := B^-T e_p[j]: the etas from the last, each read once for all the
+ * rows, whose sums (in the same order for any m) are chains of dependent
+ * adds that run interleaved; then one KLU solve with m right-hand sides. */
+static void sparse_rows(wham_lcp_workspace *ws, const int *p, int m, double *restrict Y) {
   int N = ws->P->N;
+  memset(Y, 0, sizeof *Y * (size_t)N * (size_t)m);
+  for (int j = 0; j < m; j++) Y[(size_t)j * N + p[j]] = 1.0;
   const eta_file *E = &ws->eta;
   for (int e = E->count - 1; e >= 0; e--) {
     int r = E->r[e];
-    double s = y[r];
-    for (int t = E->start[e]; t < E->start[e + 1]; t++) s -= E->val[t] * y[E->idx[t]];
-    y[r] = s / E->piv[e];
+    double s[LEX_BATCH];
+    for (int j = 0; j < LEX_BATCH; j++) s[j] = j < m ? Y[(size_t)j * N + r] : 0.0;
+    if (E->full[e]) {
+      const double *v = E->val + E->start[e];
+      if (m == 1) {
+        for (int i = 0; i < N; i++) s[0] -= v[i] * Y[i];
+      } else {
+        /* rows past m read row 0 and are dropped */
+        const double *y0 = Y, *y1 = Y + (size_t)N, *y2 = Y + (size_t)N * (m > 2 ? 2 : 0),
+                     *y3 = Y + (size_t)N * (m > 3 ? 3 : 0);
+        double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
+        for (int i = 0; i < N; i++) {
+          double vi = v[i];
+          s0 -= vi * y0[i];
+          s1 -= vi * y1[i];
+          s2 -= vi * y2[i];
+          s3 -= vi * y3[i];
+        }
+        s[0] = s0;
+        s[1] = s1;
+        s[2] = s2;
+        s[3] = s3;
+      }
+    } else {
+      for (int j = 0; j < m; j++) {
+        const double *y = Y + (size_t)j * N;
+        double sj = s[j];
+        for (int t = E->start[e]; t < E->start[e + 1]; t++) sj -= E->val[t] * y[E->idx[t]];
+        s[j] = sj;
+      }
+    }
+    for (int j = 0; j < m; j++) Y[(size_t)j * N + r] = s[j] / E->piv[e];
   }
-  klu_tsolve(ws->sym, ws->num, N, 1, y, &ws->kc);
+  klu_tsolve(ws->sym, ws->num, N, m, Y, &ws->kc);
 }
 
 static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
@@ -655,19 +704,31 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
     int *ns = wham_realloc(E->start, sizeof *ns * (size_t)(nc + 1));
     if (!ns) return WHAM_ERR_NO_MEMORY;
     E->start = ns;
+    unsigned char *nfl = wham_realloc(E->full, (size_t)nc);
+    if (!nfl) return WHAM_ERR_NO_MEMORY;
+    E->full = nfl;
     E->cap = nc;
   }
   if (E->count == 0) E->start[0] = 0;
   int k = E->start[E->count];
   int nz = 0;
-  for (int i = 0; i < N; i++)
-    if (i != r && col[i] != 0.0) nz++;
-  if (grow_pair(&E->idx, &E->val, &E->nnz_cap, k + nz)) return WHAM_ERR_NO_MEMORY;
-  for (int i = 0; i < N; i++)
-    if (i != r && col[i] != 0.0) {
-      E->idx[k] = i;
-      E->val[k++] = col[i];
-    }
+  for (int i = 0; i < N; i++) nz += i != r && col[i] != 0.0;
+  /* a column mostly nonzero (a stack's or chain's B^-1 a) is kept whole, so
+   * that the ftran's pass over it is a contiguous axpy */
+  int full = nz > ETA_FULL_SHARE * N;
+  if (grow_pair(&E->idx, &E->val, &E->nnz_cap, k + (full ? N : nz))) return WHAM_ERR_NO_MEMORY;
+  if (full) {
+    memcpy(E->val + k, col, sizeof *col * (size_t)N);
+    E->val[k + r] = 0.0;
+    k += N;
+  } else {
+    for (int i = 0; i < N; i++)
+      if (i != r && col[i] != 0.0) {
+        E->idx[k] = i;
+        E->val[k++] = col[i];
+      }
+  }
+  E->full[E->count] = (unsigned char)full;
   E->r[E->count] = r;
   E->piv[E->count] = col[r];
   E->count++;
@@ -768,19 +829,6 @@ static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *
   }
 }
 
-/* Row p of B^-1: a pointer into Binv (dense) or computed into buf. */
-static const double *basis_row(wham_lcp_workspace *ws, int p, double *buf) {
-  int N = ws->P->N;
-  if (!ws->sparse) {
-    for (int k = 0; k < N; k++) buf[k] = ws->Binv[(size_t)k * N + p];
-    return buf;
-  }
-  memset(buf, 0, sizeof *buf * (size_t)N);
-  buf[p] = 1.0;
-  sparse_btran(ws, buf);
-  return buf;
-}
-
 /* Replace the basic variable at position r; col = B^-1 a_entering. */
 static PIVOT_INLINE int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
   int N = ws->P->N;
@@ -860,13 +908,29 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
     }
     return best;
   }
-  basis_row(ws, best, ws->row1);
-  for (int t = 1; t < nc; t++) {
-    int p = cand[t];
-    basis_row(ws, p, ws->row2);
-    if (lex_cmp(ws->row2, 1, fabs(col[p]), ws->row1, 1, fabs(col[best]), N) < 0) {
-      best = p;
-      memcpy(ws->row1, ws->row2, sizeof *ws->row1 * (size_t)N);
+  /* the rows in batches, each compared in turn with the best so far as one
+   * at a time would be; the best's row is copied out of the batch only when
+   * another batch follows */
+  double *Y = ws->lexrows;
+  const double *brow = NULL;
+  for (int t0 = 0; t0 < nc; t0 += LEX_BATCH) {
+    int m = nc - t0 < LEX_BATCH ? nc - t0 : LEX_BATCH;
+    if (brow && brow != ws->row1) {
+      memcpy(ws->row1, brow, sizeof *ws->row1 * (size_t)N);
+      brow = ws->row1;
+    }
+    sparse_rows(ws, cand + t0, m, Y);
+    for (int j = 0; j < m; j++) {
+      int p = cand[t0 + j];
+      const double *y = Y + (size_t)j * N;
+      if (!brow) {
+        brow = y;
+        continue;
+      }
+      if (lex_cmp(y, 1, fabs(col[p]), brow, 1, fabs(col[best]), N) < 0) {
+        best = p;
+        brow = y;
+      }
     }
   }
   return best;
