@@ -926,6 +926,40 @@ START_TEST(tall_stack_rounded_zero_pivot) {
 }
 END_TEST
 
+/* Stacks of 40 and 60 boxes between two walls (n = 640, 960) forced onto
+ * the dense back end, which refactors its explicit inverse every 2N pivots
+ * there: these ended in rays (and one more of the 30 tried in a singular
+ * basis) that do not exist, the pivoting led astray by the updates' drift.
+ * A ray or singular end of a pure LCP that large is handed to the sparse
+ * back end, which solves each. */
+static const struct {
+  int K;
+  uint64_t seed;
+} DRIFT_STACKS[] = {{40, 9}, {60, 0}, {60, 2}};
+
+START_TEST(dense_drift_ray_handed_on) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_stack(DRIFT_STACKS[_i].seed, DRIFT_STACKS[_i].K, &g), 0);
+  double *z = malloc(sizeof *z * (size_t)g.n);
+  ck_assert_ptr_nonnull(z);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(g.n);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp p = {g.n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "stack K=%d seed %d: %s after %d pivots", DRIFT_STACKS[_i].K,
+                (int)DRIFT_STACKS[_i].seed, wham_lcp_outcome_name(r.outcome), r.pivots);
+  ck_assert_int_eq(r.backend_used, WHAM_LCP_BACKEND_SPARSE);
+  double v = check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z);
+  ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
+  wham_lcp_workspace_destroy(ws);
+  free(z);
+  lcpgen_free(&g);
+}
+END_TEST
+
 /* A non-finite entry anywhere in a dense M, of odd or even size (the copy
  * into columns goes by 2 x 2 blocks, with a last row and column of their
  * own), is bad input on a cold solve; so on the warm start, whose check
@@ -1964,6 +1998,7 @@ static Suite *lcp_suite(void) {
   CASE(tall_stack_rounded_zero_pivot, (int)(sizeof TALL_STACKS / sizeof TALL_STACKS[0]), 60);
   CASE(bad_inputs, 10, 10);
   CASE(dense_nonfinite_anywhere, 125, 10);
+  CASE(dense_drift_ray_handed_on, (int)(sizeof DRIFT_STACKS / sizeof DRIFT_STACKS[0]), 120);
   CASE(warm_bad_input, 1, 30);
   CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);

@@ -2456,7 +2456,26 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
 wham_status wham_lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wham_lcp_options *opt,
                            const int *basis_in, double *z, double *w, int *basis_out,
                            wham_lcp_report *rep) {
-  return lcp_solve(ws, p, opt, basis_in, z, w, basis_out, rep, 1);
+  wham_status st = lcp_solve(ws, p, opt, basis_in, z, w, basis_out, rep, 1);
+  if (st != WHAM_OK || !rep || rep->backend_used != WHAM_LCP_BACKEND_DENSE || p->nfree > 0 ||
+      p->n <= DENSE_SCALE_MIN || (rep->outcome != WHAM_LCP_RAY_TERMINATION && rep->outcome != WHAM_LCP_SINGULAR_BASIS))
+    return st;
+  /* A large dense inverse carried through long runs of updates can lead
+   * Lemke astray into a ray that does not exist (stacks of 40-60 boxes
+   * forced onto the dense back end: 7 of 30 ended in rays or a singular
+   * basis, each solved by the sparse back end). For a pure LCP of more than
+   * DENSE_SCALE_MIN rows the sparse back end (KLU, refactored every 100
+   * pivots, suspect pivots refused) has the last word, from a cold start;
+   * the report says which back end answered. (A mixed LCP's ray or
+   * singular end there comes from its equality rows, which the sparse back
+   * end would find the same.) */
+  wham_lcp_options so = opt ? *opt : wham_lcp_options_default();
+  so.backend = WHAM_LCP_BACKEND_SPARSE;
+  int pivots = rep->pivots, refactors = rep->refactorizations;
+  st = lcp_solve(ws, p, &so, NULL, z, w, basis_out, rep, 1);
+  rep->pivots += pivots;
+  rep->refactorizations += refactors;
+  return st;
 }
 
 /* ---- mixed LCPs with redundant equality rows ------------------------------ */

@@ -127,6 +127,14 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws);
 /// beyond it, WHAM_ERR_NO_MEMORY or WHAM_ERR_SOLVER for failures of the
 /// sparse factorization's memory.
 ///
+/// A pure LCP of more than 100 rows that the dense back end (chosen or
+/// forced) ends in ray termination or a singular basis is solved once more,
+/// cold, by the sparse back end, whose outcome is the answer
+/// (rep->backend_used says SPARSE; pivots and refactorizations count both):
+/// long runs of updates of a large explicit inverse can lead the pivoting
+/// into a ray that does not exist. That second solve allocates like any on
+/// the sparse back end.
+///
 /// Redundant equality rows. When every basis holding all the free
 /// variables is singular because the equality rows [A C] are dependent (a
 /// closed kinematic loop written twice, a row that is a combination of
