@@ -160,6 +160,7 @@ typedef struct eta_file {
   double *piv;     /* col[r] */
   int *start;      /* count+1 starts into idx/val */
   unsigned char *full; /* the eta is stored whole: N values from start, its pivot row's a zero, no idx */
+  int *nzi;        /* cap + 1: the nonzero positions of a row being solved (sparse_rows) */
   int *idx;
   double *val;
 } eta_file;
@@ -319,7 +320,7 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
   wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
-  wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.full); wham_free(ws->eta.idx); wham_free(ws->eta.val);
+  wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.full); wham_free(ws->eta.nzi); wham_free(ws->eta.idx); wham_free(ws->eta.val);
   wham_free(ws->Sp); wham_free(ws->Si); wham_free(ws->Sx);
   wham_free(ws);
 }
@@ -644,48 +645,45 @@ static void sparse_ftran(wham_lcp_workspace *ws, double *x) {
 }
 
 /* Rows p[0..m) of B^-1 (m <= LEX_BATCH) into Y, row j at Y + j N, that is
- * Y_j := B^-T e_p[j]: the etas from the last, each read once for all the
- * rows, whose sums (in the same order for any m) are chains of dependent
- * adds that run interleaved; then one KLU solve with m right-hand sides. */
+ * Y_j := B^-T e_p[j]: the etas from the last, then one KLU solve with m
+ * right-hand sides. Before KLU each row is nonzero only at p[j] and at the
+ * pivot rows of the etas applied so far, so a whole eta's dot product is
+ * taken over those entries alone, in increasing order as over all of them
+ * (the terms left out are zeros): O(k^2) for k etas instead of O(k N). */
 static void sparse_rows(wham_lcp_workspace *ws, const int *p, int m, double *restrict Y) {
   int N = ws->P->N;
-  memset(Y, 0, sizeof *Y * (size_t)N * (size_t)m);
-  for (int j = 0; j < m; j++) Y[(size_t)j * N + p[j]] = 1.0;
   const eta_file *E = &ws->eta;
-  for (int e = E->count - 1; e >= 0; e--) {
-    int r = E->r[e];
-    double s[LEX_BATCH];
-    for (int j = 0; j < LEX_BATCH; j++) s[j] = j < m ? Y[(size_t)j * N + r] : 0.0;
-    if (E->full[e]) {
-      const double *v = E->val + E->start[e];
-      if (m == 1) {
-        for (int i = 0; i < N; i++) s[0] -= v[i] * Y[i];
+  int *nzi = E->nzi;
+  memset(Y, 0, sizeof *Y * (size_t)N * (size_t)m);
+  for (int j = 0; j < m; j++) {
+    double *y = Y + (size_t)j * N;
+    y[p[j]] = 1.0;
+    if (E->count == 0) continue;
+    nzi[0] = p[j];
+    int nn = 1;
+    for (int e = E->count - 1; e >= 0; e--) {
+      int r = E->r[e];
+      double s = y[r];
+      if (E->full[e]) {
+        const double *v = E->val + E->start[e];
+        for (int t = 0; t < nn; t++) s -= v[nzi[t]] * y[nzi[t]];
       } else {
-        /* rows past m read row 0 and are dropped */
-        const double *y0 = Y, *y1 = Y + (size_t)N, *y2 = Y + (size_t)N * (m > 2 ? 2 : 0),
-                     *y3 = Y + (size_t)N * (m > 3 ? 3 : 0);
-        double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
-        for (int i = 0; i < N; i++) {
-          double vi = v[i];
-          s0 -= vi * y0[i];
-          s1 -= vi * y1[i];
-          s2 -= vi * y2[i];
-          s3 -= vi * y3[i];
+        for (int t = E->start[e]; t < E->start[e + 1]; t++) s -= E->val[t] * y[E->idx[t]];
+      }
+      double yr = s / E->piv[e];
+      if (y[r] == 0.0 && yr != 0.0) {
+        /* r joins the nonzeros (unless a value of its came out zero),
+         * kept in increasing order */
+        int t = nn;
+        while (t > 0 && nzi[t - 1] > r) t--;
+        if (t == 0 || nzi[t - 1] != r) {
+          memmove(nzi + t + 1, nzi + t, sizeof *nzi * (size_t)(nn - t));
+          nzi[t] = r;
+          nn++;
         }
-        s[0] = s0;
-        s[1] = s1;
-        s[2] = s2;
-        s[3] = s3;
       }
-    } else {
-      for (int j = 0; j < m; j++) {
-        const double *y = Y + (size_t)j * N;
-        double sj = s[j];
-        for (int t = E->start[e]; t < E->start[e + 1]; t++) sj -= E->val[t] * y[E->idx[t]];
-        s[j] = sj;
-      }
+      y[r] = yr;
     }
-    for (int j = 0; j < m; j++) Y[(size_t)j * N + r] = s[j] / E->piv[e];
   }
   klu_tsolve(ws->sym, ws->num, N, m, Y, &ws->kc);
 }
@@ -707,6 +705,9 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
     unsigned char *nfl = wham_realloc(E->full, (size_t)nc);
     if (!nfl) return WHAM_ERR_NO_MEMORY;
     E->full = nfl;
+    int *nzi = wham_realloc(E->nzi, sizeof *nzi * (size_t)(nc + 1));
+    if (!nzi) return WHAM_ERR_NO_MEMORY;
+    E->nzi = nzi;
     E->cap = nc;
   }
   if (E->count == 0) E->start[0] = 0;
