@@ -25,7 +25,9 @@ if(CMAKE_C_COMPILER_ID MATCHES "Clang")
   # instrumentation); the loop is right either way
   set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd;-Wno-pass-failed")
 elseif(CMAKE_C_COMPILER_ID MATCHES "GNU")
-  set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd")
+  # jump targets and loops on 32-byte boundaries: 2-4 % off the n = 16
+  # solves here (the same instructions; the decoders fetch 32-byte blocks)
+  set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3;-fopenmp-simd;-falign-jumps=32;-falign-loops=32")
 else()
   set_source_files_properties(src/lcp.c PROPERTIES COMPILE_OPTIONS "-O3")
 endif()

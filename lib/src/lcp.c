@@ -180,7 +180,6 @@ struct wham_lcp_workspace {
   double *LU;   /* dense_cap^2 + dense_cap, column-major LU of the basis */
   int *perm;    /* dense_cap */
   /* vectors, n_max each */
-  double *lexrows; /* LEX_BATCH n_max: rows of B^-1 for the lexicographic rule */
   double *xB, *col, *tmp, *row1, *row2, *dvec, *zf, *wf, *qf, *ray, *absrow, *rat;
   double *cscale;   /* n_max: column scales of the sparse back end (z = c z') */
   double *Cx;       /* the scaled values of M, C_cap entries */
@@ -207,6 +206,7 @@ struct wham_lcp_workspace {
   double *Bx;
   int B_cap;
   eta_file eta;
+  double *lexrows; /* LEX_BATCH n_max: rows of B^-1 for the lexicographic rule */
   int *Sp, *Si; /* CSC copy of a dense input */
   double *Sx;
   int S_cap;
@@ -283,7 +283,6 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->tmp, nv);
   ALLOC(ws->row1, nv);
   ALLOC(ws->row2, nv);
-  ALLOC(ws->lexrows, LEX_BATCH * nv);
   ALLOC(ws->dvec, nv);
   ALLOC(ws->zf, nv);
   ALLOC(ws->wf, nv);
@@ -296,6 +295,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->head, nv);
   ALLOC(ws->pos, 2 * nv + 1);
   ALLOC(ws->cand, nv);
+  ALLOC(ws->lexrows, LEX_BATCH * nv); /* last: the sparse back end's alone */
 #undef ALLOC
   if (!ok) {
     wham_lcp_workspace_destroy(ws);
@@ -886,32 +886,13 @@ static PIVOT_INLINE int lex_cmp(const double *a, size_t sa, double ca, const dou
   return 0;
 }
 
-/* Among candidate positions cand[0..nc) pick the lexicographic minimum of
- * (B^-1)_p / scale_p, where scale_p = |col_p|. */
-static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
+/* lex_pick on the sparse back end: the rows in batches, each compared in
+ * turn with the best so far as one at a time would be; the best's row is
+ * copied out of the batch only when another batch follows. Kept out of
+ * line, so that the dense back end's pivoting stays small. */
+static __attribute__((noinline)) int lex_pick_sparse(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
   int N = ws->P->N;
   int best = cand[0];
-  if (!ws->sparse) {
-    const double *Bi = ws->Binv;
-    if (ws->n_nonunit == 0) {
-      /* B^-1 = I: the rows are e_p / |col_p|, and of two (p > b) the one
-       * with the later unit entry is the smaller unless |col_p| is so far
-       * below |col_b| that lex_cmp's tolerance hides e_b's entry */
-      for (int t = 1; t < nc; t++) {
-        double ia = 1.0 / fabs(col[cand[t]]), ib = 1.0 / fabs(col[best]);
-        if (0.0 < ib - 1e-11 * dmax(ia, ib)) best = cand[t];
-      }
-      return best;
-    }
-    for (int t = 1; t < nc; t++) {
-      int p = cand[t];
-      if (lex_cmp(Bi + p, (size_t)N, fabs(col[p]), Bi + best, (size_t)N, fabs(col[best]), N) < 0) best = p;
-    }
-    return best;
-  }
-  /* the rows in batches, each compared in turn with the best so far as one
-   * at a time would be; the best's row is copied out of the batch only when
-   * another batch follows */
   double *Y = ws->lexrows;
   const double *brow = NULL;
   for (int t0 = 0; t0 < nc; t0 += LEX_BATCH) {
@@ -933,6 +914,30 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
         brow = y;
       }
     }
+  }
+  return best;
+}
+
+/* Among candidate positions cand[0..nc) pick the lexicographic minimum of
+ * (B^-1)_p / scale_p, where scale_p = |col_p|. */
+static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
+  if (ws->sparse) return lex_pick_sparse(ws, cand, nc, col);
+  int N = ws->P->N;
+  int best = cand[0];
+  const double *Bi = ws->Binv;
+  if (ws->n_nonunit == 0) {
+    /* B^-1 = I: the rows are e_p / |col_p|, and of two (p > b) the one
+     * with the later unit entry is the smaller unless |col_p| is so far
+     * below |col_b| that lex_cmp's tolerance hides e_b's entry */
+    for (int t = 1; t < nc; t++) {
+      double ia = 1.0 / fabs(col[cand[t]]), ib = 1.0 / fabs(col[best]);
+      if (0.0 < ib - 1e-11 * dmax(ia, ib)) best = cand[t];
+    }
+    return best;
+  }
+  for (int t = 1; t < nc; t++) {
+    int p = cand[t];
+    if (lex_cmp(Bi + p, (size_t)N, fabs(col[p]), Bi + best, (size_t)N, fabs(col[best]), N) < 0) best = p;
   }
   return best;
 }
