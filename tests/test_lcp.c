@@ -960,6 +960,66 @@ START_TEST(dense_drift_ray_handed_on) {
 }
 END_TEST
 
+/* AUTO's choice of back end by size and density, as lcp.h documents it:
+ * dense up to dense_max (200) rows, up to 320 when denser than 4 %, above
+ * that when denser than 20 %; the same given M dense or in compressed
+ * columns. Each is a random symmetric, diagonally dominant M of about the
+ * share of nonzeros named, with q in [-1, 1], solved either way. */
+static const struct {
+  const char *what;
+  int N;
+  double share;
+  wham_lcp_backend expect;
+} AUTO_CASES[] = {
+    {"200 rows, 1 % (up to dense_max)", 200, 0.01, WHAM_LCP_BACKEND_DENSE},
+    {"250 rows, 6 % (a stack of 15 boxes)", 250, 0.06, WHAM_LCP_BACKEND_DENSE},
+    {"250 rows, 2 % (a circuit)", 250, 0.02, WHAM_LCP_BACKEND_SPARSE},
+    {"320 rows, 6 %", 320, 0.06, WHAM_LCP_BACKEND_DENSE},
+    {"330 rows, 6 %", 330, 0.06, WHAM_LCP_BACKEND_SPARSE},
+    {"330 rows, 25 %", 330, 0.25, WHAM_LCP_BACKEND_DENSE},
+};
+
+START_TEST(auto_backend_choice) {
+  int N = AUTO_CASES[_i / 2].N, as_csc = _i % 2;
+  rng_state = 31000 + _i / 2;
+  double *M = calloc((size_t)N * N, sizeof *M), *q = malloc(sizeof *q * N), *z = malloc(sizeof *z * N);
+  ck_assert(M && q && z);
+  long want = (long)(AUTO_CASES[_i / 2].share * N * N), have = N;
+  while (have < want) {
+    int i = (int)urand(0, N), j = (int)urand(0, N);
+    if (i == j || M[(size_t)i * N + j] != 0.0) continue;
+    double v = urand(-1, 1);
+    if (v == 0.0) continue;
+    M[(size_t)i * N + j] = M[(size_t)j * N + i] = v;
+    have += 2;
+  }
+  for (int i = 0; i < N; i++) {
+    double r = 1.0;
+    for (int j = 0; j < N; j++) r += fabs(M[(size_t)i * N + j]);
+    M[(size_t)i * N + i] = r;
+    q[i] = urand(-1, 1);
+  }
+  csc c = to_csc(N, M);
+  ck_assert_int_eq(c.p[N], have);
+  wham_lcp pd = {N, 0, M, NULL, NULL, NULL, q}, ps = {N, 0, NULL, c.p, c.i, c.x, q};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(N);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, as_csc ? &ps : &pd, NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "%s: %s", AUTO_CASES[_i / 2].what, wham_lcp_outcome_name(r.outcome));
+  ck_assert_msg(r.backend_used == AUTO_CASES[_i / 2].expect, "%s, %s: back end %d, expected %d",
+                AUTO_CASES[_i / 2].what, as_csc ? "compressed columns" : "dense", (int)r.backend_used,
+                (int)AUTO_CASES[_i / 2].expect);
+  double v = check_answer(N, 0, M, q, z);
+  ck_assert_msg(v < 1e-9, "%s: the answer violates the LCP by %g", AUTO_CASES[_i / 2].what, v);
+  wham_lcp_workspace_destroy(ws);
+  csc_free(&c);
+  free(M);
+  free(q);
+  free(z);
+}
+END_TEST
+
 /* A non-finite entry anywhere in a dense M, of odd or even size (the copy
  * into columns goes by 2 x 2 blocks, with a last row and column of their
  * own), is bad input on a cold solve; so on the warm start, whose check
@@ -1999,6 +2059,7 @@ static Suite *lcp_suite(void) {
   CASE(bad_inputs, 10, 10);
   CASE(dense_nonfinite_anywhere, 125, 10);
   CASE(dense_drift_ray_handed_on, (int)(sizeof DRIFT_STACKS / sizeof DRIFT_STACKS[0]), 120);
+  CASE(auto_backend_choice, 2 * (int)(sizeof AUTO_CASES / sizeof AUTO_CASES[0]), 60);
   CASE(warm_bad_input, 1, 30);
   CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);

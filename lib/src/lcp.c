@@ -73,6 +73,15 @@
  * than the sparse one */
 #define DENSE_MAX 200
 
+/* ... and up to DENSE_MID rows when denser than DENSE_MID_SHARE: on stacks
+ * and chains of 13-20 boxes (208-320 rows, 5-8 % dense) the dense back end
+ * is 1.2-1.9x faster; on the delta-sigma circuit's MLCP (221 rows, 1.7 %
+ * dense) 1.3x slower. Above it only a matrix denser than 20 % goes dense
+ * (at 400 rows the two are even on the stacks and chains, at 480 the
+ * sparse one is 1.1-1.2x faster). */
+#define DENSE_MID 320
+#define DENSE_MID_SHARE 0.04
+
 /* Above this size the dense back end scales the columns of a cold solve as
  * the sparse one does (below it the scan would cost more than it saves) */
 #define DENSE_SCALE_MIN 100
@@ -2275,7 +2284,8 @@ static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *o
   if (N > ws->dense_cap) return 1;
   int dmax = opt->dense_max > 0 ? opt->dense_max : DENSE_MAX;
   if (N <= dmax) return 0;
-  return (double)nnz > 0.2 * (double)N * (double)N ? 0 : 1;
+  double share = N <= DENSE_MID ? DENSE_MID_SHARE : 0.2;
+  return (double)nnz > share * (double)N * (double)N ? 0 : 1;
 }
 
 static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const double *Mcol, const wham_lcp_options *opt,

@@ -79,7 +79,7 @@ typedef struct wham_lcp_options {
   double residual_tol;      ///< accept when each row's natural-map residual <= residual_tol * (1 + |q_i| + sum_j |M_ij z_j|) (default 1e-9)
   wham_lcp_backend backend; ///< back end (default AUTO)
   int refactor_every;       ///< refactor the basis after this many pivots; 0 = automatic: 100 on the sparse back end; on the dense one 100 below N = 100, else 2N (default 0)
-  int dense_max;            ///< AUTO picks dense up to this N, and above it when denser than 20% (default 200)
+  int dense_max;            ///< AUTO picks dense up to this N, above it up to N = 320 when denser than 4%, and beyond when denser than 20% (default 200)
   int warm_fallback_cold;   ///< after a failed warm start, solve again cold (default 1)
   int ray_retries;          ///< after a ray, try this many other covering vectors (default 2)
 } wham_lcp_options;
