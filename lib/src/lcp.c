@@ -81,6 +81,7 @@
  * sparse one is 1.1-1.2x faster). */
 #define DENSE_MID 320
 #define DENSE_MID_SHARE 0.04
+#define DENSE_SHARE 0.2
 
 /* Above this size the dense back end scales the columns of a cold solve as
  * the sparse one does (below it the scan would cost more than it saves) */
@@ -2278,13 +2279,15 @@ static wham_status solve_finer(wham_lcp_workspace *ws, const prob *P, const wham
   return st;
 }
 
+/* The size up to which AUTO picks the dense back end whatever M's density. */
+static int auto_dense_max(const wham_lcp_options *opt) { return opt->dense_max > 0 ? opt->dense_max : DENSE_MAX; }
+
 static int choose_sparse(const wham_lcp_workspace *ws, const wham_lcp_options *opt, int N, long nnz) {
   if (opt->backend == WHAM_LCP_BACKEND_SPARSE) return 1;
   if (opt->backend == WHAM_LCP_BACKEND_DENSE) return 0;
   if (N > ws->dense_cap) return 1;
-  int dmax = opt->dense_max > 0 ? opt->dense_max : DENSE_MAX;
-  if (N <= dmax) return 0;
-  double share = N <= DENSE_MID ? DENSE_MID_SHARE : 0.2;
+  if (N <= auto_dense_max(opt)) return 0;
+  double share = N <= DENSE_MID ? DENSE_MID_SHARE : DENSE_SHARE;
   return (double)nnz > share * (double)N * (double)N ? 0 : 1;
 }
 
@@ -2357,7 +2360,7 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
     int fits = N <= ws->dense_cap && opt->backend != WHAM_LCP_BACKEND_SPARSE && !basis_in;
     /* The nonzeros matter only where the back end depends on the density. */
     int count = opt->backend == WHAM_LCP_BACKEND_SPARSE || N > ws->dense_cap ||
-                (opt->backend == WHAM_LCP_BACKEND_AUTO && N > (opt->dense_max > 0 ? opt->dense_max : DENSE_MAX));
+                (opt->backend == WHAM_LCP_BACKEND_AUTO && N > auto_dense_max(opt));
     /* a warm start on the dense back end leaves the check to the solve
      * (see m_unchecked) */
     if (!fits && !count) ws->m_unchecked = 1;
