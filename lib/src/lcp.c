@@ -240,6 +240,9 @@ struct wham_lcp_workspace {
    * principal block: a search of fixed tolerances, which a retry with more
    * refactorizations or a finer zero_tol repeats to the same end */
   int no_start;
+  /* the first covering vector a cold solve tries: 0 the vector 1, k > 0
+   * the k-th pseudo-random one (set by the retries of a failed solve) */
+  int cover;
 };
 
 wham_lcp_options wham_lcp_options_default(void) {
@@ -2020,8 +2023,9 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     ws->has_ray = 0;
     ws->ray_lost = 0;
     set_cold_basis(ws);
-    if (k > 0)
-      for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)k % 101u) / 101.0;
+    int kc = k + ws->cover;
+    if (kc > 0)
+      for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)kc % 101u) / 101.0;
     ws->eta.count = 0;
     int q_feasible = 0;
     if (nf == 0 && k == 0) {
@@ -2243,39 +2247,73 @@ static void unscale(wham_lcp_workspace *ws, const prob *P, wham_lcp_report *rep)
   }
 }
 
-/* Whether a cold solve that failed is tried once more (solve_finer): it
+/* Whether a cold solve that failed is tried again (solve_retried): it
  * ended on a singular basis, or at the automatic pivot limit, although the
  * numerics retry inside solve_prob refactored more often. */
-static int finer_needed(const wham_lcp_options *opt, const wham_lcp_report *rep) {
+static int retry_needed(const wham_lcp_options *opt, const wham_lcp_report *rep) {
   return rep->outcome == WHAM_LCP_SINGULAR_BASIS || (rep->outcome == WHAM_LCP_PIVOT_LIMIT && opt->max_pivots <= 0);
 }
 
-/* Once more from a cold start with a pivot tolerance a hundred times finer.
- * What it mends: a true pivot taken for a rounded zero (a delta-sigma
- * circuit's MLCP, entries from 2e-4 to 5e5, whose Lemke columns span more
- * than the 1e-11 that zero_tol sets apart; the pivoting then lets a basic
- * value run negative and ends on a wrong basis). The sparse back end runs
- * it on the columns as the caller gave them: their scaling moves which
- * entries the tolerances see as zeros and ties. The report counts the
- * pivots and factorizations of both solves and, when this one fails too,
- * gives the first one's outcome. */
-static wham_status solve_finer(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
-                               wham_lcp_report *rep) {
+/* Once more from a cold start with the pivot tolerance times factor and
+ * covering vector cover first (0: the vector 1), in at most budget pivots
+ * (its numerics retry included; no other covering vectors). The sparse
+ * back end runs it on the columns as the caller gave them: their scaling
+ * moves which entries the tolerances see as zeros and ties. The report
+ * counts the pivots and factorizations of every solve and, when the retry
+ * fails too, gives the first one's outcome; the answer of either is checked
+ * against the problem as given, like any. */
+static wham_status solve_retol(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
+                               double factor, int cover, int budget, wham_lcp_report *rep) {
   wham_lcp_options fine = *opt;
-  fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * 1e-2;
+  fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * factor;
   int pivots = rep->pivots, refactors = rep->refactorizations;
   wham_lcp_outcome first = rep->outcome;
-  /* the retry's attempts (its numerics retry; no other covering vectors)
-   * take no more pivots in all than the failed solve did (1000 at least):
-   * a large problem that fails either way fails in about twice the time,
-   * not after the automatic limit's 50 N pivots an attempt */
-  fine.max_pivots = pivots / 2 > 1000 ? pivots / 2 : 1000;
+  fine.max_pivots = budget;
   fine.ray_retries = 0;
+  ws->cover = cover;
   wham_status st = solve_prob(ws, P, &fine, sparse, NULL, rep);
+  ws->cover = 0;
   if (st == WHAM_OK && rep->outcome != WHAM_LCP_SOLVED) rep->outcome = first;
   rep->pivots += pivots;
   rep->refactorizations += refactors;
   rep->warm_used = 0;
+  return st;
+}
+
+/* The retries of a cold solve that failed, each only while the last one
+ * failed too (solve_retol), each in at most an eighth of the failed
+ * solve's pivots (1000 at least), so that a large problem that fails
+ * whatever is tried fails in about twice the time, not after the
+ * automatic limit's 50 N pivots an attempt:
+ * 1. a pivot tolerance 100 times finer: a true pivot taken for a rounded
+ *    zero (a delta-sigma circuit's MLCP, entries from 2e-4 to 5e5, whose
+ *    Lemke columns span more than the 1e-11 that zero_tol sets apart; the
+ *    pivoting then lets a basic value run negative and ends on a wrong
+ *    basis);
+ * 2. the first and second of the other covering vectors: rows that are
+ *    equal, or nearly, with the covering vector 1 make ties that rounding
+ *    decides. Two contacts of one edge on a face have equal tangential
+ *    rows; on plant steps of the paper scene (6 contacts, two such pairs,
+ *    n = 24) the path ended on a basis whose values, refined, stay 1.5e-9
+ *    negative (a complement that would mend them is a pivot on a zero),
+ *    and on one at mu = 0.1 (n = 20, the two rows' q 1.75e-11 apart) a
+ *    pivot on a column entry of 4e-9 of the column, zero in exact
+ *    arithmetic, made the basis nearly singular and the pivoting cycled
+ *    through bases 1e9 apart in scale (singular after 7542 pivots); the
+ *    next covering vector solves each in 10-18 pivots;
+ * 3. a pivot tolerance 100, then 10^4 times coarser: a rounded zero taken
+ *    for a pivot (that step at mu = 0.1 is solved at 1e-9 by the dense
+ *    back end, at 1e-7 by the sparse one). */
+static wham_status solve_retried(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
+                                 wham_lcp_report *rep) {
+  static const struct {
+    double factor;
+    int cover;
+  } ladder[] = {{1e-2, 0}, {1.0, 1}, {1.0, 2}, {1e2, 0}, {1e4, 0}};
+  int budget = rep->pivots / 8 > 1000 ? rep->pivots / 8 : 1000;
+  wham_status st = WHAM_OK;
+  for (size_t k = 0; k < sizeof ladder / sizeof ladder[0] && st == WHAM_OK && retry_needed(opt, rep); k++)
+    st = solve_retol(ws, P, opt, sparse, ladder[k].factor, ladder[k].cover, budget, rep);
   return st;
 }
 
@@ -2449,12 +2487,12 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
   if (scaled) unscale(ws, &P, rep);
   /* a mixed start that found no block finds none again on the same
    * columns (its tolerances are its own) */
-  if (st == WHAM_OK && finer_needed(opt, rep) && !(ws->no_start && !scaled)) {
+  if (st == WHAM_OK && retry_needed(opt, rep) && !(ws->no_start && !scaled)) {
     /* the columns as the caller gave them */
     if (scaled && P.Mc) scale_dense_columns(ws, &P, 1);
     P.Mx = Mx_given;
     scaled = 0;
-    st = solve_finer(ws, &P, opt, sparse, rep);
+    st = solve_retried(ws, &P, opt, sparse, rep);
   }
   int reduced = 0;
   if (st == WHAM_OK && reduce && p->nfree > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS)
@@ -2832,7 +2870,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   dense_pattern_reset(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
   wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
-  if (st == WHAM_OK && finer_needed(opt, rep) && !ws->no_start) st = solve_finer(ws, &P, opt, 0, rep); /* unscaled */
+  if (st == WHAM_OK && retry_needed(opt, rep) && !ws->no_start) st = solve_retried(ws, &P, opt, 0, rep); /* unscaled */
   int reduced = 0;
   if (st == WHAM_OK && nf > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS) {
     wham_lcp lp = {n, nf, NULL, NULL, NULL, NULL, q};
