@@ -530,6 +530,93 @@ START_TEST(warm_start_same_answer) {
 }
 END_TEST
 
+/* The trace of a step (wham_dyn_options.trace) is called once, after the
+ * solve, with the LCP whose answer the step's result is: the pure LCP of
+ * size 4n when v is eliminated, (13) whole (nfree = nf, v first) when not;
+ * the basis it was offered is the one given before the call. Checked by
+ * the step's own impulses (and velocities) put into the traced problem. */
+typedef struct dyn_trace_seen {
+  int calls, n, nfree;
+  double M[(4 + 4 * WHAM_DYN_MAX_CONTACTS) * (4 + 4 * WHAM_DYN_MAX_CONTACTS)];
+  double q[4 + 4 * WHAM_DYN_MAX_CONTACTS];
+  int basis[4 * WHAM_DYN_MAX_CONTACTS], had_basis;
+  wham_lcp_outcome outcome;
+} dyn_trace_seen;
+
+static void dyn_trace(void *user, const wham_lcp *p, const int *basis_in, const wham_lcp_report *rep) {
+  dyn_trace_seen *t = user;
+  t->calls++;
+  t->n = p->n;
+  t->nfree = p->nfree;
+  int N = p->n + p->nfree;
+  ck_assert_ptr_nonnull(p->M);
+  memcpy(t->M, p->M, sizeof(double) * (size_t)N * (size_t)N);
+  memcpy(t->q, p->q, sizeof(double) * (size_t)N);
+  t->had_basis = basis_in != NULL;
+  if (basis_in) memcpy(t->basis, basis_in, sizeof(int) * (size_t)p->n);
+  t->outcome = rep->outcome;
+}
+
+START_TEST(trace_sees_the_lcp_solved) {
+  wham_scene s = box_scene();
+  wham_config q = cfg(0, 0.02, 0, 0, 0);
+  wham_contact c[WHAM_DYN_MAX_CONTACTS];
+  int n = find(&s, &q, c);
+  ck_assert_int_eq(n, 2);
+  double mu[2] = {0.4, 0.4};
+  wham_dyn_workspace *ws = wham_dyn_workspace_create();
+  wham_dyn_problem p = problem(&s, q, c, n, mu, -1);
+  p.x_dot[0] = 0.3;
+  wham_dyn_options o = wham_dyn_options_default();
+  o.eliminate = _i == 0;
+  static dyn_trace_seen t;
+  memset(&t, 0, sizeof t);
+  o.trace = dyn_trace;
+  o.trace_user = &t;
+  int basis[4 * WHAM_DYN_MAX_CONTACTS], given[4 * WHAM_DYN_MAX_CONTACTS];
+  wham_dyn_result r;
+  ck_assert_int_eq(wham_dyn_step(ws, &p, &o, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(t.calls, 1);
+  ck_assert_int_eq(t.had_basis, 0);
+  /* a second step from a basis of our own: every z basic but the sigmas */
+  for (int k = 0; k < 4 * n; k++) basis[k] = k < 3 * n;
+  memcpy(given, basis, sizeof given);
+  ck_assert_int_eq(wham_dyn_step(ws, &p, &o, basis, &r), WHAM_OK);
+  ck_assert_int_eq(t.calls, 2);
+  ck_assert_int_eq(t.had_basis, 1);
+  for (int k = 0; k < 4 * n; k++) ck_assert_int_eq(t.basis[k], given[k]);
+  ck_assert_int_eq(t.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(t.n, 4 * n);
+  ck_assert_int_eq(t.nfree, _i == 0 ? 0 : 3);
+  /* the step's answer in the traced problem: v (when kept), p_n, p_f+, p_f-, sigma */
+  int nf = t.nfree, N = nf + 4 * n;
+  double x[4 + 4 * WHAM_DYN_MAX_CONTACTS];
+  for (int k = 0; k < nf; k++) x[k] = r.x_dot[k];
+  for (int i = 0; i < n; i++) {
+    x[nf + i] = r.p_n[i];
+    x[nf + n + i] = r.p_f[i];
+    x[nf + 2 * n + i] = r.p_f[n + i];
+    x[nf + 3 * n + i] = r.sigma[i];
+  }
+  double worst = 0.0;
+  for (int i = 0; i < N; i++) {
+    double w = t.q[i], a = fabs(t.q[i]);
+    for (int j = 0; j < N; j++) {
+      w += t.M[i * N + j] * x[j];
+      a += fabs(t.M[i * N + j] * x[j]);
+    }
+    double v = i < nf ? fabs(w) : fmax(fmax(-w, -x[i]), fmin(fabs(w), fabs(x[i])));
+    worst = fmax(worst, v / (1.0 + a));
+  }
+  ck_assert_msg(worst < 1e-12, "eliminate %d: the step's answer violates the traced LCP by %g", o.eliminate, worst);
+  /* sliding: the friction impulse is there, so the check is not one of zeros */
+  double pf = 0.0;
+  for (int k = 0; k < 2 * n; k++) pf += r.p_f[k];
+  ck_assert(pf > 1e-6);
+  wham_dyn_workspace_destroy(ws);
+}
+END_TEST
+
 START_TEST(bad_input) {
   wham_scene s = box_scene();
   wham_config q = cfg(0, 0.02, 0, 0, 0);
@@ -598,6 +685,7 @@ int main(void) {
   tcase_add_test(tc, all_sliding_presumption);
   tcase_add_test(tc, mlcp_structure);
   tcase_add_test(tc, warm_start_same_answer);
+  tcase_add_loop_test(tc, trace_sees_the_lcp_solved, 0, 2);
   tcase_add_test(tc, bad_input);
   tcase_add_test(tc, mode_names_and_classify);
   suite_add_tcase(s, tc);

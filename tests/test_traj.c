@@ -603,6 +603,146 @@ START_TEST(quasi_static_tracked_at_every_mu) {
 }
 END_TEST
 
+/* ---- the LCPs Phase 2 and the plant solve ------------------------------- */
+
+/* Copies of the pure LCPs a run solves (wham_lcp_trace_fn), dense. */
+typedef struct traced {
+  int count, cap, warm, mixed, unsolved;
+  int *n;
+  double **M, **q;
+} traced;
+
+static void trace_lcp(void *user, const wham_lcp *p, const int *basis_in, const wham_lcp_report *rep) {
+  traced *t = user;
+  if (p->nfree != 0 || !p->M) {
+    t->mixed++;
+    return;
+  }
+  if (rep->outcome != WHAM_LCP_SOLVED) t->unsolved++;
+  if (t->count == t->cap) {
+    t->cap = 2 * t->cap + 256;
+    t->n = realloc(t->n, sizeof *t->n * (size_t)t->cap);
+    t->M = realloc(t->M, sizeof *t->M * (size_t)t->cap);
+    t->q = realloc(t->q, sizeof *t->q * (size_t)t->cap);
+    ck_assert(t->n && t->M && t->q);
+  }
+  int n = p->n, k = t->count++;
+  t->n[k] = n;
+  t->M[k] = malloc(sizeof(double) * (size_t)n * (size_t)n);
+  t->q[k] = malloc(sizeof(double) * (size_t)n);
+  ck_assert(t->M[k] && t->q[k]);
+  memcpy(t->M[k], p->M, sizeof(double) * (size_t)n * (size_t)n);
+  memcpy(t->q[k], p->q, sizeof(double) * (size_t)n);
+  t->warm += basis_in != NULL;
+}
+
+static void traced_free(traced *t) {
+  for (int k = 0; k < t->count; k++) {
+    free(t->M[k]);
+    free(t->q[k]);
+  }
+  free(t->n);
+  free(t->M);
+  free(t->q);
+  memset(t, 0, sizeof *t);
+}
+
+/* The worst violation of z >= 0, w = M z + q >= 0, z w = 0 over the rows,
+ * each against 1 + |q_i| + sum_j |M_ij z_j| (computed here, in long double). */
+static double lcp_violation(int n, const double *M, const double *q, const double *z) {
+  double worst = 0.0;
+  for (int i = 0; i < n; i++) {
+    long double w = q[i], a = fabs(q[i]);
+    for (int j = 0; j < n; j++) {
+      w += (long double)M[(size_t)i * n + j] * z[j];
+      a += fabsl((long double)M[(size_t)i * n + j] * z[j]);
+    }
+    double s = 1.0 + (double)a, wi = (double)w;
+    double v = fmax(fmax(-z[i], -wi), fmin(fabs(z[i]), fabs(wi))) / s;
+    if (!(v <= worst)) worst = v;
+  }
+  return worst;
+}
+
+/* Every LCP of a shipped scene's run: Phase 2's forward-dynamics checks of
+ * eq. (13) (v eliminated, n = 16) and the plant along the trajectory at
+ * mu_min, the nominal mu and mu_max (4 rows a contact, one a joint limit).
+ * Each was solved in the run (the plant's relaxed retries aside, which are
+ * counted), and each is solved again cold by both back ends, the answer
+ * checked here. Before the retries of a failed solve took other covering
+ * vectors and coarser pivot tolerances, the dense back end ended singular
+ * on a plant step of each scene (the first: paper LCP 2522, n = 20;
+ * regular 2731, n = 16; pentagon 3020, n = 16): contacts in pairs with
+ * equal tangential rows (see tests/data/lcp/plant_equal_rows.lcp). */
+START_TEST(traced_lcps_solved_cold) {
+  static const char *scenes[3] = {"paper_hexagon.yaml", "regular_hexagon.yaml", "pentagon.yaml"};
+  wham_scene s = load(scenes[_i]);
+  wham_plan_options po = wham_plan_options_from_scene(&s);
+  wham_planner *p = NULL;
+  ck_assert_int_eq(wham_planner_create(&s, &po, &p), WHAM_OK);
+  wham_plan_report pr;
+  ck_assert_int_eq(wham_planner_run(p, &pr), WHAM_OK);
+  ck_assert_int_eq(pr.outcome, WHAM_PLAN_FOUND);
+  traced phase2 = {0}, plant = {0};
+  wham_traj_options to = wham_traj_options_from_scene(&s);
+  to.dyn_trace = trace_lcp;
+  to.dyn_trace_user = &phase2;
+  wham_traj *tr = NULL;
+  wham_traj_report rep;
+  ck_assert_int_eq(wham_traj_generate_from_planner(&s, p, &to, &tr, &rep), WHAM_OK);
+  wham_planner_destroy(p);
+  ck_assert_ptr_nonnull(tr);
+  /* every verification step was seen (Check_Static's steps come besides) */
+  ck_assert_int_ge(phase2.count, rep.sim_steps);
+  ck_assert_int_gt(phase2.count, 0);
+  ck_assert_int_eq(phase2.mixed, 0);
+  ck_assert_int_eq(phase2.warm, phase2.count); /* Phase 2 hands each step the last one's basis */
+  const double mus[3] = {s.friction.mu_min, s.friction.nominal, s.friction.mu_max};
+  int steps = 0;
+  for (int m = 0; m < 3; m++) {
+    wham_sim_options so = wham_sim_options_default(&s);
+    so.mu = mus[m];
+    so.lcp_trace = trace_lcp;
+    so.lcp_trace_user = &plant;
+    wham_traj_exec_report er;
+    ck_assert_int_eq(wham_traj_execute(tr, &s, &so, 0.0, NULL, NULL, &er), WHAM_OK);
+    ck_assert(!er.plant_failed);
+    steps += er.steps;
+  }
+  wham_traj_destroy(tr);
+  /* the object always lies on something, so every plant step solves one at least */
+  ck_assert_int_ge(plant.count, steps);
+  ck_assert_int_gt(plant.warm, 0);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(64);
+  traced *sets[2] = {&phase2, &plant};
+  int solved = 0, total = 0;
+  for (int k = 0; k < 2; k++)
+    for (int i = 0; i < sets[k]->count; i++) {
+      int n = sets[k]->n[i];
+      wham_lcp lp = {n, 0, sets[k]->M[i], NULL, NULL, NULL, sets[k]->q[i]};
+      for (int be = WHAM_LCP_BACKEND_DENSE; be <= WHAM_LCP_BACKEND_SPARSE; be++) {
+        wham_lcp_options o = wham_lcp_options_default();
+        o.backend = (wham_lcp_backend)be;
+        double z[64];
+        wham_lcp_report r;
+        ck_assert_int_eq(wham_lcp_solve(ws, &lp, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+        total++;
+        ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "%s: %s LCP %d (n = %d), back end %d: %s after %d pivots",
+                      scenes[_i], k ? "plant" : "Phase 2", i, n, be, wham_lcp_outcome_name(r.outcome), r.pivots);
+        double v = lcp_violation(n, lp.M, lp.q, z);
+        ck_assert_msg(v < 1e-9, "%s: %s LCP %d: the answer violates it by %g", scenes[_i], k ? "plant" : "Phase 2", i, v);
+        solved++;
+      }
+    }
+  printf("%s: %d Phase 2 and %d plant LCPs (%d plant solves warm-started, %d not solved in the run), "
+         "%d of %d cold solves right\n",
+         scenes[_i], phase2.count, plant.count, plant.warm, plant.unsolved, solved, total);
+  wham_lcp_workspace_destroy(ws);
+  traced_free(&phase2);
+  traced_free(&plant);
+}
+END_TEST
+
 START_TEST(execution_reaches_goal) {
   wham_scene s;
   wham_traj_report rep;
@@ -654,6 +794,7 @@ int main(void) {
   tcase_add_loop_test(tp, quasi_static_tracked_at_every_mu, 0, 2);
   tcase_add_test(tp, tipping_needs_more_than_the_velocity_finger_has);
   tcase_add_test(tp, check_static_failure_becomes_dynamic);
+  tcase_add_loop_test(tp, traced_lcps_solved_cold, 0, 3);
   suite_add_tcase(s, tp);
   /* The decisive test runs when WHAM_TRAJ_EXECUTE is set (see the
    * registration in tests/CMakeLists.txt). */

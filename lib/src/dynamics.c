@@ -48,6 +48,9 @@ struct wham_dyn_workspace {
   double Wt[NF_MAX * WHAM_DYN_MAX_CONTACTS];
   double vn0[WHAM_DYN_MAX_CONTACTS];
   double vt0[WHAM_DYN_MAX_CONTACTS];
+  /* (13) as one mixed LCP, assembled only for a trace of the mixed form */
+  double Mf[(NF_MAX + NC_MAX) * (NF_MAX + NC_MAX)];
+  double qf[NF_MAX + NC_MAX];
   int nf, n;
 };
 
@@ -76,7 +79,25 @@ wham_dyn_options wham_dyn_options_default(void) {
   o.gap_factor = 0.0;
   o.eliminate = true;
   o.lcp = wham_lcp_options_default();
+  o.trace = NULL;
+  o.trace_user = NULL;
   return o;
+}
+
+/* The mixed LCP (13) of m as one matrix [A C; D B] and vector [a; b]. */
+static wham_lcp assemble_mixed(wham_dyn_workspace *ws, const wham_mlcp *m) {
+  int nf = m->nf, nc = m->n, N = nf + nc;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double v;
+      if (i < nf) v = j < nf ? m->A[i * nf + j] : m->C[i * nc + (j - nf)];
+      else v = j < nf ? m->D[(i - nf) * nf + j] : m->B[(i - nf) * nc + (j - nf)];
+      ws->Mf[(size_t)i * N + j] = v;
+    }
+  for (int i = 0; i < nf; i++) ws->qf[i] = m->a[i];
+  for (int i = 0; i < nc; i++) ws->qf[nf + i] = m->b[i];
+  wham_lcp lp = {nc, nf, ws->Mf, NULL, NULL, NULL, ws->qf};
+  return lp;
 }
 
 wham_dyn_workspace *wham_dyn_workspace_create(void) {
@@ -224,6 +245,7 @@ wham_status wham_dyn_step(wham_dyn_workspace *ws, const wham_dyn_problem *p,
 
   memset(res, 0, sizeof *res);
   res->n = n;
+  int offered[NC_MAX]; /* the basis given, for the trace (the solve overwrites it) */
   if (o.eliminate) {
     /* A = -M is diagonal: u = M^-1 (C z + a), so w = (D M^-1 C + B) z + D M^-1 a + b */
     const int nc = m.n;
@@ -240,8 +262,10 @@ wham_status wham_dyn_step(wham_dyn_workspace *ws, const wham_dyn_problem *p,
       }
     }
     wham_lcp lp = {nc, 0, ws->Mr, NULL, NULL, NULL, ws->qr};
+    if (o.trace && basis) memcpy(offered, basis, sizeof *offered * (size_t)nc);
     st = wham_lcp_solve(ws->lcp, &lp, &o.lcp, basis, ws->z, ws->w, basis, &res->lcp);
     if (st != WHAM_OK) return st;
+    if (o.trace) o.trace(o.trace_user, &lp, basis ? offered : NULL, &res->lcp);
     if (res->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
     for (int r = 0; r < nf; r++) {
       double v = m.a[r];
@@ -249,8 +273,13 @@ wham_status wham_dyn_step(wham_dyn_workspace *ws, const wham_dyn_problem *p,
       ws->u[r] = minv[r] * v;
     }
   } else {
+    if (o.trace && basis) memcpy(offered, basis, sizeof *offered * (size_t)m.n);
     st = wham_mlcp_solve(ws->lcp, &m, &o.lcp, basis, ws->u, ws->z, ws->w, basis, &res->lcp);
     if (st != WHAM_OK) return st;
+    if (o.trace) {
+      wham_lcp lp = assemble_mixed(ws, &m);
+      o.trace(o.trace_user, &lp, basis ? offered : NULL, &res->lcp);
+    }
     if (res->lcp.outcome != WHAM_LCP_SOLVED) return WHAM_ERR_SOLVER;
   }
 

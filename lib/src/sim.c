@@ -70,6 +70,8 @@ wham_sim_options wham_sim_options_default(const wham_scene *scene) {
   /* at most 4 * WHAM_MAX_CONTACTS + 4 rows: the dense back end, which
    * allocates nothing once the workspace exists */
   o.lcp.backend = WHAM_LCP_BACKEND_DENSE;
+  o.lcp_trace = NULL;
+  o.lcp_trace_user = NULL;
   return o;
 }
 
@@ -94,6 +96,14 @@ double wham_sim_contact_mu(const wham_scene *scene, const wham_sim_options *opt,
   uint64_t r = splitmix64(splitmix64(opt->seed) ^ (uint64_t)contact_key(c));
   double u01 = (double)(r >> 11) * (1.0 / 9007199254740992.0);
   return scene->friction.mu_min + (scene->friction.mu_max - scene->friction.mu_min) * u01;
+}
+
+/* One solve of the step's LCP into z, w and basis, then the options' trace. */
+static wham_status solve_traced(wham_sim *sim, const wham_lcp *prob, const wham_lcp_options *lo,
+                                const int *basis_in, wham_lcp_report *rep) {
+  wham_status st = wham_lcp_solve(sim->lcp, prob, lo, basis_in, sim->z, sim->w, sim->basis, rep);
+  if (st == WHAM_OK && sim->opt.lcp_trace) sim->opt.lcp_trace(sim->opt.lcp_trace_user, prob, basis_in, rep);
+  return st;
 }
 
 static bool options_ok(const wham_sim_options *o) {
@@ -506,8 +516,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
   memcpy(vnew, vs, sizeof vnew);
   if (N > 0) {
     wham_lcp prob = {N, 0, Mm, NULL, NULL, NULL, sim->q};
-    wham_status lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, rep->warm ? sim->prev_basis : NULL,
-                                     sim->z, sim->w, sim->basis, &rep->lcp);
+    wham_status lst = solve_traced(sim, &prob, &o->lcp, rep->warm ? sim->prev_basis : NULL, &rep->lcp);
     if (lst != WHAM_OK) return lst;
     if (rep->lcp.outcome != WHAM_LCP_SOLVED) {
       /* The position terms (penetration recovery, curvature) can ask for
@@ -525,7 +534,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
         sim->stab[4 * nc + j] = fmax(lim_d[j], 0.0) / h;
         sim->q[4 * nc + j] += sim->stab[4 * nc + j];
       }
-      lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+      lst = solve_traced(sim, &prob, &o->lcp, NULL, &rep->lcp);
       if (lst != WHAM_OK) return lst;
       rep->lcp.pivots += pivots;
       rep->relaxed = true;
@@ -539,7 +548,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
         for (int i = 0; i < nc; i++) Mm[(size_t)i * N + i] += 1e-10 * dmax;
         for (int j = 0; j < nl; j++) Mm[(size_t)(4 * nc + j) * N + 4 * nc + j] += 1e-10 * dmax;
         pivots = rep->lcp.pivots;
-        lst = wham_lcp_solve(sim->lcp, &prob, &o->lcp, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+        lst = solve_traced(sim, &prob, &o->lcp, NULL, &rep->lcp);
         if (lst != WHAM_OK) return lst;
         rep->lcp.pivots += pivots;
       }
@@ -551,7 +560,7 @@ wham_status wham_sim_step_dt(wham_sim *sim, const double tau_in[2], double h) {
         wham_lcp_options coarse = o->lcp;
         coarse.zero_tol = 1e-9;
         pivots = rep->lcp.pivots;
-        lst = wham_lcp_solve(sim->lcp, &prob, &coarse, NULL, sim->z, sim->w, sim->basis, &rep->lcp);
+        lst = solve_traced(sim, &prob, &coarse, NULL, &rep->lcp);
         if (lst != WHAM_OK) return lst;
         rep->lcp.pivots += pivots;
       }

@@ -476,6 +476,8 @@ static bool check_static(wham_traj *tr, wham_dyn_workspace *ws, int i, double ta
   double vt[4];
   if (wham_statics_sliding(&p, sm->x_dot, sm->theta_dot, NULL, vt, NULL) != WHAM_OK) return false;
   wham_dyn_options dopt = wham_dyn_options_default();
+  dopt.trace = tr->opt.dyn_trace;
+  dopt.trace_user = tr->opt.dyn_trace_user;
   for (int k = 0; k < 4; k++)
     if (fabs(vt[k]) < 100.0 * dopt.vel_tol) return true; /* the plan itself barely slides */
   *checked = true;
@@ -566,6 +568,8 @@ static wham_status run_prescribed(wham_traj *tr, wham_dyn_workspace *ws, int a, 
   memcpy(xd, sa->x_dot, sizeof xd);
   wham_dyn_options dopt = wham_dyn_options_default();
   dopt.gap_factor = 0.2;
+  dopt.trace = tr->opt.dyn_trace;
+  dopt.trace_user = tr->opt.dyn_trace_user;
   int basis[16];
   memset(basis, 0, sizeof basis);
   double mus[4] = {mu, mu, mu, mu};
@@ -936,6 +940,8 @@ static wham_status assign_torques(wham_traj *tr, wham_traj_report *rep) {
     so.dt = o->dt;
     so.friction = WHAM_SIM_MU_FIXED;
     so.mu = o->mu_samples > 1 ? o->mu_min + (o->mu_max - o->mu_min) * m / (o->mu_samples - 1) : o->mu_min;
+    so.lcp_trace = o->dyn_trace;
+    so.lcp_trace_user = o->dyn_trace_user;
     sims[m] = wham_sim_create(s, &so, &st);
     if (!sims[m]) goto out;
   }

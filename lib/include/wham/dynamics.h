@@ -74,6 +74,10 @@ typedef struct wham_dyn_options {
   bool eliminate;      ///< eliminate v (M is diagonal) and solve the pure LCP of size 4n (true), or
                        ///< hand the mixed LCP (13) to wham_mlcp_solve as it stands (false); default true
   wham_lcp_options lcp;///< solver settings; default wham_lcp_options_default()
+  wham_lcp_trace_fn trace; ///< called after the step's solve with the LCP solved: the pure LCP of size
+                       ///< 4n when eliminating, else (13) as one mixed LCP (nfree = nf, the free rows
+                       ///< first); default NULL (none)
+  void *trace_user;    ///< trace's first argument; default NULL
 } wham_dyn_options;
 
 /// The defaults documented on each field.

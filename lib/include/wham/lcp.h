@@ -99,6 +99,17 @@ typedef struct wham_lcp_report {
   int redundant_rows;            ///< equality rows of a mixed LCP found to be combinations of the others (see wham_lcp_solve); 0 when none was looked for or found
 } wham_lcp_report;
 
+/// An observer of the solves made inside wham's dynamics and plant
+/// (wham_dyn_options.trace, wham_sim_options.lcp_trace,
+/// wham_traj_options.dyn_trace): called after each solve with the problem
+/// as it was solved, the basis it was offered (p->n entries, NULL for a cold
+/// start) and the solve's report, all valid during the call only. user is
+/// the pointer given beside the function. For recording the LCPs a run
+/// solves (the benchmark re-solves them) and for inspecting them; the
+/// observer must not call back into the solver's caller.
+typedef void (*wham_lcp_trace_fn)(void *user, const wham_lcp *p, const int *basis_in,
+                                  const wham_lcp_report *rep);
+
 /// Opaque solver memory.
 typedef struct wham_lcp_workspace wham_lcp_workspace;
 

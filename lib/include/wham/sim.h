@@ -69,6 +69,10 @@ typedef struct wham_sim_options {
   double impulse_tol;         ///< contact mode tolerance on normal impulses [N s]; default 1e-9
   wham_lcp_options lcp;       ///< solver settings; default wham_lcp_options_default() with the dense
                               ///< back end (no allocation in a step)
+  wham_lcp_trace_fn lcp_trace;///< called after each solve of a step's LCP (the relaxed retries too), with
+                              ///< the problem, the warm-start basis offered (NULL when cold) and the report;
+                              ///< default NULL (none)
+  void *lcp_trace_user;       ///< lcp_trace's first argument; default NULL
 } wham_sim_options;
 
 /// The defaults documented on each field, taken from scene where they say so.

@@ -138,6 +138,11 @@ typedef struct wham_traj_options {
   double v_torque_share;///< share of the velocity finger's torque limit its quasi-static torque may
                         ///< take at either friction bound; where tau_static would need more, the margin is lowered
                         ///< (towards the weak end of the intersection) until it does not [1]; default 0.8
+  wham_lcp_trace_fn dyn_trace; ///< called after every LCP solve of the checks: the forward-dynamics
+                        ///< steps of eq. (13) (dynamics.h, v eliminated: n = 16) of Check_Static and of
+                        ///< the dynamic intervals' torque scan, and with dyn_check PLANT the plant's
+                        ///< steps; default NULL (none)
+  void *dyn_trace_user; ///< dyn_trace's first argument; default NULL
 } wham_traj_options;
 
 /// Defaults taken from scene s where the fields say so.
