@@ -32,7 +32,8 @@ target_compile_definitions(bench_draw PRIVATE WHAM_SCENES="${PROJECT_SOURCE_DIR}
 add_executable(bench_lcp bench_lcp.c ../lcp_gen.c)
 target_link_libraries(bench_lcp PRIVATE wham)
 target_include_directories(bench_lcp PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(bench_lcp PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(bench_lcp PRIVATE WHAM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                           WHAM_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 find_path(SICONOS_INCLUDE_DIR siconos/numerics/LCP_Solvers.h)
 find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
 if(SICONOS_INCLUDE_DIR AND SICONOS_NUMERICS_LIBRARY)

@@ -11,13 +11,18 @@
  * directory is an error (exit 2) before anything runs.
  *
  * Classes: Stewart-Trinkle LCPs of one box in 4 and 5 contacts (n = 16, 20),
- * a sliding box's consecutive time steps (cold and warm), stacks and chains
+ * a sliding box's consecutive time steps (cold and warm), the paper scene's
+ * own time steps (Phase 2's forward dynamics of eq. (13) and the plant's
+ * steps along its trajectory, cold and warm), stacks and chains
  * of K = 1, 10, 100, 1000 boxes (n = 16 K), the Siconos LCP instances, and,
  * when FC2D_DIR holds Siconos' granular-flow files, those steps turned into
  * Stewart-Trinkle LCPs. Every answer of either solver is checked here with
  * the natural-map residual; "ok" counts answers that pass, "claimed" the
  * ones a solver reported as solved. Times are medians in microseconds, each
- * call's time less the clock's own cost (the median empty interval). */
+ * call's time less the clock's own cost (the median empty interval).
+ * With BENCH_DUMP=FILE set, every recorded problem of the paper scene's
+ * steps that wham does not solve is appended to FILE in wham's text format
+ * (for wham-lcp and the tests). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,6 +32,10 @@
 
 #include "lcp_gen.h"
 #include "wham/lcp.h"
+#include "wham/plan.h"
+#include "wham/scene.h"
+#include "wham/sim.h"
+#include "wham/traj.h"
 
 #ifdef WHAM_HAVE_SICONOS
 #include <siconos/numerics/LCP_Solvers.h>
@@ -329,6 +338,238 @@ static void bench_slide(int steps, int reps) {
   free(s.t);
 }
 
+/* ---- the LCPs of wham's own dynamics on the paper scene ------------------ */
+
+/* One LCP as a run solved it: dense row-major M, q, and the warm-start
+ * basis it was offered (NULL when cold). */
+typedef struct recorded {
+  int n, orig;
+  double *M, *q;
+  int *basis;
+} recorded;
+
+typedef struct recorder {
+  recorded *v;
+  int count, cap;
+} recorder;
+
+/* wham_lcp_trace_fn: a copy of each pure LCP solved (none is mixed here:
+ * Phase 2 eliminates v, the plant's LCP has no free rows). */
+static void record_lcp(void *user, const wham_lcp *p, const int *basis_in, const wham_lcp_report *rep) {
+  recorder *r = user;
+  if (p->nfree != 0 || p->n <= 0) return;
+  if (r->count == r->cap) {
+    r->cap = 2 * r->cap + 64;
+    r->v = realloc(r->v, sizeof *r->v * (size_t)r->cap);
+  }
+  int n = p->n;
+  recorded *e = &r->v[r->count++];
+  e->n = n;
+  e->orig = rep->outcome;
+  e->M = calloc((size_t)n * (size_t)n, sizeof *e->M);
+  e->q = malloc(sizeof *e->q * (size_t)n);
+  memcpy(e->q, p->q, sizeof *e->q * (size_t)n);
+  if (p->M) memcpy(e->M, p->M, sizeof *e->M * (size_t)n * (size_t)n);
+  else
+    for (int j = 0; j < n; j++)
+      for (int k = p->Mp[j]; k < p->Mp[j + 1]; k++) e->M[(size_t)p->Mi[k] * n + j] += p->Mx[k];
+  e->basis = NULL;
+  if (basis_in) {
+    e->basis = malloc(sizeof *e->basis * (size_t)n);
+    memcpy(e->basis, basis_in, sizeof *e->basis * (size_t)n);
+  }
+}
+
+static void recorder_free(recorder *r) {
+  for (int k = 0; k < r->count; k++) {
+    free(r->v[k].M);
+    free(r->v[k].q);
+    free(r->v[k].basis);
+  }
+  free(r->v);
+  r->v = NULL;
+  r->count = r->cap = 0;
+}
+
+/* A recorded problem in the bench's two storages (free with prob_free). */
+static void prob_from_recorded(prob *p, const recorded *e) {
+  int n = e->n, k = 0;
+  p->n = n;
+  p->Mp = malloc(sizeof *p->Mp * (size_t)(n + 1));
+  p->Mi = malloc(sizeof *p->Mi * (size_t)n * (size_t)n + 1);
+  p->Mx = malloc(sizeof *p->Mx * (size_t)n * (size_t)n + 1);
+  for (int j = 0; j < n; j++) {
+    p->Mp[j] = k;
+    for (int i = 0; i < n; i++)
+      if (e->M[(size_t)i * n + j] != 0.0) {
+        p->Mi[k] = i;
+        p->Mx[k++] = e->M[(size_t)i * n + j];
+      }
+  }
+  p->Mp[n] = k;
+  p->nnz = k;
+  p->q = e->q;
+  p->Md = e->M;
+}
+
+static void prob_free(prob *p) {
+  free(p->Mp);
+  free(p->Mi);
+  free(p->Mx);
+}
+
+/* Append recorded problem k (solved cold, mode 0, or warm, 1, with outcome
+ * o) to the file at path in wham's text format. */
+static void dump_recorded(const char *path, const char *what, int k, int mode, wham_lcp_outcome o,
+                          const recorded *e) {
+  FILE *f = fopen(path, "a");
+  if (!f) return;
+  int n = e->n;
+  fprintf(f, "# %s n=%d problem %d %s: %s (%s in the run)\n%d\n", what, n, k, mode ? "warm" : "cold",
+          wham_lcp_outcome_name(o), wham_lcp_outcome_name((wham_lcp_outcome)e->orig), n);
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++) fprintf(f, "%.17g ", e->M[(size_t)i * n + j]);
+    fprintf(f, "\n");
+  }
+  for (int i = 0; i < n; i++) fprintf(f, "%.17g ", e->q[i]);
+  fprintf(f, "\n");
+  fclose(f);
+}
+
+/* The recorded problems of n rows, solved cold (and, warm, from the basis
+ * each was offered, those offered one) by wham's dense back end and by
+ * Siconos, as bench_class does; a row per mode. max caps the problems
+ * taken, evenly spread over those there are. */
+static void bench_recorded(const char *what, const recorder *r, int n, int max, int reps) {
+  int have = 0;
+  for (int k = 0; k < r->count; k++) have += r->v[k].n == n;
+  if (have == 0) return;
+  int step = have > max ? (have + max - 1) / max : 1;
+  stats wc, ww, sc, sw;
+  stats_init(&wc, have);
+  stats_init(&ww, have);
+  stats_init(&sc, have);
+  stats_init(&sw, have);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  double *z = malloc(sizeof *z * (size_t)n);
+  int nnz = 0, seen = 0;
+  for (int k = 0; k < r->count; k++) {
+    const recorded *e = &r->v[k];
+    if (e->n != n || seen++ % step) continue;
+    prob p;
+    prob_from_recorded(&p, e);
+    nnz = p.nnz;
+    for (int mode = 0; mode < 2; mode++) {
+      if (mode == 1 && !e->basis) break;
+      stats *w = mode ? &ww : &wc, *s = mode ? &sw : &sc;
+      double us;
+      int piv;
+      wham_lcp_outcome o = run_wham(ws, &p, WHAM_LCP_BACKEND_DENSE, mode ? e->basis : NULL, NULL, z, reps, &us, &piv);
+      w->problems++;
+      w->t[w->nt++] = us;
+      w->pivots_sum += piv;
+      w->runs++;
+      if (o == WHAM_LCP_SOLVED && answer_ok(&p, z)) w->ok++;
+      else if (getenv("BENCH_DUMP")) dump_recorded(getenv("BENCH_DUMP"), what, k, mode, o, e);
+      if (o == WHAM_LCP_RAY_TERMINATION) w->rays++;
+#ifdef WHAM_HAVE_SICONOS
+      int claimed = run_siconos(&p, z, reps, &us);
+      s->problems++;
+      s->t[s->nt++] = us;
+      s->claimed += claimed;
+      if (claimed && answer_ok(&p, z)) s->ok++;
+#else
+      (void)s;
+#endif
+    }
+    prob_free(&p);
+  }
+  int hs = 0;
+#ifdef WHAM_HAVE_SICONOS
+  hs = 1;
+#endif
+  char cls[64];
+  snprintf(cls, sizeof cls, "%s cold", what);
+  print_row(cls, n, nnz, &wc, &sc, hs);
+  if (ww.problems > 0) {
+    snprintf(cls, sizeof cls, "%s warm", what);
+    print_row(cls, n, nnz, &ww, &sw, hs);
+  }
+  free(z);
+  wham_lcp_workspace_destroy(ws);
+  free(wc.t);
+  free(ww.t);
+  free(sc.t);
+  free(sw.t);
+}
+
+/* The paper scene's own time steps: its plan (seed of the scene), Phase 2
+ * with its forward-dynamics checks of eq. (13) recorded (v eliminated,
+ * n = 16: four contacts), then the trajectory run in the plant with every
+ * step's LCP recorded (4 rows a contact, one a joint limit near; warm when
+ * the step's contacts and limits are the last step's). Each is solved
+ * again here, cold and from the basis its caller offered. */
+static void bench_paper_steps(int reps, int max) {
+  wham_scene s;
+  wham_error e;
+  if (wham_scene_load(WHAM_SCENES "/paper_hexagon.yaml", &s, &e) != WHAM_OK) {
+    printf("paper steps: %s\n", e.message);
+    return;
+  }
+  wham_plan_options po = wham_plan_options_from_scene(&s);
+  wham_planner *pl = NULL;
+  wham_plan_report pr;
+  if (wham_planner_create(&s, &po, &pl) != WHAM_OK || wham_planner_run(pl, &pr) != WHAM_OK ||
+      pr.outcome != WHAM_PLAN_FOUND) {
+    printf("paper steps: no plan\n");
+    wham_planner_destroy(pl);
+    return;
+  }
+  recorder phase2 = {NULL, 0, 0}, plant = {NULL, 0, 0};
+  wham_traj_options to = wham_traj_options_from_scene(&s);
+  to.dyn_trace = record_lcp;
+  to.dyn_trace_user = &phase2;
+  wham_traj *tr = NULL;
+  wham_traj_report trep;
+  wham_status st = wham_traj_generate_from_planner(&s, pl, &to, &tr, &trep);
+  wham_planner_destroy(pl);
+  if (st != WHAM_OK || !tr) {
+    printf("paper steps: no trajectory\n");
+    recorder_free(&phase2);
+    return;
+  }
+  bench_recorded("Phase 2 steps", &phase2, 16, max, reps);
+  recorder_free(&phase2);
+  /* the plant at the nominal coefficient (the plan's) and at the upper bound */
+  double mus[2] = {s.friction.nominal, s.friction.mu_max};
+  for (int m = 0; m < 2; m++) {
+    wham_sim_options so = wham_sim_options_default(&s);
+    so.mu = mus[m];
+    so.lcp_trace = record_lcp;
+    so.lcp_trace_user = &plant;
+    wham_traj_exec_report xrep;
+    st = wham_traj_execute(tr, &s, &so, 0.0, NULL, NULL, &xrep);
+    if (st != WHAM_OK || xrep.plant_failed) printf("paper steps: the plant run at mu = %g failed\n", mus[m]);
+    /* its sizes, most frequent first (up to three) */
+    int sizes[4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS + 1];
+    memset(sizes, 0, sizeof sizes);
+    for (int k = 0; k < plant.count; k++)
+      if (plant.v[k].n < (int)(sizeof sizes / sizeof sizes[0])) sizes[plant.v[k].n]++;
+    char what[32];
+    snprintf(what, sizeof what, "plant mu=%g", mus[m]);
+    for (int t = 0; t < 3; t++) {
+      int best = 0;
+      for (int n = 1; n < (int)(sizeof sizes / sizeof sizes[0]); n++)
+        if (sizes[n] > sizes[best]) best = n;
+      if (sizes[best] == 0) break;
+      bench_recorded(what, &plant, best, max, reps);
+      sizes[best] = 0;
+    }
+    recorder_free(&plant);
+  }
+  wham_traj_destroy(tr);
+}
+
 /* The problems of a file under tests/data/SUB, or NULL (the reader's message
  * printed); the file's path into path. */
 static wham_lcp_set *read_data_set(const char *sub, const char *file, char *path, size_t len) {
@@ -610,6 +851,7 @@ int main(int argc, char **argv) {
   bench_class("polygon 4 contacts", gen_poly, 4, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_class("polygon 5 contacts", gen_poly, 5, 200, reps, WHAM_LCP_BACKEND_AUTO, 100000);
   bench_slide(quick ? 200 : 1000, reps);
+  bench_paper_steps(reps, quick ? 200 : 1000);
   if (small) {
     /* the other n = 16 classes: one box of the stacks and chains */
     bench_class("stack K=1", gen_stack, 1, 20, reps, WHAM_LCP_BACKEND_AUTO, 1600);
