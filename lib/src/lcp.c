@@ -1723,16 +1723,26 @@ static inline void axpy_neg(double *restrict y, const double *restrict x, double
  * finite v and NaN otherwise; four sums of them check every entry without a
  * branch. */
 static int all_finite_flat(const double *m, size_t cnt) {
-  double pr[4] = {0, 0, 0, 0};
   size_t t = 0;
-  for (; t + 4 <= cnt; t += 4) {
-    pr[0] += m[t] - m[t];
-    pr[1] += m[t + 1] - m[t + 1];
-    pr[2] += m[t + 2] - m[t + 2];
-    pr[3] += m[t + 3] - m[t + 3];
+  double s = 0.0;
+#if defined(__SSE2__)
+  /* v - v is 0 for a finite v and NaN otherwise; eight entries a step in
+   * four independent sums (a warm start's check of a 16 x 16 M is about an
+   * eighth of the solve) */
+  __m128d a0 = _mm_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+  for (; t + 8 <= cnt; t += 8) {
+    __m128d x0 = _mm_loadu_pd(m + t), x1 = _mm_loadu_pd(m + t + 2);
+    __m128d x2 = _mm_loadu_pd(m + t + 4), x3 = _mm_loadu_pd(m + t + 6);
+    a0 = _mm_add_pd(a0, _mm_sub_pd(x0, x0));
+    a1 = _mm_add_pd(a1, _mm_sub_pd(x1, x1));
+    a2 = _mm_add_pd(a2, _mm_sub_pd(x2, x2));
+    a3 = _mm_add_pd(a3, _mm_sub_pd(x3, x3));
   }
-  for (; t < cnt; t++) pr[0] += m[t] - m[t];
-  double s = pr[0] + pr[1] + pr[2] + pr[3];
+  double lanes[2];
+  _mm_storeu_pd(lanes, _mm_add_pd(_mm_add_pd(a0, a1), _mm_add_pd(a2, a3)));
+  s = lanes[0] + lanes[1];
+#endif
+  for (; t < cnt; t++) s += m[t] - m[t];
   return s == 0.0;
 }
 
@@ -1877,6 +1887,15 @@ HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *
       const double *mi = src + (size_t)i * N;
       double s0 = 0, s1 = 0;
       int j = 0;
+#if defined(__SSE2__)
+      /* the same sums: the even entries in one lane, the odd in the other */
+      __m128d acc = _mm_setzero_pd();
+      for (; j + 2 <= N; j += 2) acc = _mm_add_pd(acc, _mm_mul_pd(_mm_loadu_pd(mi + j), _mm_loadu_pd(z + j)));
+      double lanes[2];
+      _mm_storeu_pd(lanes, acc);
+      s0 = lanes[0];
+      s1 = lanes[1];
+#endif
       for (; j + 2 <= N; j += 2) {
         s0 += mi[j] * z[j];
         s1 += mi[j + 1] * z[j + 1];
