@@ -640,16 +640,17 @@ START_TEST(siconos_instances) {
 }
 END_TEST
 
-/* Plant steps of the paper scene whose contacts come in pairs with equal
- * tangential rows (tests/data/lcp/plant_equal_rows.lcp, recorded through
- * wham_sim_options.lcp_trace): each ended singular when solved cold with
- * the covering vector 1 alone (a pivot on a rounded zero and then a cycle;
- * final bases 1.2-1.5e-9 infeasible), and is solved by the retries of a
- * failed solve on both back ends. The answers of the last two are within
- * the tolerance by less than a factor of two (residuals 6-8e-10 on the
- * dense back end), so the warm start from their bases may pivot again. */
+/* Plant steps of the paper and regular hexagon scenes whose contacts come
+ * in pairs with equal tangential rows (tests/data/lcp/plant_equal_rows.lcp,
+ * recorded through wham_sim_options.lcp_trace): each ended singular when
+ * solved cold, the first after a pivot on a rounded zero and a cycle (the
+ * retries of a failed solve mend it), the others on bases 1.2-1.6e-9
+ * infeasible, z0 having left within its wider tie margin ahead of a row
+ * whose ratio was smaller (mended where z0's exit is decided). Both back
+ * ends solve each; a warm start from a basis whose answer is close to the
+ * tolerance may pivot again. */
 START_TEST(plant_equal_rows) {
-  wham_lcp_set *s = read_data_set("lcp/plant_equal_rows.lcp", 4);
+  wham_lcp_set *s = read_data_set("lcp/plant_equal_rows.lcp", 7);
   const wham_lcp *p = wham_lcp_set_get(s, _i);
   warm_may_pivot = 1;
   wham_lcp_outcome o = solve_all_ways(wham_lcp_set_name(s, _i), p->n, 0, p->M, p->q, NULL, NULL);
@@ -2056,7 +2057,7 @@ static Suite *lcp_suite(void) {
   CASE(murty_exponential, 9, 30);
   CASE(ray_termination, (int)(sizeof RAYS / sizeof RAYS[0]), 10);
   CASE(siconos_instances, (int)(sizeof SICONOS / sizeof SICONOS[0]), 30);
-  CASE(plant_equal_rows, 4, 30);
+  CASE(plant_equal_rows, 7, 30);
   CASE(siconos_block_equals_dense, 3, 10);
   CASE(siconos_mlcp_instances, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 120);
   CASE(mlcp_storage2_equals_storage1, (int)(sizeof SICONOS_MLCP / sizeof SICONOS_MLCP[0]), 60);

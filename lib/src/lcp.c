@@ -1190,7 +1190,19 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
      * counts as tied within a wider margin, since the drift of the values
      * the updates carry (5e-10 of the ratio on a stack of 20 boxes) can part
      * a true tie by more than the margin for the others */
-    if (!z0tied && z0pos >= 0 && rat[z0pos] <= minr + 1000.0 * ttol) z0tied = 1;
+    if (!z0tied && z0pos >= 0 && rat[z0pos] <= minr + 1000.0 * ttol) {
+      /* but only when the rows whose ratios are smaller stay within
+       * rounding of zero at its step: on plant steps whose contacts come
+       * in pairs with equal tangential rows, a row's ratio was 1.5e-10
+       * below z0's, inside the margin, and z0 leaving first left it
+       * 1.2-1.6e-9 negative, a final basis that neither the refinement nor
+       * the polish mends, nor a retry (16 of the 254,975 LCPs of
+       * `bench_lcp --sweep 60` on the dense back end, 5 on the sparse) */
+      double t0 = rat[z0pos], worst = 0.0;
+      for (int p = nf; p < N; p++)
+        if (rat[p] < t0) worst = dmax(worst, col[p] * (t0 - rat[p]));
+      z0tied = worst <= 10.0 * ws->snap;
+    }
     if (z0tied) {
       r = z0pos;
     } else if (nc == 1) {
@@ -2312,17 +2324,15 @@ static wham_status solve_retol(wham_lcp_workspace *ws, const prob *P, const wham
  * 2. the first and second of the other covering vectors: rows that are
  *    equal, or nearly, with the covering vector 1 make ties that rounding
  *    decides. Two contacts of one edge on a face have equal tangential
- *    rows; on plant steps of the paper scene (6 contacts, two such pairs,
- *    n = 24) the path ended on a basis whose values, refined, stay 1.5e-9
- *    negative (a complement that would mend them is a pivot on a zero),
- *    and on one at mu = 0.1 (n = 20, the two rows' q 1.75e-11 apart) a
- *    pivot on a column entry of 4e-9 of the column, zero in exact
- *    arithmetic, made the basis nearly singular and the pivoting cycled
- *    through bases 1e9 apart in scale (singular after 7542 pivots); the
- *    next covering vector solves each in 10-18 pivots;
+ *    rows; on a plant step of the paper scene at mu = 0.1 (5 contacts, two
+ *    such pairs, n = 20, the two rows' q 1.75e-11 apart) a pivot on a
+ *    column entry of 4e-9 of the column, zero in exact arithmetic, made
+ *    the basis nearly singular and the pivoting cycled through bases 1e9
+ *    apart in scale (singular after 7542 pivots); the next covering vector
+ *    solves it in 18 pivots;
  * 3. a pivot tolerance 100, then 10^4 times coarser: a rounded zero taken
- *    for a pivot (that step at mu = 0.1 is solved at 1e-9 by the dense
- *    back end, at 1e-7 by the sparse one). */
+ *    for a pivot (that step is solved at 1e-9 by the dense back end, at
+ *    1e-7 by the sparse one). */
 static wham_status solve_retried(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                                  wham_lcp_report *rep) {
   static const struct {
