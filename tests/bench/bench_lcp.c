@@ -1,12 +1,14 @@
 /* bench_lcp: wham's Lemke (dense, sparse, warm-started) beside Siconos
  * numerics' lexicographic Lemke on the same problems, in one run.
  *
- *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K]
+ *   bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K] [--sweep RUNS]
  *
  * --small runs only the classes with n <= 20 (one polygon, the sliding box,
  * the stack and the chain of one box); --max-k K leaves out the stacks and
  * chains of more than K boxes (--max-k 10: up to n = 160, in seconds);
- * --files only the Siconos LCP instances and --mlcp only the MLCP ones.
+ * --files only the Siconos LCP instances and --mlcp only the MLCP ones;
+ * --sweep RUNS solves every LCP of the shipped scenes' Phase 2 and of RUNS
+ * plant runs each again cold and reports those not solved (sweep_scenes).
  * An unknown option, a K that is not a number or an FC2D_DIR that is not a
  * directory is an error (exit 2) before anything runs.
  *
@@ -570,6 +572,82 @@ static void bench_paper_steps(int reps, int max) {
   wham_traj_destroy(tr);
 }
 
+/* --sweep RUNS: every LCP of each shipped scene's Phase 2 checks and of RUNS
+ * plant runs along its trajectory (mu_min, the nominal mu, mu_max, then
+ * per-contact random coefficients of seeds 1, 2, ...; 0.2 s held at the
+ * end) solved again cold by the dense and the sparse back end, the answers
+ * checked here; prints the count and each one not solved. */
+static int sweep_scenes(int runs) {
+  static const char *scenes[] = {"paper_hexagon.yaml", "regular_hexagon.yaml", "pentagon.yaml"};
+  long total = 0, failed[2] = {0, 0}, pivots[2] = {0, 0};
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS);
+  for (size_t f = 0; f < sizeof scenes / sizeof scenes[0]; f++) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, scenes[f]);
+    wham_scene s;
+    wham_error e;
+    if (wham_scene_load(path, &s, &e) != WHAM_OK) {
+      printf("%s: %s\n", path, e.message);
+      return 2;
+    }
+    wham_plan_options po = wham_plan_options_from_scene(&s);
+    wham_planner *pl = NULL;
+    wham_plan_report pr;
+    wham_traj *tr = NULL;
+    wham_traj_report trep;
+    recorder r = {NULL, 0, 0};
+    wham_traj_options to = wham_traj_options_from_scene(&s);
+    to.dyn_trace = record_lcp;
+    to.dyn_trace_user = &r;
+    if (wham_planner_create(&s, &po, &pl) != WHAM_OK || wham_planner_run(pl, &pr) != WHAM_OK ||
+        pr.outcome != WHAM_PLAN_FOUND || wham_traj_generate_from_planner(&s, pl, &to, &tr, &trep) != WHAM_OK || !tr) {
+      printf("%s: no plan or trajectory\n", scenes[f]);
+      wham_planner_destroy(pl);
+      return 1;
+    }
+    wham_planner_destroy(pl);
+    int phase2 = r.count;
+    for (int m = 0; m < runs; m++) {
+      wham_sim_options so = wham_sim_options_default(&s);
+      if (m < 3) so.mu = m == 0 ? s.friction.mu_min : m == 1 ? s.friction.nominal : s.friction.mu_max;
+      else {
+        so.friction = WHAM_SIM_MU_RANDOM;
+        so.seed = (uint64_t)(m - 2);
+      }
+      so.lcp_trace = record_lcp;
+      so.lcp_trace_user = &r;
+      wham_traj_exec_report xr;
+      wham_traj_execute(tr, &s, &so, 0.2, NULL, NULL, &xr);
+    }
+    wham_traj_destroy(tr);
+    for (int k = 0; k < r.count; k++) {
+      prob p;
+      prob_from_recorded(&p, &r.v[k]);
+      double z[4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS];
+      for (int b = 0; b < 2; b++) {
+        double us;
+        int piv;
+        wham_lcp_outcome o = run_wham(ws, &p, b ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE, NULL, NULL, z, 1, &us, &piv);
+        pivots[b] += piv;
+        if (o != WHAM_LCP_SOLVED || !answer_ok(&p, z)) {
+          failed[b]++;
+          printf("  %s %s LCP %d (n = %d, %s in the run), %s back end: %s after %d pivots\n", scenes[f],
+                 k < phase2 ? "Phase 2" : "plant", k, p.n, wham_lcp_outcome_name((wham_lcp_outcome)r.v[k].orig),
+                 b ? "sparse" : "dense", wham_lcp_outcome_name(o), piv);
+        }
+      }
+      prob_free(&p);
+      total++;
+    }
+    printf("%s: %d Phase 2 and %d plant LCPs\n", scenes[f], phase2, r.count - phase2);
+    recorder_free(&r);
+  }
+  printf("sweep: %ld LCPs, not solved cold: %ld dense, %ld sparse; pivots %ld dense, %ld sparse\n", total,
+         failed[0], failed[1], pivots[0], pivots[1]);
+  wham_lcp_workspace_destroy(ws);
+  return failed[0] || failed[1];
+}
+
 /* The problems of a file under tests/data/SUB, or NULL (the reader's message
  * printed); the file's path into path. */
 static wham_lcp_set *read_data_set(const char *sub, const char *file, char *path, size_t len) {
@@ -800,7 +878,7 @@ static void bench_fc2d(const char *dir, int siconos_max) {
   }
 }
 
-#define USAGE "usage: bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K]\n"
+#define USAGE "usage: bench_lcp [FC2D_DIR] [--quick] [--fc2d-only] [--small] [--files] [--mlcp] [--max-k K] [--sweep RUNS]\n"
 
 static int usage(const char *why, const char *what) {
   fprintf(stderr, "bench_lcp: %s%s\n" USAGE, why, what);
@@ -808,7 +886,7 @@ static int usage(const char *why, const char *what) {
 }
 
 int main(int argc, char **argv) {
-  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0, only_files = 0, max_k = 1000;
+  int quick = 0, only_fc2d = 0, small = 0, only_mlcp = 0, only_files = 0, max_k = 1000, sweep = 0;
   const char *fc2d = NULL;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--quick")) quick = 1;
@@ -820,6 +898,13 @@ int main(int argc, char **argv) {
       long k = a + 1 < argc ? strtol(argv[a + 1], &end, 10) : -1;
       if (a + 1 >= argc || end == argv[a + 1] || *end || k < 0) return usage("--max-k needs a number of boxes", "");
       max_k = k > 1000 ? 1000 : (int)k;
+      a++;
+    } else if (!strcmp(argv[a], "--sweep")) {
+      char *end = NULL;
+      long k = a + 1 < argc ? strtol(argv[a + 1], &end, 10) : -1;
+      if (a + 1 >= argc || end == argv[a + 1] || *end || k < 1 || k > 10000)
+        return usage("--sweep needs a number of plant runs (1-10000)", "");
+      sweep = (int)k;
       a++;
     } else if (!strcmp(argv[a], "--mlcp")) only_mlcp = 1;
     else if (!strcmp(argv[a], "--help") || !strcmp(argv[a], "-h")) {
@@ -834,6 +919,7 @@ int main(int argc, char **argv) {
     }
   }
   if (only_fc2d && !fc2d) return usage("--fc2d-only needs FC2D_DIR", "");
+  if (sweep) return sweep_scenes(sweep);
   int reps = quick ? 5 : 21;
   measure_clock_cost();
   printf("times are net of the clock's own cost, %.1f ns per timed call (the median of 10,001 empty intervals)\n",
