@@ -240,9 +240,6 @@ struct wham_lcp_workspace {
    * principal block: a search of fixed tolerances, which a retry with more
    * refactorizations or a finer zero_tol repeats to the same end */
   int no_start;
-  /* the first covering vector a cold solve tries: 0 the vector 1, k > 0
-   * the k-th pseudo-random one (set by the retries of a failed solve) */
-  int cover;
 };
 
 wham_lcp_options wham_lcp_options_default(void) {
@@ -1955,9 +1952,11 @@ HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *
 #define LATE_BAD_INPUT ((wham_status)1)
 
 /* The solve on the internal problem P (validated, but for M's finiteness
- * while ws->m_unchecked). */
+ * while ws->m_unchecked). A cold start tries the covering vector cover
+ * first (0: the vector 1, k > 0: the k-th pseudo-random one), then after
+ * a ray the ones after it. */
 static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
-                              const int *basis_in, wham_lcp_report *rep) {
+                              const int *basis_in, int cover, wham_lcp_report *rep) {
   int N = P->N, nf = P->nf, n = P->n;
   ws->P = P;
   ws->sparse = sparse;
@@ -2054,7 +2053,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     ws->has_ray = 0;
     ws->ray_lost = 0;
     set_cold_basis(ws);
-    int kc = k + ws->cover;
+    int kc = k + cover;
     if (kc > 0)
       for (int p = nf; p < N; p++) ws->dvec[p] = 1.0 + (double)((unsigned)(p - nf) * 7919u * (unsigned)kc % 101u) / 101.0;
     ws->eta.count = 0;
@@ -2293,17 +2292,15 @@ static int retry_needed(const wham_lcp_options *opt, const wham_lcp_report *rep)
  * counts the pivots and factorizations of every solve and, when the retry
  * fails too, gives the first one's outcome; the answer of either is checked
  * against the problem as given, like any. */
-static wham_status solve_retol(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
+static wham_status solve_retry(wham_lcp_workspace *ws, const prob *P, const wham_lcp_options *opt, int sparse,
                                double factor, int cover, int budget, wham_lcp_report *rep) {
-  wham_lcp_options fine = *opt;
-  fine.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * factor;
+  wham_lcp_options retry = *opt;
+  retry.zero_tol = (opt->zero_tol > 0 ? opt->zero_tol : 1e-11) * factor;
   int pivots = rep->pivots, refactors = rep->refactorizations;
   wham_lcp_outcome first = rep->outcome;
-  fine.max_pivots = budget;
-  fine.ray_retries = 0;
-  ws->cover = cover;
-  wham_status st = solve_prob(ws, P, &fine, sparse, NULL, rep);
-  ws->cover = 0;
+  retry.max_pivots = budget;
+  retry.ray_retries = 0;
+  wham_status st = solve_prob(ws, P, &retry, sparse, NULL, cover, rep);
   if (st == WHAM_OK && rep->outcome != WHAM_LCP_SOLVED) rep->outcome = first;
   rep->pivots += pivots;
   rep->refactorizations += refactors;
@@ -2312,7 +2309,7 @@ static wham_status solve_retol(wham_lcp_workspace *ws, const prob *P, const wham
 }
 
 /* The retries of a cold solve that failed, each only while the last one
- * failed too (solve_retol), each in at most an eighth of the failed
+ * failed too (solve_retry), each in at most an eighth of the failed
  * solve's pivots (1000 at least), so that a large problem that fails
  * whatever is tried fails in about twice the time, not after the
  * automatic limit's 50 N pivots an attempt:
@@ -2342,7 +2339,7 @@ static wham_status solve_retried(wham_lcp_workspace *ws, const prob *P, const wh
   int budget = rep->pivots / 8 > 1000 ? rep->pivots / 8 : 1000;
   wham_status st = WHAM_OK;
   for (size_t k = 0; k < sizeof ladder / sizeof ladder[0] && st == WHAM_OK && retry_needed(opt, rep); k++)
-    st = solve_retol(ws, P, opt, sparse, ladder[k].factor, ladder[k].cover, budget, rep);
+    st = solve_retry(ws, P, opt, sparse, ladder[k].factor, ladder[k].cover, budget, rep);
   return st;
 }
 
@@ -2512,7 +2509,7 @@ static wham_status lcp_solve(wham_lcp_workspace *ws, const wham_lcp *p, const wh
     }
     scaled = f;
   }
-  wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, rep);
+  wham_status st = solve_prob(ws, &P, opt, sparse, basis_in, 0, rep);
   if (scaled) unscale(ws, &P, rep);
   /* a mixed start that found no block finds none again on the same
    * columns (its tolerances are its own) */
@@ -2898,7 +2895,7 @@ wham_status wham_mlcp_solve(wham_lcp_workspace *ws, const wham_mlcp *p, const wh
   for (int i = 0; i < n; i++) q[nf + i] = p->b[i];
   dense_pattern_reset(ws, N);
   prob P = {N, nf, n, Mc, NULL, NULL, NULL, q};
-  wham_status st = solve_prob(ws, &P, opt, 0, basis_in, rep);
+  wham_status st = solve_prob(ws, &P, opt, 0, basis_in, 0, rep);
   if (st == WHAM_OK && retry_needed(opt, rep) && !ws->no_start) st = solve_retried(ws, &P, opt, 0, rep); /* unscaled */
   int reduced = 0;
   if (st == WHAM_OK && nf > 0 && rep->outcome == WHAM_LCP_SINGULAR_BASIS) {
