@@ -106,6 +106,34 @@ static void prob_from_gen(prob *p, lcpgen_problem *g) {
   p->Md = g->n <= 2000 ? lcpgen_dense(g) : NULL;
 }
 
+/* A dense row-major problem in the bench's two storages, the compressed
+ * columns made here and M and q pointed at (free with prob_free). */
+static void prob_from_dense(prob *p, int n, const double *M, const double *q) {
+  int k = 0;
+  p->n = n;
+  p->Mp = malloc(sizeof *p->Mp * (size_t)(n + 1));
+  p->Mi = malloc(sizeof *p->Mi * (size_t)n * (size_t)n + 1);
+  p->Mx = malloc(sizeof *p->Mx * (size_t)n * (size_t)n + 1);
+  for (int j = 0; j < n; j++) {
+    p->Mp[j] = k;
+    for (int i = 0; i < n; i++)
+      if (M[(size_t)i * n + j] != 0.0) {
+        p->Mi[k] = i;
+        p->Mx[k++] = M[(size_t)i * n + j];
+      }
+  }
+  p->Mp[n] = k;
+  p->nnz = k;
+  p->q = (double *)q;
+  p->Md = (double *)M;
+}
+
+static void prob_free(prob *p) {
+  free(p->Mp);
+  free(p->Mi);
+  free(p->Mx);
+}
+
 /* Natural-map check of an answer, relative to the size of each row's terms. */
 static int answer_ok(const prob *p, const double *z) {
   int n = p->n;
@@ -394,31 +422,7 @@ static void recorder_free(recorder *r) {
 }
 
 /* A recorded problem in the bench's two storages (free with prob_free). */
-static void prob_from_recorded(prob *p, const recorded *e) {
-  int n = e->n, k = 0;
-  p->n = n;
-  p->Mp = malloc(sizeof *p->Mp * (size_t)(n + 1));
-  p->Mi = malloc(sizeof *p->Mi * (size_t)n * (size_t)n + 1);
-  p->Mx = malloc(sizeof *p->Mx * (size_t)n * (size_t)n + 1);
-  for (int j = 0; j < n; j++) {
-    p->Mp[j] = k;
-    for (int i = 0; i < n; i++)
-      if (e->M[(size_t)i * n + j] != 0.0) {
-        p->Mi[k] = i;
-        p->Mx[k++] = e->M[(size_t)i * n + j];
-      }
-  }
-  p->Mp[n] = k;
-  p->nnz = k;
-  p->q = e->q;
-  p->Md = e->M;
-}
-
-static void prob_free(prob *p) {
-  free(p->Mp);
-  free(p->Mi);
-  free(p->Mx);
-}
+static void prob_from_recorded(prob *p, const recorded *e) { prob_from_dense(p, e->n, e->M, e->q); }
 
 /* Append recorded problem k (solved cold, mode 0, or warm, 1, with outcome
  * o) to the file at path in wham's text format. */
@@ -505,6 +509,47 @@ static void bench_recorded(const char *what, const recorder *r, int n, int max, 
   free(sw.t);
 }
 
+/* Shipped scene `file` into *s, its plan (the scene's seed) and Phase 2 with
+ * its forward-dynamics checks recorded into *phase2; the trajectory, or
+ * NULL with a line printed saying what failed and *code 2 (the scene did
+ * not load) or 1 (no plan or trajectory). */
+static wham_traj *recorded_trajectory(const char *file, wham_scene *s, recorder *phase2, int *code) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, file);
+  wham_error e;
+  *code = 2;
+  if (wham_scene_load(path, s, &e) != WHAM_OK) {
+    printf("%s: %s\n", path, e.message);
+    return NULL;
+  }
+  *code = 1;
+  wham_plan_options po = wham_plan_options_from_scene(s);
+  wham_planner *pl = NULL;
+  wham_plan_report pr;
+  wham_traj *tr = NULL;
+  wham_traj_report trep;
+  wham_traj_options to = wham_traj_options_from_scene(s);
+  to.dyn_trace = record_lcp;
+  to.dyn_trace_user = phase2;
+  if (wham_planner_create(s, &po, &pl) != WHAM_OK || wham_planner_run(pl, &pr) != WHAM_OK ||
+      pr.outcome != WHAM_PLAN_FOUND || wham_traj_generate_from_planner(s, pl, &to, &tr, &trep) != WHAM_OK) {
+    printf("%s: no plan or trajectory\n", file);
+    tr = NULL;
+  }
+  wham_planner_destroy(pl);
+  return tr;
+}
+
+/* The trajectory run in the plant under so (hold s held at the end), every
+ * LCP of its steps recorded into *plant; 0 when the run was made. */
+static int record_plant_run(const wham_traj *tr, const wham_scene *s, wham_sim_options so, double hold,
+                            recorder *plant) {
+  so.lcp_trace = record_lcp;
+  so.lcp_trace_user = plant;
+  wham_traj_exec_report xr;
+  return wham_traj_execute(tr, s, &so, hold, NULL, NULL, &xr) != WHAM_OK || xr.plant_failed;
+}
+
 /* The paper scene's own time steps: its plan (seed of the scene), Phase 2
  * with its forward-dynamics checks of eq. (13) recorded (v eliminated,
  * n = 16: four contacts), then the trajectory run in the plant with every
@@ -513,30 +558,10 @@ static void bench_recorded(const char *what, const recorder *r, int n, int max, 
  * again here, cold and from the basis its caller offered. */
 static void bench_paper_steps(int reps, int max) {
   wham_scene s;
-  wham_error e;
-  if (wham_scene_load(WHAM_SCENES "/paper_hexagon.yaml", &s, &e) != WHAM_OK) {
-    printf("paper steps: %s\n", e.message);
-    return;
-  }
-  wham_plan_options po = wham_plan_options_from_scene(&s);
-  wham_planner *pl = NULL;
-  wham_plan_report pr;
-  if (wham_planner_create(&s, &po, &pl) != WHAM_OK || wham_planner_run(pl, &pr) != WHAM_OK ||
-      pr.outcome != WHAM_PLAN_FOUND) {
-    printf("paper steps: no plan\n");
-    wham_planner_destroy(pl);
-    return;
-  }
   recorder phase2 = {NULL, 0, 0}, plant = {NULL, 0, 0};
-  wham_traj_options to = wham_traj_options_from_scene(&s);
-  to.dyn_trace = record_lcp;
-  to.dyn_trace_user = &phase2;
-  wham_traj *tr = NULL;
-  wham_traj_report trep;
-  wham_status st = wham_traj_generate_from_planner(&s, pl, &to, &tr, &trep);
-  wham_planner_destroy(pl);
-  if (st != WHAM_OK || !tr) {
-    printf("paper steps: no trajectory\n");
+  int code;
+  wham_traj *tr = recorded_trajectory("paper_hexagon.yaml", &s, &phase2, &code);
+  if (!tr) {
     recorder_free(&phase2);
     return;
   }
@@ -547,11 +572,7 @@ static void bench_paper_steps(int reps, int max) {
   for (int m = 0; m < 2; m++) {
     wham_sim_options so = wham_sim_options_default(&s);
     so.mu = mus[m];
-    so.lcp_trace = record_lcp;
-    so.lcp_trace_user = &plant;
-    wham_traj_exec_report xrep;
-    st = wham_traj_execute(tr, &s, &so, 0.0, NULL, NULL, &xrep);
-    if (st != WHAM_OK || xrep.plant_failed) printf("paper steps: the plant run at mu = %g failed\n", mus[m]);
+    if (record_plant_run(tr, &s, so, 0.0, &plant)) printf("paper steps: the plant run at mu = %g failed\n", mus[m]);
     /* its sizes, most frequent first (up to three) */
     int sizes[4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS + 1];
     memset(sizes, 0, sizeof sizes);
@@ -582,30 +603,15 @@ static int sweep_scenes(int runs) {
   long total = 0, failed[2] = {0, 0}, pivots[2] = {0, 0};
   wham_lcp_workspace *ws = wham_lcp_workspace_create(4 * WHAM_MAX_CONTACTS + WHAM_SIM_MAX_LIMITS);
   for (size_t f = 0; f < sizeof scenes / sizeof scenes[0]; f++) {
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", WHAM_SCENES, scenes[f]);
     wham_scene s;
-    wham_error e;
-    if (wham_scene_load(path, &s, &e) != WHAM_OK) {
-      printf("%s: %s\n", path, e.message);
-      return 2;
-    }
-    wham_plan_options po = wham_plan_options_from_scene(&s);
-    wham_planner *pl = NULL;
-    wham_plan_report pr;
-    wham_traj *tr = NULL;
-    wham_traj_report trep;
     recorder r = {NULL, 0, 0};
-    wham_traj_options to = wham_traj_options_from_scene(&s);
-    to.dyn_trace = record_lcp;
-    to.dyn_trace_user = &r;
-    if (wham_planner_create(&s, &po, &pl) != WHAM_OK || wham_planner_run(pl, &pr) != WHAM_OK ||
-        pr.outcome != WHAM_PLAN_FOUND || wham_traj_generate_from_planner(&s, pl, &to, &tr, &trep) != WHAM_OK || !tr) {
-      printf("%s: no plan or trajectory\n", scenes[f]);
-      wham_planner_destroy(pl);
-      return 1;
+    int code;
+    wham_traj *tr = recorded_trajectory(scenes[f], &s, &r, &code);
+    if (!tr) {
+      recorder_free(&r);
+      wham_lcp_workspace_destroy(ws);
+      return code;
     }
-    wham_planner_destroy(pl);
     int phase2 = r.count;
     for (int m = 0; m < runs; m++) {
       wham_sim_options so = wham_sim_options_default(&s);
@@ -614,10 +620,7 @@ static int sweep_scenes(int runs) {
         so.friction = WHAM_SIM_MU_RANDOM;
         so.seed = (uint64_t)(m - 2);
       }
-      so.lcp_trace = record_lcp;
-      so.lcp_trace_user = &r;
-      wham_traj_exec_report xr;
-      wham_traj_execute(tr, &s, &so, 0.2, NULL, NULL, &xr);
+      record_plant_run(tr, &s, so, 0.2, &r);
     }
     wham_traj_destroy(tr);
     for (int k = 0; k < r.count; k++) {
@@ -674,20 +677,8 @@ static void bench_siconos_files(int reps) {
     if (!set) continue;
     const wham_lcp *lp = wham_lcp_set_get(set, 0);
     int n = lp->n;
-    /* to the bench's CSC */
-    prob p = {n, 0, malloc(sizeof(int) * (n + 1)), malloc(sizeof(int) * (size_t)(n * n + 1)),
-              malloc(sizeof(double) * (size_t)(n * n + 1)), (double *)lp->q, (double *)lp->M};
-    int k = 0;
-    for (int j = 0; j < n; j++) {
-      p.Mp[j] = k;
-      for (int i = 0; i < n; i++)
-        if (lp->M[i * n + j] != 0) {
-          p.Mi[k] = i;
-          p.Mx[k++] = lp->M[i * n + j];
-        }
-    }
-    p.Mp[n] = k;
-    p.nnz = k;
+    prob p;
+    prob_from_dense(&p, n, lp->M, lp->q);
     stats w, s;
     stats_init(&w, 1);
     stats_init(&s, 1);
@@ -712,13 +703,11 @@ static void bench_siconos_files(int reps) {
 #endif
     char cls[64];
     snprintf(cls, sizeof cls, "%.22s", files[f] + 4);
-    print_row(cls, n, k, &w, &s, hs);
+    print_row(cls, n, p.nnz, &w, &s, hs);
     free(w.t);
     free(s.t);
     free(z);
-    free(p.Mp);
-    free(p.Mi);
-    free(p.Mx);
+    prob_free(&p);
     wham_lcp_workspace_destroy(ws);
     wham_lcp_set_destroy(set);
   }
