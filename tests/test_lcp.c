@@ -13,35 +13,11 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "lcp_check.h"
 #include "lcp_gen.h"
 #include "wham/lcp.h"
 
 /* ---- independent helpers ---------------------------------------------- */
-
-/* Worst violation of z >= 0, w >= 0, z.w = 0, w = M z + q (equality rows:
- * |w| itself), relative to 1 + |q| + |M||z| of the row. Dense row-major M. */
-static double check_answer(int n, int nf, const double *M, const double *q, const double *z) {
-  int N = n + nf;
-  double worst = 0;
-  for (int i = 0; i < N; i++) {
-    long double w = q[i], a = fabs(q[i]);
-    for (int j = 0; j < N; j++) {
-      w += (long double)M[(size_t)i * N + j] * z[j];
-      a += fabsl((long double)M[(size_t)i * N + j] * z[j]);
-    }
-    double s = 1.0 + (double)a;
-    double v;
-    if (i < nf) {
-      v = fabs((double)w) / s;
-    } else {
-      double zi = z[i], wi = (double)w;
-      v = fmax(fmax(-zi, -wi) / s, fabs(zi * wi) / (s * (1.0 + fabs(zi))));
-      v = fmax(v, fmin(fabs(zi), fabs(wi)) / s);
-    }
-    if (!(v <= worst)) worst = v;
-  }
-  return worst;
-}
 
 /* Does {z >= 0, M z + q >= 0, z'(Mz+q) = 0} have a solution? Enumerates
  * every complementary basis (n <= 20) with its own Gaussian elimination;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lcp_check.h"
 #include "wham/contact.h"
 #include "wham/plan.h"
 #include "wham/scene.h"
@@ -647,23 +648,6 @@ static void traced_free(traced *t) {
   memset(t, 0, sizeof *t);
 }
 
-/* The worst violation of z >= 0, w = M z + q >= 0, z w = 0 over the rows,
- * each against 1 + |q_i| + sum_j |M_ij z_j| (computed here, in long double). */
-static double lcp_violation(int n, const double *M, const double *q, const double *z) {
-  double worst = 0.0;
-  for (int i = 0; i < n; i++) {
-    long double w = q[i], a = fabs(q[i]);
-    for (int j = 0; j < n; j++) {
-      w += (long double)M[(size_t)i * n + j] * z[j];
-      a += fabsl((long double)M[(size_t)i * n + j] * z[j]);
-    }
-    double s = 1.0 + (double)a, wi = (double)w;
-    double v = fmax(fmax(-z[i], -wi), fmin(fabs(z[i]), fabs(wi))) / s;
-    if (!(v <= worst)) worst = v;
-  }
-  return worst;
-}
-
 /* Every LCP of a shipped scene's run: Phase 2's forward-dynamics checks of
  * eq. (13) (v eliminated, n = 16) and the plant along the trajectory at
  * mu_min, the nominal mu and mu_max (4 rows a contact, one a joint limit).
@@ -729,7 +713,7 @@ START_TEST(traced_lcps_solved_cold) {
         total++;
         ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "%s: %s LCP %d (n = %d), back end %d: %s after %d pivots",
                       scenes[_i], k ? "plant" : "Phase 2", i, n, be, wham_lcp_outcome_name(r.outcome), r.pivots);
-        double v = lcp_violation(n, lp.M, lp.q, z);
+        double v = check_answer(n, 0, lp.M, lp.q, z);
         ck_assert_msg(v < 1e-9, "%s: %s LCP %d: the answer violates it by %g", scenes[_i], k ? "plant" : "Phase 2", i, v);
         solved++;
       }
