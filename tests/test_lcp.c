@@ -1157,6 +1157,102 @@ START_TEST(warm_bad_input) {
 }
 END_TEST
 
+/* The check for numbers that are not finite goes sixteen entries a step
+ * and adds them up; a NaN or Inf at any place of a 19 x 19 M (21 full
+ * steps and a tail of 13) is bad input for a cold solve, a warm start from
+ * a basis with few basic z (whose check reads M's other entries only to
+ * test them) and from one with most basic, and the sparse back end given
+ * the entries as compressed columns. */
+START_TEST(wide_nonfinite_anywhere) {
+  enum { n = 19 };
+  int at = _i / 3;
+  double bad = _i % 3 == 0 ? NAN : _i % 3 == 1 ? INFINITY : -INFINITY;
+  double M[n * n], q[n], z[n];
+  for (int i = 0; i < n; i++) {
+    q[i] = i % 3 ? -1.0 : 1.0;
+    for (int j = 0; j < n; j++) M[i * n + j] = i == j ? 4.0 : (i + j) % 5 == 0 ? 0.5 : 0.0;
+  }
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r;
+  int few[n], most[n];
+  wham_lcp p = {n, 0, M, NULL, NULL, NULL, q};
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, few, &r), WHAM_OK);
+  ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
+  for (int i = 0; i < n; i++) most[i] = 1;
+  M[at] = bad;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "cold, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, few, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, most, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, all basic, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  int Mp[n + 1], Mi[n * n];
+  double Mx[n * n];
+  int k = 0;
+  for (int j = 0; j < n; j++) {
+    Mp[j] = k;
+    for (int i = 0; i < n; i++)
+      if (M[i * n + j] != 0.0) {
+        Mi[k] = i;
+        Mx[k++] = M[i * n + j];
+      }
+  }
+  Mp[n] = k;
+  wham_lcp pc = {n, 0, NULL, Mp, Mi, Mx, q};
+  o.backend = WHAM_LCP_BACKEND_SPARSE;
+  ck_assert_int_eq(wham_lcp_solve(ws, &pc, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "sparse, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
+/* Finite entries whose sum overflows are not bad input: a 20 x 20 M whose
+ * last column is 1e308 in every row (z_20 = 0 in the answer, q_20 > 0)
+ * is solved cold and warm on the dense back end and from compressed
+ * columns on the sparse one, z = 1 on the other rows. */
+START_TEST(huge_entries_not_bad_input) {
+  enum { n = 20 };
+  double M[n * n], q[n], z[n];
+  for (int i = 0; i < n; i++) {
+    q[i] = i == n - 1 ? 1.0 : -1.0;
+    for (int j = 0; j < n; j++) M[i * n + j] = j == n - 1 ? 1e308 : i == j ? 1.0 : 0.0;
+  }
+  M[(n - 1) * n + n - 1] = 1.0; /* the last row is z_20's own */
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = _i ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
+  wham_lcp_report r;
+  int basis[n];
+  int Mp[n + 1], Mi[n * n];
+  double Mx[n * n];
+  int k = 0;
+  for (int j = 0; j < n; j++) {
+    Mp[j] = k;
+    for (int i = 0; i < n; i++)
+      if (M[i * n + j] != 0.0) {
+        Mi[k] = i;
+        Mx[k++] = M[i * n + j];
+      }
+  }
+  Mp[n] = k;
+  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, q}, pc = {n, 0, NULL, Mp, Mi, Mx, q};
+  for (int form = 0; form < 2; form++) {
+    const wham_lcp *p = form ? &pc : &pd;
+    for (int warm = 0; warm < 2; warm++) {
+      if (warm && _i) break; /* the warm start is the dense back end's */
+      ck_assert_int_eq(wham_lcp_solve(ws, p, &o, warm ? basis : NULL, z, NULL, warm ? NULL : basis, &r), WHAM_OK);
+      ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "backend %d form %d warm %d: %s", _i, form, warm,
+                    wham_lcp_outcome_name(r.outcome));
+      if (warm) ck_assert(r.warm_used);
+      for (int i = 0; i < n; i++) ck_assert_double_eq(z[i], i == n - 1 ? 0.0 : 1.0);
+    }
+  }
+  wham_lcp_workspace_destroy(ws);
+}
+END_TEST
+
 START_TEST(outcome_names) {
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_SOLVED), "solved");
   ck_assert_str_eq(wham_lcp_outcome_name(WHAM_LCP_RAY_TERMINATION), "ray");
@@ -2058,6 +2154,8 @@ static Suite *lcp_suite(void) {
   CASE(dense_drift_ray_handed_on, (int)(sizeof DRIFT_STACKS / sizeof DRIFT_STACKS[0]), 120);
   CASE(auto_backend_choice, 2 * (int)(sizeof AUTO_CASES / sizeof AUTO_CASES[0]), 60);
   CASE(warm_bad_input, 1, 30);
+  CASE(wide_nonfinite_anywhere, 3 * 19 * 19, 30);
+  CASE(huge_entries_not_bad_input, 2, 10);
   CASE(csc_dense_cold, 60, 60);
   CASE(outcome_names, 1, 10);
   CASE(pivot_limit, 1, 10);

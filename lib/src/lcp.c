@@ -114,7 +114,8 @@
 /* The dense back end's column updates, y -= a x over N entries, also built
  * for AVX2 and chosen at load time where the processor has it: four lanes
  * instead of SSE2's two, the same multiply and subtract in each (no fused
- * multiply-add), so the results are the same bits on every machine. */
+ * multiply-add), so the results are the same bits on every machine. So are
+ * the warm start's check and the test for finite numbers. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
 #define WIDE_CLONES __attribute__((target_clones("avx2", "default"), noinline))
 /* the pivoting's steps inline into lemke_run (3-9 % off a cold solve at n = 16) */
@@ -1725,35 +1726,65 @@ static void report_init(wham_lcp_report *rep) {
 
 /* y -= a x over n entries (distinct arrays) */
 static inline void axpy_neg(double *restrict y, const double *restrict x, double a, int n) {
-  for (int i = 0; i < n; i++) y[i] -= x[i] * a;
+  int i = 0;
+#if defined(__SSE2__)
+  /* two entries a step, no peeling for alignment nor a scalar loop after:
+   * the warm check's columns are a few entries long (12 x 12 blocks on the
+   * plant's sliding steps), and the compiler's vector loop for them cost
+   * about 50 instructions a call; the same multiply and subtract an entry */
+  __m128d va = _mm_set1_pd(a);
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(y + i, _mm_sub_pd(_mm_loadu_pd(y + i), _mm_mul_pd(_mm_loadu_pd(x + i), va)));
+  if (i < n) y[i] -= x[i] * a;
+#else
+  for (; i < n; i++) y[i] -= x[i] * a;
+#endif
 }
 
-/* 1 when every one of the cnt numbers is finite. v - v is 0 for every
- * finite v and NaN otherwise; four sums of them check every entry without a
- * branch. */
-static int all_finite_flat(const double *m, size_t cnt) {
-  size_t t = 0;
+/* 1 when every one of the cnt numbers is finite, by the exact test: v - v
+ * is 0 for every finite v and NaN otherwise. */
+static int all_finite_exact(const double *m, size_t cnt) {
   double s = 0.0;
-#if defined(__SSE2__)
-  /* v - v is 0 for a finite v and NaN otherwise; eight entries a step in
-   * four independent sums (a warm start's check of a 16 x 16 M is about an
-   * eighth of the solve) */
-  __m128d a0 = _mm_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-  for (; t + 8 <= cnt; t += 8) {
-    __m128d x0 = _mm_loadu_pd(m + t), x1 = _mm_loadu_pd(m + t + 2);
-    __m128d x2 = _mm_loadu_pd(m + t + 4), x3 = _mm_loadu_pd(m + t + 6);
-    a0 = _mm_add_pd(a0, _mm_sub_pd(x0, x0));
-    a1 = _mm_add_pd(a1, _mm_sub_pd(x1, x1));
-    a2 = _mm_add_pd(a2, _mm_sub_pd(x2, x2));
-    a3 = _mm_add_pd(a3, _mm_sub_pd(x3, x3));
-  }
-  double lanes[2];
-  _mm_storeu_pd(lanes, _mm_add_pd(_mm_add_pd(a0, a1), _mm_add_pd(a2, a3)));
-  s = lanes[0] + lanes[1];
-#endif
-  for (; t < cnt; t++) s += m[t] - m[t];
+  for (size_t t = 0; t < cnt; t++) s += m[t] - m[t];
   return s == 0.0;
 }
+
+/* 1 when every one of the cnt numbers is finite. A sum that holds an Inf
+ * or a NaN is not finite, so a finite plain sum proves every entry finite
+ * with one addition an entry; only a sum that came out not finite (an
+ * entry that is not, or finite entries whose sum overflowed) is checked
+ * again exactly. Sixteen entries a step in four independent sums of four
+ * lanes, two SSE2 registers each or one AVX2 register where the processor
+ * has it (the answer is the same): a warm start's check of a 16 x 16 M with
+ * v - v in SSE2 was about a ninth of the solve, and half of that the
+ * latency of its sums. */
+#if defined(__GNUC__)
+typedef double v4d __attribute__((vector_size(32)));
+WIDE_CLONES static int all_finite_flat(const double *m, size_t cnt) {
+  size_t t = 0;
+  v4d a0 = {0.0, 0.0, 0.0, 0.0}, a1 = a0, a2 = a0, a3 = a0;
+  for (; t + 16 <= cnt; t += 16) {
+    v4d x0, x1, x2, x3;
+    memcpy(&x0, m + t, sizeof x0);
+    memcpy(&x1, m + t + 4, sizeof x1);
+    memcpy(&x2, m + t + 8, sizeof x2);
+    memcpy(&x3, m + t + 12, sizeof x3);
+    a0 += x0;
+    a1 += x1;
+    a2 += x2;
+    a3 += x3;
+  }
+  v4d r = (a0 + a1) + (a2 + a3);
+  double s = (r[0] + r[1]) + (r[2] + r[3]);
+  for (; t < cnt; t++) s += m[t];
+  return s - s == 0.0 || all_finite_exact(m, cnt);
+}
+#else
+static int all_finite_flat(const double *m, size_t cnt) {
+  double s = 0.0;
+  for (size_t t = 0; t < cnt; t++) s += m[t];
+  return s - s == 0.0 || all_finite_exact(m, cnt);
+}
+#endif
 
 /* The column-major copy of a row-major M, made on the first need. */
 static void dense_need_mc(wham_lcp_workspace *ws) {
@@ -1771,8 +1802,11 @@ static void dense_need_mc(wham_lcp_workspace *ws) {
  * z_J = -M_JJ^-1 q_J and w = M z + q. Returns 1 when that is the answer
  * (zf, wf filled, *res set), 0 otherwise. k^3/3 flops instead of N^3/3, and
  * it reads M where it is: the caller's row-major array before the
- * column-major copy is made, so that an accepted warm start makes none. */
-HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+ * column-major copy is made, so that an accepted warm start makes none.
+ * Also built for AVX2 (the same operations in the same order, no fused
+ * multiply-add, so the same bits): 4-6 % off the warm start on the plant's
+ * sliding steps, whose blocks are 12 x 12. */
+HOT_ALIGN WIDE_CLONES static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf;
   int *J = ws->cand, k = 0;
@@ -1883,11 +1917,27 @@ HOT_ALIGN static int warm_principal(wham_lcp_workspace *ws, double tol, double *
   for (int c = 0; c < k; c++) z[J[c]] = b[c];
   int all_entries = 0; /* every entry of M entered w (0 * Inf is NaN) */
   if (ws->mc_src && 2 * k < N) {
-    for (int i = 0; i < N; i++) {
-      const double *mi = src + (size_t)i * N;
-      double s = P->q[i];
-      for (int c = 0; c < k; c++) s += mi[J[c]] * b[c];
-      w[i] = s;
+    /* w_i = q_i + M_iJ z_J summed in the order of J, four columns a pass
+     * with their pointers and values held (the same sums as column by
+     * column) */
+    memcpy(w, P->q, sizeof *w * (size_t)N);
+    int c = 0;
+    for (; c + 4 <= k; c += 4) {
+      const double *m0 = src + J[c], *m1 = src + J[c + 1], *m2 = src + J[c + 2], *m3 = src + J[c + 3];
+      double b0 = b[c], b1 = b[c + 1], b2 = b[c + 2], b3 = b[c + 3];
+      for (size_t i = 0, o = 0; i < (size_t)N; i++, o += (size_t)N) {
+        double s = w[i];
+        s += m0[o] * b0;
+        s += m1[o] * b1;
+        s += m2[o] * b2;
+        s += m3[o] * b3;
+        w[i] = s;
+      }
+    }
+    for (; c < k; c++) {
+      const double *m0 = src + J[c];
+      double b0 = b[c];
+      for (size_t i = 0, o = 0; i < (size_t)N; i++, o += (size_t)N) w[i] += m0[o] * b0;
     }
   } else if (ws->mc_src) {
     all_entries = 1;
