@@ -1188,22 +1188,12 @@ START_TEST(wide_nonfinite_anywhere) {
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, most, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, all basic, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
-  int Mp[n + 1], Mi[n * n];
-  double Mx[n * n];
-  int k = 0;
-  for (int j = 0; j < n; j++) {
-    Mp[j] = k;
-    for (int i = 0; i < n; i++)
-      if (M[i * n + j] != 0.0) {
-        Mi[k] = i;
-        Mx[k++] = M[i * n + j];
-      }
-  }
-  Mp[n] = k;
-  wham_lcp pc = {n, 0, NULL, Mp, Mi, Mx, q};
+  csc c = to_csc(n, M);
+  wham_lcp pc = {n, 0, NULL, c.p, c.i, c.x, q};
   o.backend = WHAM_LCP_BACKEND_SPARSE;
   ck_assert_int_eq(wham_lcp_solve(ws, &pc, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "sparse, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  csc_free(&c);
   wham_lcp_workspace_destroy(ws);
 }
 END_TEST
@@ -1225,19 +1215,8 @@ START_TEST(huge_entries_not_bad_input) {
   o.backend = _i ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE;
   wham_lcp_report r;
   int basis[n];
-  int Mp[n + 1], Mi[n * n];
-  double Mx[n * n];
-  int k = 0;
-  for (int j = 0; j < n; j++) {
-    Mp[j] = k;
-    for (int i = 0; i < n; i++)
-      if (M[i * n + j] != 0.0) {
-        Mi[k] = i;
-        Mx[k++] = M[i * n + j];
-      }
-  }
-  Mp[n] = k;
-  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, q}, pc = {n, 0, NULL, Mp, Mi, Mx, q};
+  csc c = to_csc(n, M);
+  wham_lcp pd = {n, 0, M, NULL, NULL, NULL, q}, pc = {n, 0, NULL, c.p, c.i, c.x, q};
   for (int form = 0; form < 2; form++) {
     const wham_lcp *p = form ? &pc : &pd;
     for (int warm = 0; warm < 2; warm++) {
@@ -1249,6 +1228,7 @@ START_TEST(huge_entries_not_bad_input) {
       for (int i = 0; i < n; i++) ck_assert_double_eq(z[i], i == n - 1 ? 0.0 : 1.0);
     }
   }
+  csc_free(&c);
   wham_lcp_workspace_destroy(ws);
 }
 END_TEST
