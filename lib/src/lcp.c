@@ -198,6 +198,7 @@ struct wham_lcp_workspace {
   long double *acc; /* n_max: the refinement's residual in extended precision */
   int *head;    /* n_max: variable basic at each position */
   int *pos;     /* 2 n_max + 1: position of each variable or -1 */
+  uint64_t *keys; /* 2 n_max + 1: var_key of each variable, for the cycle guard's hash */
   int *cand;    /* n_max */
   int rej[REJ_MAX]; /* positions whose pivot would make a singular basis, this pivot */
   int rejects;  /* pivots refused so in this run of Lemke */
@@ -242,6 +243,15 @@ struct wham_lcp_workspace {
    * refactorizations or a finer zero_tol repeats to the same end */
   int no_start;
 };
+
+/* A pseudo-random 64-bit key of variable v (splitmix64's finalizer): a
+ * basis is hashed as the XOR of its variables' keys. */
+static uint64_t var_key(int v) {
+  uint64_t z = (uint64_t)v * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
 
 wham_lcp_options wham_lcp_options_default(void) {
   wham_lcp_options o;
@@ -305,6 +315,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
   ALLOC(ws->cscale, nv);
   ALLOC(ws->head, nv);
   ALLOC(ws->pos, 2 * nv + 1);
+  ALLOC(ws->keys, 2 * nv + 1);
   ALLOC(ws->cand, nv);
   ALLOC(ws->lexrows, LEX_BATCH * nv); /* last: the sparse back end's alone */
 #undef ALLOC
@@ -312,6 +323,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
     wham_lcp_workspace_destroy(ws);
     return NULL;
   }
+  for (size_t v = 0; v < 2 * nv + 1; v++) ws->keys[v] = var_key((int)v);
   klu_defaults(&ws->kc);
   return ws;
 }
@@ -329,7 +341,7 @@ void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->rl); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2); wham_free(ws->lexrows);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
-  wham_free(ws->head); wham_free(ws->pos); wham_free(ws->cand);
+  wham_free(ws->head); wham_free(ws->pos); wham_free(ws->keys); wham_free(ws->cand);
   wham_free(ws->Bp); wham_free(ws->Bi); wham_free(ws->Bx);
   wham_free(ws->eta.r); wham_free(ws->eta.piv); wham_free(ws->eta.start); wham_free(ws->eta.full); wham_free(ws->eta.nzi); wham_free(ws->eta.idx); wham_free(ws->eta.val);
   wham_free(ws->Sp); wham_free(ws->Si); wham_free(ws->Sx);
@@ -984,18 +996,12 @@ static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const dou
 /* Basic values within SNAP_REL of the problem's scale are degenerate zeros. */
 #define SNAP_REL 1e-11
 
-static uint64_t var_key(int v) {
-  uint64_t z = (uint64_t)v * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 /* After a pivot of step t: track runs of degenerate pivots and report 1 when
  * a basis repeats within one (a cycle that rounding let through the
  * lexicographic rule). */
 static int cycle_check(wham_lcp_workspace *ws, int entering, int leaving, double t) {
-  ws->hash ^= var_key(entering) ^ var_key(leaving);
+  ws->hash ^= ws->keys[entering] ^ ws->keys[leaving];
   if (t > 0) {
     ws->ring_len = 0;
     return 0;
@@ -1082,7 +1088,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
   for (int p = nf; p < N; p++) xmin = dmin(xmin, xB[p]);
   if (xmin >= -feas) return WHAM_LCP_SOLVED;
   ws->hash = 0;
-  for (int p = 0; p < N; p++) ws->hash ^= var_key(ws->head[p]);
+  for (int p = 0; p < N; p++) ws->hash ^= ws->keys[ws->head[p]];
   ws->ring_len = 0;
   ws->rejects = 0;
 
@@ -1367,7 +1373,7 @@ static int refine(wham_lcp_workspace *ws) {
 static void set_cold_basis(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N;
-  for (int v = 0; v < 2 * P->n + P->nf + 1; v++) ws->pos[v] = -1;
+  memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * P->n + P->nf + 1)); /* each -1 */
   for (int p = 0; p < N; p++) {
     ws->head[p] = p;
     ws->pos[p] = p;
@@ -1520,7 +1526,7 @@ static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out
 static int mixed_basis(wham_lcp_workspace *ws, const int *T, int nt) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
-  for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+  memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
   for (int p = 0; p < N; p++) {
     ws->head[p] = p;
     ws->pos[p] = p;
@@ -2044,7 +2050,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   double res = NAN;
 
   if (basis_in) {
-    for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+    memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
     for (int p = 0; p < N; p++) {
       int v = p < nf ? p : (basis_in[p - nf] ? p + n : p);
       ws->head[p] = v;
@@ -2175,7 +2181,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     }
     ws->P = &Pd;
     for (unsigned mask = 0; mask < (1u << n); mask++) {
-      for (int v = 0; v < 2 * n + nf + 1; v++) ws->pos[v] = -1;
+      memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
       for (int p = 0; p < N; p++) {
         int v = p < nf ? p : ((mask >> (p - nf)) & 1u ? p + n : p);
         ws->head[p] = v;
