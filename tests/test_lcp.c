@@ -927,11 +927,15 @@ END_TEST
  * there: these ended in rays (and one more of the 30 tried in a singular
  * basis) that do not exist, the pivoting led astray by the updates' drift.
  * A ray or singular end of a pure LCP that large is handed to the sparse
- * back end, which solves each. */
+ * back end, which solves each. Since the dense back end keeps its updates
+ * pending and applies them in batches (the ftran's columns rounded
+ * otherwise), the two stacks of 60 boxes are solved on it directly; the
+ * stack of 40 still ends in a false ray there and is handed on. */
 static const struct {
   int K;
   uint64_t seed;
-} DRIFT_STACKS[] = {{40, 9}, {60, 0}, {60, 2}};
+  int handed_on;
+} DRIFT_STACKS[] = {{40, 9, 1}, {60, 0, 0}, {60, 2, 0}};
 
 START_TEST(dense_drift_ray_handed_on) {
   lcpgen_problem g;
@@ -947,7 +951,7 @@ START_TEST(dense_drift_ray_handed_on) {
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "stack K=%d seed %d: %s after %d pivots", DRIFT_STACKS[_i].K,
                 (int)DRIFT_STACKS[_i].seed, wham_lcp_outcome_name(r.outcome), r.pivots);
-  ck_assert_int_eq(r.backend_used, WHAM_LCP_BACKEND_SPARSE);
+  ck_assert_int_eq(r.backend_used, DRIFT_STACKS[_i].handed_on ? WHAM_LCP_BACKEND_SPARSE : WHAM_LCP_BACKEND_DENSE);
   double v = check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z);
   ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
   wham_lcp_workspace_destroy(ws);

@@ -67,6 +67,11 @@
 #include <string.h>
 
 #define DENSE_CAP 1024
+/* The dense back end's updates of its explicit inverse from N = PEND_MIN
+ * on are kept, up to PEND_MAX of them, and applied to each column of the
+ * inverse in one pass (see basis_update). */
+#define PEND_MIN 64
+#define PEND_MAX 8
 
 /* AUTO's dense back end up to this size: on contact problems of 112-192
  * rows (stacks and chains of 7-12 boxes, 10% dense) it is 1.2-1.6x faster
@@ -185,6 +190,12 @@ struct wham_lcp_workspace {
   unsigned char *unit; /* dense_cap: column k of Binv is still e_k */
   int *nonunit; /* dense_cap, in the block of unit: the columns of Binv no longer unit vectors */
   int n_nonunit;
+  /* updates of Binv not applied yet (N >= PEND_MIN): the entering columns,
+   * their pivot rows and the reciprocals of their pivots */
+  double *pend_c; /* PEND_MAX dense_cap */
+  int pend_r[PEND_MAX];
+  double pend_inv[PEND_MAX];
+  int pend;
   int *rl, *sl; /* dense_cap each: the rows and positions of the basis' block A_RS (dense_factor) */
   int *Di;      /* dense_cap^2: the nonzero rows of column j of Mc from Di[j*N] */
   int *Dn; /* dense_cap: nonzeros of column j of Mc in Di[j*N...], or -1 until needed */
@@ -289,6 +300,7 @@ wham_lcp_workspace *wham_lcp_workspace_create(int n_max) {
 #define ALLOC(p, cnt) do { (p) = wham_calloc((cnt), sizeof *(p)); ok = ok && (p) != NULL; } while (0)
   ALLOC(ws->Mc, nd * nd);
   ALLOC(ws->Binv, nd * nd);
+  ALLOC(ws->pend_c, (size_t)PEND_MAX * nd);
   /* one block: the list of columns that are not unit vectors, then their flags */
   ws->nonunit = wham_calloc(nd, sizeof(int) + 1);
   ok = ok && ws->nonunit != NULL;
@@ -338,7 +350,7 @@ static void sparse_release(wham_lcp_workspace *ws) {
 void wham_lcp_workspace_destroy(wham_lcp_workspace *ws) {
   if (!ws) return;
   sparse_release(ws);
-  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->nonunit); wham_free(ws->rl); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
+  wham_free(ws->Mc); wham_free(ws->Binv); wham_free(ws->pend_c); wham_free(ws->nonunit); wham_free(ws->rl); wham_free(ws->Dn); wham_free(ws->Di); wham_free(ws->LU); wham_free(ws->perm);
   wham_free(ws->xB); wham_free(ws->col); wham_free(ws->tmp); wham_free(ws->row1); wham_free(ws->row2); wham_free(ws->lexrows);
   wham_free(ws->dvec); wham_free(ws->zf); wham_free(ws->wf); wham_free(ws->qf); wham_free(ws->ray); wham_free(ws->absrow); wham_free(ws->rat); wham_free(ws->acc); wham_free(ws->cscale); wham_free(ws->Cx);
   wham_free(ws->head); wham_free(ws->pos); wham_free(ws->keys); wham_free(ws->cand);
@@ -539,6 +551,7 @@ WIDE_CLONES static int dense_factor(wham_lcp_workspace *ws) {
     for (int a = 0; a < k; a++) bc[sl[a]] = h[a];
   }
   ws->n_nonunit = 0;
+  ws->pend = 0;
   for (int i = 0; i < N; i++) {
     int p = i < nf ? -1 : ws->pos[i];
     if (p >= 0) {
@@ -766,8 +779,51 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
 static int basis_factor(wham_lcp_workspace *ws) {
   ws->refactors++;
   ws->since_refactor = 0;
+  ws->pend = 0; /* the factorization is of the basis as it is now */
   if (ws->sparse) return sparse_factor(ws);
   return dense_factor(ws);
+}
+
+/* The pending updates applied to Binv: each column that is not a unit
+ * vector, or becomes one of those at an update, goes through all of them
+ * in their order while it is in the cache (a column whose entry in the
+ * update's pivot row is 0 is left as it is, as basis_update would), so
+ * Binv ends the same bits as after the updates one at a time. */
+static void dense_flush(wham_lcp_workspace *ws) {
+  int N = ws->P->N, np = ws->pend;
+  if (np == 0) return;
+  for (int e = 0; e < np; e++) {
+    int r = ws->pend_r[e];
+    if (ws->unit[r]) {
+      ws->unit[r] = 0;
+      ws->nonunit[ws->n_nonunit++] = r;
+    }
+  }
+  const int *nu = ws->nonunit;
+  for (int i = 0, m = ws->n_nonunit; i < m; i++) {
+    double *b = ws->Binv + (size_t)nu[i] * N;
+    for (int e = 0; e < np; e++) {
+      int r = ws->pend_r[e];
+      double t = b[r] * ws->pend_inv[e];
+      if (t == 0.0) continue;
+      col_axpy_neg(b, ws->pend_c + (size_t)e * N, t, N);
+      b[r] = t;
+    }
+  }
+  ws->pend = 0;
+}
+
+/* x := E x for each pending update E in turn: x computed with Binv before
+ * them becomes the present basis' */
+static PIVOT_INLINE void dense_apply_pending(const wham_lcp_workspace *ws, double *x) {
+  int N = ws->P->N;
+  for (int e = 0, np = ws->pend; e < np; e++) {
+    int r = ws->pend_r[e];
+    double t = x[r] * ws->pend_inv[e];
+    if (t == 0.0) continue;
+    col_axpy_neg(x, ws->pend_c + (size_t)e * N, t, N);
+    x[r] = t;
+  }
 }
 
 /* x := B^-1 x */
@@ -777,6 +833,7 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
     sparse_ftran(ws, x);
     return;
   }
+  dense_flush(ws);
   double *t = ws->tmp;
   memcpy(t, x, sizeof *t * (size_t)N);
   memset(x, 0, sizeof *x * (size_t)N);
@@ -836,21 +893,22 @@ static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *
   int c = var_mcol(P, v);
   if (c < 0 && v != P->nf + 2 * P->n) {
     memcpy(col, ws->Binv + (size_t)v * N, sizeof *col * (size_t)N);
-    return;
-  }
-  memset(col, 0, sizeof *col * (size_t)N);
-  if (c >= 0 && !P->Mc) {
-    /* M in compressed columns (a cold start needs no dense copy): its
-     * entries, repeated rows adding up as they should */
-    for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t]);
-  } else if (c >= 0) {
-    dense_ftran_m(ws, P->Mc + (size_t)c * N, col);
   } else {
-    /* z0: its column is -d */
-    const double *d = ws->dvec;
-    for (int k = 0; k < N; k++)
-      if (d[k] != 0.0) ftran_add(ws, col, k, -d[k]);
+    memset(col, 0, sizeof *col * (size_t)N);
+    if (c >= 0 && !P->Mc) {
+      /* M in compressed columns (a cold start needs no dense copy): its
+       * entries, repeated rows adding up as they should */
+      for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t]);
+    } else if (c >= 0) {
+      dense_ftran_m(ws, P->Mc + (size_t)c * N, col);
+    } else {
+      /* z0: its column is -d */
+      const double *d = ws->dvec;
+      for (int k = 0; k < N; k++)
+        if (d[k] != 0.0) ftran_add(ws, col, k, -d[k]);
+    }
   }
+  if (ws->pend) dense_apply_pending(ws, col);
 }
 
 /* Replace the basic variable at position r; col = B^-1 a_entering. */
@@ -859,6 +917,22 @@ static PIVOT_INLINE int basis_update(wham_lcp_workspace *ws, int r, const double
   ws->since_refactor++;
   if (ws->sparse) return sparse_push_eta(ws, r, col);
   double inv = 1.0 / col[r];
+  if (N >= PEND_MIN) {
+    /* kept, and applied with the next ones in one pass over Binv
+     * (dense_flush): from N = 64 the inverse's k columns outgrow the
+     * first-level cache, and one at a time each update read and wrote all
+     * of them again (stacks of 10 boxes 1.25x faster, chains 1.16-1.19x).
+     * The columns of the ftran (basis_ftran_var) go through the pending
+     * updates, and whatever reads the inverse itself (the lexicographic
+     * rule, basis_solve) applies them first. */
+    int e = ws->pend;
+    memcpy(ws->pend_c + (size_t)e * N, col, sizeof *col * (size_t)N);
+    ws->pend_r[e] = r;
+    ws->pend_inv[e] = inv;
+    ws->pend = e + 1;
+    if (ws->pend == PEND_MAX) dense_flush(ws);
+    return 0;
+  }
   /* a unit column e_k, k != r, has a zero in row r and stays as it is; the
    * columns are independent, so the others are updated in any order */
   if (ws->unit[r]) {
@@ -945,6 +1019,9 @@ static __attribute__((noinline)) int lex_pick_sparse(wham_lcp_workspace *ws, con
  * (B^-1)_p / scale_p, where scale_p = |col_p|. */
 static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
   if (ws->sparse) return lex_pick_sparse(ws, cand, nc, col);
+  /* the rows of B^-1 as it is (forming them from the pending updates
+   * instead, without the flush, was 3-4 % slower) */
+  dense_flush(ws);
   int N = ws->P->N;
   int best = cand[0];
   const double *Bi = ws->Binv;
@@ -2133,6 +2210,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
         for (int p = 0; p < N; p++) ws->Binv[(size_t)p * N + p] = 1.0;
         memset(ws->unit, 1, (size_t)N);
         ws->n_nonunit = 0;
+        ws->pend = 0;
         ws->since_refactor = 0;
       }
       memcpy(ws->xB, P->q, sizeof *ws->xB * (size_t)N);
