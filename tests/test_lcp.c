@@ -1164,9 +1164,10 @@ END_TEST
 /* The check for numbers that are not finite goes sixteen entries a step
  * and adds them up; a NaN or Inf at any place of a 19 x 19 M (21 full
  * steps and a tail of 13) is bad input for a cold solve, a warm start from
- * a basis with few basic z (whose check reads M's other entries only to
- * test them) and from one with most basic, and the sparse back end given
- * the entries as compressed columns. */
+ * a basis with two basic z (whose check reads M's other entries only to
+ * test them), one from the answer's basis (12 basic: w over whole rows)
+ * and one with all basic, and the sparse back end given the entries as
+ * compressed columns. */
 START_TEST(wide_nonfinite_anywhere) {
   enum { n = 19 };
   int at = _i / 3;
@@ -1180,16 +1181,22 @@ START_TEST(wide_nonfinite_anywhere) {
   wham_lcp_options o = wham_lcp_options_default();
   o.backend = WHAM_LCP_BACKEND_DENSE;
   wham_lcp_report r;
-  int few[n], most[n];
+  int few[n], answer[n], most[n];
   wham_lcp p = {n, 0, M, NULL, NULL, NULL, q};
-  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, few, &r), WHAM_OK);
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, answer, &r), WHAM_OK);
   ck_assert_int_eq(r.outcome, WHAM_LCP_SOLVED);
-  for (int i = 0; i < n; i++) most[i] = 1;
+  for (int i = 0; i < n; i++) {
+    few[i] = i == 1 || i == 2;
+    most[i] = 1;
+  }
   M[at] = bad;
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, NULL, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "cold, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, few, z, NULL, NULL, &r), WHAM_OK);
-  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, two basic, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, answer, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, the answer's basis, entry %d: %s", at,
+                wham_lcp_outcome_name(r.outcome));
   ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, most, z, NULL, NULL, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_BAD_INPUT, "warm, all basic, entry %d: %s", at, wham_lcp_outcome_name(r.outcome));
   csc c = to_csc(n, M);

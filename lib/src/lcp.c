@@ -255,6 +255,11 @@ struct wham_lcp_workspace {
   int no_start;
 };
 
+/* Every variable of ws->P out of the basis: its position -1 (bytes 0xff). */
+static void pos_clear(wham_lcp_workspace *ws) {
+  memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * ws->P->n + ws->P->nf + 1));
+}
+
 /* A pseudo-random 64-bit key of variable v (splitmix64's finalizer): a
  * basis is hashed as the XOR of its variables' keys. */
 static uint64_t var_key(int v) {
@@ -551,7 +556,7 @@ WIDE_CLONES static int dense_factor(wham_lcp_workspace *ws) {
     for (int a = 0; a < k; a++) bc[sl[a]] = h[a];
   }
   ws->n_nonunit = 0;
-  ws->pend = 0;
+  ws->pend = 0; /* the factorization is of the basis as it is now */
   for (int i = 0; i < N; i++) {
     int p = i < nf ? -1 : ws->pos[i];
     if (p >= 0) {
@@ -779,42 +784,13 @@ static int sparse_push_eta(wham_lcp_workspace *ws, int r, const double *col) {
 static int basis_factor(wham_lcp_workspace *ws) {
   ws->refactors++;
   ws->since_refactor = 0;
-  ws->pend = 0; /* the factorization is of the basis as it is now */
   if (ws->sparse) return sparse_factor(ws);
   return dense_factor(ws);
 }
 
-/* The pending updates applied to Binv: each column that is not a unit
- * vector, or becomes one of those at an update, goes through all of them
- * in their order while it is in the cache (a column whose entry in the
- * update's pivot row is 0 is left as it is, as basis_update would), so
- * Binv ends the same bits as after the updates one at a time. */
-static void dense_flush(wham_lcp_workspace *ws) {
-  int N = ws->P->N, np = ws->pend;
-  if (np == 0) return;
-  for (int e = 0; e < np; e++) {
-    int r = ws->pend_r[e];
-    if (ws->unit[r]) {
-      ws->unit[r] = 0;
-      ws->nonunit[ws->n_nonunit++] = r;
-    }
-  }
-  const int *nu = ws->nonunit;
-  for (int i = 0, m = ws->n_nonunit; i < m; i++) {
-    double *b = ws->Binv + (size_t)nu[i] * N;
-    for (int e = 0; e < np; e++) {
-      int r = ws->pend_r[e];
-      double t = b[r] * ws->pend_inv[e];
-      if (t == 0.0) continue;
-      col_axpy_neg(b, ws->pend_c + (size_t)e * N, t, N);
-      b[r] = t;
-    }
-  }
-  ws->pend = 0;
-}
-
 /* x := E x for each pending update E in turn: x computed with Binv before
- * them becomes the present basis' */
+ * them becomes the present basis' (an x whose entry in an update's pivot
+ * row is 0 is left as it is by that update, as basis_update would) */
 static PIVOT_INLINE void dense_apply_pending(const wham_lcp_workspace *ws, double *x) {
   int N = ws->P->N;
   for (int e = 0, np = ws->pend; e < np; e++) {
@@ -824,6 +800,24 @@ static PIVOT_INLINE void dense_apply_pending(const wham_lcp_workspace *ws, doubl
     col_axpy_neg(x, ws->pend_c + (size_t)e * N, t, N);
     x[r] = t;
   }
+}
+
+/* The pending updates applied to Binv: each column that is not a unit
+ * vector, or becomes one of those at an update, goes through all of them
+ * in their order while it is in the cache, so Binv ends the same bits as
+ * after the updates one at a time. */
+static void dense_flush(wham_lcp_workspace *ws) {
+  int N = ws->P->N;
+  if (ws->pend == 0) return;
+  for (int e = 0; e < ws->pend; e++) {
+    int r = ws->pend_r[e];
+    if (ws->unit[r]) {
+      ws->unit[r] = 0;
+      ws->nonunit[ws->n_nonunit++] = r;
+    }
+  }
+  for (int i = 0, m = ws->n_nonunit; i < m; i++) dense_apply_pending(ws, ws->Binv + (size_t)ws->nonunit[i] * N);
+  ws->pend = 0;
 }
 
 /* x := B^-1 x */
@@ -1450,7 +1444,7 @@ static int refine(wham_lcp_workspace *ws) {
 static void set_cold_basis(wham_lcp_workspace *ws) {
   const prob *P = ws->P;
   int N = P->N;
-  memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * P->n + P->nf + 1)); /* each -1 */
+  pos_clear(ws);
   for (int p = 0; p < N; p++) {
     ws->head[p] = p;
     ws->pos[p] = p;
@@ -1603,7 +1597,7 @@ static int mixed_rows_by_elimination(wham_lcp_workspace *ws, int *T, int *nt_out
 static int mixed_basis(wham_lcp_workspace *ws, const int *T, int nt) {
   const prob *P = ws->P;
   int N = P->N, nf = P->nf, n = P->n;
-  memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
+  pos_clear(ws);
   for (int p = 0; p < N; p++) {
     ws->head[p] = p;
     ws->pos[p] = p;
@@ -1823,14 +1817,6 @@ static inline void axpy_neg(double *restrict y, const double *restrict x, double
 #endif
 }
 
-/* 1 when every one of the cnt numbers is finite, by the exact test: v - v
- * is 0 for every finite v and NaN otherwise. */
-static int all_finite_exact(const double *m, size_t cnt) {
-  double s = 0.0;
-  for (size_t t = 0; t < cnt; t++) s += m[t] - m[t];
-  return s == 0.0;
-}
-
 /* 1 when every one of the cnt numbers is finite. A sum that holds an Inf
  * or a NaN is not finite, so a finite plain sum proves every entry finite
  * with one addition an entry; only a sum that came out not finite (an
@@ -1859,13 +1845,13 @@ WIDE_CLONES static int all_finite_flat(const double *m, size_t cnt) {
   v4d r = (a0 + a1) + (a2 + a3);
   double s = (r[0] + r[1]) + (r[2] + r[3]);
   for (; t < cnt; t++) s += m[t];
-  return s - s == 0.0 || all_finite_exact(m, cnt);
+  return s - s == 0.0 || all_finite(m, cnt);
 }
 #else
 static int all_finite_flat(const double *m, size_t cnt) {
   double s = 0.0;
   for (size_t t = 0; t < cnt; t++) s += m[t];
-  return s - s == 0.0 || all_finite_exact(m, cnt);
+  return s - s == 0.0 || all_finite(m, cnt);
 }
 #endif
 
@@ -2127,7 +2113,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
   double res = NAN;
 
   if (basis_in) {
-    memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
+    pos_clear(ws);
     for (int p = 0; p < N; p++) {
       int v = p < nf ? p : (basis_in[p - nf] ? p + n : p);
       ws->head[p] = v;
@@ -2259,7 +2245,7 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     }
     ws->P = &Pd;
     for (unsigned mask = 0; mask < (1u << n); mask++) {
-      memset(ws->pos, 0xff, sizeof *ws->pos * (size_t)(2 * n + nf + 1)); /* each -1 */
+      pos_clear(ws);
       for (int p = 0; p < N; p++) {
         int v = p < nf ? p : ((mask >> (p - nf)) & 1u ? p + n : p);
         ws->head[p] = v;
