@@ -895,11 +895,14 @@ END_TEST
  * that rounding had made positive. Taken as the pivot, it made the basis
  * singular and the solve ended singular (5504 pivots, the retries
  * included); the sparse back end now checks so small a pivot by factoring
- * the basis it would make. */
+ * the basis it would make. The stack of 167 boxes (n = 2672) brought z0
+ * to zero at pivot 2825 without its row winning the tie; the next column
+ * had no positive entry, a ray that was none (with z0 basic at zero the
+ * basis is an answer), and the solve ended singular after the retries. */
 static const struct {
   int K;
   uint64_t seed;
-} TALL_STACKS[] = {{150, 0}};
+} TALL_STACKS[] = {{150, 0}, {167, 0}};
 
 START_TEST(tall_stack_rounded_zero_pivot) {
   lcpgen_problem g;
@@ -929,13 +932,15 @@ END_TEST
  * A ray or singular end of a pure LCP that large is handed to the sparse
  * back end, which solves each. Since the dense back end keeps its updates
  * pending and applies them in batches (the ftran's columns rounded
- * otherwise), the two stacks of 60 boxes are solved on it directly; the
- * stack of 40 still ends in a false ray there and is handed on. */
+ * otherwise), the two stacks of 60 boxes of seeds 0 and 2 are solved on it
+ * directly, and since a ray seen with z0 basic at zero counts as the
+ * answer it is, so is the stack of 40 (its false ray was one); the stack of
+ * 60 boxes of seed 5 still goes astray there and is handed on. */
 static const struct {
   int K;
   uint64_t seed;
   int handed_on;
-} DRIFT_STACKS[] = {{40, 9, 1}, {60, 0, 0}, {60, 2, 0}};
+} DRIFT_STACKS[] = {{40, 9, 0}, {60, 0, 0}, {60, 2, 0}, {60, 5, 1}};
 
 START_TEST(dense_drift_ray_handed_on) {
   lcpgen_problem g;

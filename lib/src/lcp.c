@@ -1236,6 +1236,14 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       basis_ftran_var(ws, entering, col);
       goto ratio_test;
     }
+    if (r < 0 && ws->pos[z0] >= 0 && xB[ws->pos[z0]] <= feas) {
+      /* z0 is still basic but already at zero (its row lost the tie at the
+       * step that brought it there, by rounding): the basis is then an
+       * answer, the entering pair both nonbasic, and the column's lack of a
+       * positive entry says nothing. The stack of 167 boxes of seed 0 met
+       * this at pivot 2826 and ended, after the retries, singular. */
+      return WHAM_LCP_SOLVED;
+    }
     if (r < 0) {
       /* ray: the entering variable grows by 1, the basic ones by -col */
       memset(ws->ray, 0, sizeof *ws->ray * (size_t)N);
