@@ -354,6 +354,47 @@ START_TEST(csc_dense_cold) {
 }
 END_TEST
 
+/* At n = 16 and 20 the pivoting runs in a copy of its own, every loop's
+ * length a constant (lemke_run). The same problems with one more row that
+ * takes no part (M_nn = 1, q_n = 1, no coupling: w_n stays basic, z_n = 0)
+ * run in the copy for any n: the same outcome, the same pivots and the
+ * same answer to rounding, on contact polygons of 4 and 5 contacts. */
+START_TEST(fixed_size_copy_agrees) {
+  lcpgen_problem g;
+  ck_assert_int_eq(lcpgen_polygon((uint64_t)(_i / 2), 4 + _i % 2, &g), 0);
+  int n = g.n, m = n + 1;
+  double *M = lcpgen_dense(&g), *P = calloc((size_t)m * m, sizeof *P), *q = malloc(sizeof *q * m);
+  double *z = malloc(sizeof *z * m), *zp = malloc(sizeof *zp * m);
+  ck_assert(M && P && q && z && zp);
+  for (int i = 0; i < n; i++) {
+    memcpy(P + (size_t)i * m, M + (size_t)i * n, sizeof *P * n);
+    q[i] = g.q[i];
+  }
+  P[(size_t)n * m + n] = 1.0;
+  q[n] = 1.0;
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(m);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp a = {n, 0, M, NULL, NULL, NULL, g.q}, b = {m, 0, P, NULL, NULL, NULL, q};
+  wham_lcp_report ra, rb;
+  ck_assert_int_eq(wham_lcp_solve(ws, &a, NULL, NULL, z, NULL, NULL, &ra), WHAM_OK);
+  ck_assert_int_eq(wham_lcp_solve(ws, &b, NULL, NULL, zp, NULL, NULL, &rb), WHAM_OK);
+  ck_assert_msg(ra.outcome == rb.outcome && ra.pivots == rb.pivots, "polygon %d of %d contacts: %s in %d pivots, padded %s in %d",
+                _i / 2, 4 + _i % 2, wham_lcp_outcome_name(ra.outcome), ra.pivots, wham_lcp_outcome_name(rb.outcome), rb.pivots);
+  if (ra.outcome == WHAM_LCP_SOLVED) {
+    ck_assert(zp[n] == 0.0);
+    for (int i = 0; i < n; i++) ck_assert_msg(fabs(z[i] - zp[i]) <= 1e-12 * (1.0 + fabs(z[i])), "z[%d] %.17g against %.17g", i, z[i], zp[i]);
+    ck_assert(check_answer(n, 0, M, g.q, z) < 1e-9);
+  }
+  wham_lcp_workspace_destroy(ws);
+  free(M);
+  free(P);
+  free(q);
+  free(z);
+  free(zp);
+  lcpgen_free(&g);
+}
+END_TEST
+
 START_TEST(contact_stack_chain) {
   int K = _i < 4 ? 1 + _i : 10;
   lcpgen_problem g;
@@ -2153,6 +2194,7 @@ static Suite *lcp_suite(void) {
   CASE(wide_nonfinite_anywhere, 3 * 19 * 19, 30);
   CASE(huge_entries_not_bad_input, 2, 10);
   CASE(csc_dense_cold, 60, 60);
+  CASE(fixed_size_copy_agrees, 400, 60);
   CASE(outcome_names, 1, 10);
   CASE(pivot_limit, 1, 10);
   CASE(mixed_random_pd, 40, 20);

@@ -841,12 +841,11 @@ static void basis_solve(wham_lcp_workspace *ws, double *x) {
 
 /* col += mk B^-1 e_k, which is mk e_k while column k of B^-1 is a unit
  * vector (never touched since the identity) */
-static PIVOT_INLINE void ftran_add(const wham_lcp_workspace *ws, double *col, int k, double mk) {
+static PIVOT_INLINE void ftran_add(const wham_lcp_workspace *ws, double *col, int k, double mk, int N) {
   if (ws->unit[k]) {
     col[k] += mk;
     return;
   }
-  int N = ws->P->N;
   col_axpy(col, ws->Binv + (size_t)k * N, mk, N);
 }
 
@@ -864,8 +863,7 @@ static inline double unit_select(unsigned char u, double m) {
 /* col = B^-1 (-m) for a dense column m of M: -m_k in row k for each unit
  * column k of B^-1, in one pass that also clears the rest, then the
  * non-unit columns from their list, those where m has a zero skipped. */
-static PIVOT_INLINE void dense_ftran_m(const wham_lcp_workspace *ws, const double *m, double *restrict col) {
-  int N = ws->P->N;
+static PIVOT_INLINE void dense_ftran_m(const wham_lcp_workspace *ws, const double *m, double *restrict col, int N) {
   const unsigned char *u = ws->unit;
   for (int k = 0; k < N; k++) col[k] = unit_select(u[k], m[k]);
   const int *nu = ws->nonunit;
@@ -876,9 +874,8 @@ static PIVOT_INLINE void dense_ftran_m(const wham_lcp_workspace *ws, const doubl
 }
 
 /* col = B^-1 a_v */
-static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col) {
+static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *col, int N) {
   const prob *P = ws->P;
-  int N = P->N;
   if (ws->sparse) {
     var_column(ws, v, col);
     sparse_ftran(ws, col);
@@ -892,22 +889,21 @@ static PIVOT_INLINE void basis_ftran_var(wham_lcp_workspace *ws, int v, double *
     if (c >= 0 && !P->Mc) {
       /* M in compressed columns (a cold start needs no dense copy): its
        * entries, repeated rows adding up as they should */
-      for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t]);
+      for (int t = P->Mp[c]; t < P->Mp[c + 1]; t++) ftran_add(ws, col, P->Mi[t], -P->Mx[t], N);
     } else if (c >= 0) {
-      dense_ftran_m(ws, P->Mc + (size_t)c * N, col);
+      dense_ftran_m(ws, P->Mc + (size_t)c * N, col, N);
     } else {
       /* z0: its column is -d */
       const double *d = ws->dvec;
       for (int k = 0; k < N; k++)
-        if (d[k] != 0.0) ftran_add(ws, col, k, -d[k]);
+        if (d[k] != 0.0) ftran_add(ws, col, k, -d[k], N);
     }
   }
   if (ws->pend) dense_apply_pending(ws, col);
 }
 
 /* Replace the basic variable at position r; col = B^-1 a_entering. */
-static PIVOT_INLINE int basis_update(wham_lcp_workspace *ws, int r, const double *col) {
-  int N = ws->P->N;
+static PIVOT_INLINE int basis_update(wham_lcp_workspace *ws, int r, const double *col, int N) {
   ws->since_refactor++;
   if (ws->sparse) return sparse_push_eta(ws, r, col);
   double inv = 1.0 / col[r];
@@ -1011,12 +1007,11 @@ static __attribute__((noinline)) int lex_pick_sparse(wham_lcp_workspace *ws, con
 
 /* Among candidate positions cand[0..nc) pick the lexicographic minimum of
  * (B^-1)_p / scale_p, where scale_p = |col_p|. */
-static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col) {
+static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc, const double *col, int N) {
   if (ws->sparse) return lex_pick_sparse(ws, cand, nc, col);
   /* the rows of B^-1 as it is (forming them from the pending updates
    * instead, without the flush, was 3-4 % slower) */
   dense_flush(ws);
-  int N = ws->P->N;
   int best = cand[0];
   const double *Bi = ws->Binv;
   if (ws->n_nonunit == 0) {
@@ -1037,8 +1032,7 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
 }
 
 /* Pivot the entering variable v in at position r with column col. */
-static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving) {
-  int N = ws->P->N;
+static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving, int N) {
   double t = ws->xB[r] / col[r];
   double *restrict x = ws->xB;
   /* values within rounding of zero are degenerate zeros: make them exact so
@@ -1050,7 +1044,7 @@ static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const dou
     x[p] = fabs(y) <= snap ? 0.0 : y;
   }
   x[r] = fabs(t) <= snap ? 0.0 : t;
-  int st = basis_update(ws, r, col);
+  int st = basis_update(ws, r, col, N);
   if (st) return st;
   *leaving = ws->head[r];
   ws->pos[*leaving] = -1;
@@ -1140,11 +1134,11 @@ static PIVOT_INLINE double ratio_pass(double *restrict col, const double *restri
   return minr;
 }
 
-/* Run Lemke from the current factored basis with xB computed. Returns an
- * outcome (>= 0) or a negative status. */
-HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
+/* Lemke's pivoting for lemke_run, N the problem's size (a constant in one
+ * of its copies). */
+static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *pivots, int N) {
   const prob *P = ws->P;
-  int N = P->N, nf = P->nf, n = P->n;
+  int nf = P->nf, n = P->n;
   int z0 = nf + 2 * n;
   double *xB = ws->xB, *col = ws->col, *rat = ws->rat;
   /* Free variables start basic at positions 0..nf-1 and never leave, so
@@ -1164,7 +1158,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
   ws->rejects = 0;
 
   /* z0 enters */
-  basis_ftran_var(ws, z0, col);
+  basis_ftran_var(ws, z0, col, N);
   int nc = 0, r = -1;
   double best = INFINITY;
   for (int p = nf; p < N; p++) {
@@ -1179,10 +1173,10 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
     if (rat[p] <= best + 1e-12 * fabs(best)) ws->cand[nc++] = p;
   if (nc > 1) {
     /* the lexicographic minimum of [x_p, B^-1_p] / |col_p| */
-    r = lex_pick(ws, ws->cand, nc, col);
+    r = lex_pick(ws, ws->cand, nc, col, N);
   }
   int leaving;
-  int st = do_pivot(ws, r, z0, col, &leaving);
+  int st = do_pivot(ws, r, z0, col, &leaving, N);
   if (st) return st;
   (*pivots)++;
 
@@ -1190,7 +1184,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
     if (leaving == z0) return WHAM_LCP_SOLVED;
     if (*pivots >= max_piv) return WHAM_LCP_PIVOT_LIMIT;
     int entering = (leaving < nf + n) ? leaving + n : leaving - n;
-    basis_ftran_var(ws, entering, col);
+    basis_ftran_var(ws, entering, col, N);
     int confirmed = ws->since_refactor == 0;
     int nrej = 0;
   ratio_test:;
@@ -1233,7 +1227,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       }
       for (int p = 0; p < N; p++)
         if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
-      basis_ftran_var(ws, entering, col);
+      basis_ftran_var(ws, entering, col, N);
       goto ratio_test;
     }
     if (r < 0 && ws->pos[z0] >= 0 && xB[ws->pos[z0]] <= feas) {
@@ -1298,7 +1292,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       int m = 0;
       for (int t = 0; t < nc; t++)
         if (col[ws->cand[t]] >= 1e-6 * cbig) ws->cand[m++] = ws->cand[t];
-      r = m > 1 ? lex_pick(ws, ws->cand, m, col) : ws->cand[0];
+      r = m > 1 ? lex_pick(ws, ws->cand, m, col, N) : ws->cand[0];
     }
     if (ws->sparse && col[r] < PIVOT_SUSPECT * cmax && nrej < REJ_MAX && ws->rejects < REJ_BUDGET) {
       /* A pivot this small against its column may be a zero that the
@@ -1316,7 +1310,7 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
       }
     }
     double step = dmax(xB[r], 0.0) / col[r];
-    st = do_pivot(ws, r, entering, col, &leaving);
+    st = do_pivot(ws, r, entering, col, &leaving, N);
     if (st) return st;
     (*pivots)++;
     if (cycle_check(ws, entering, leaving, step > 10 * ttol + 1e-14 * xmax / (cmax > 0 ? cmax : 1.0) ? step : 0.0)) perturb(ws, qscale);
@@ -1329,6 +1323,16 @@ HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots)
         if (fabs(xB[p]) <= ws->snap) xB[p] = 0.0;
     }
   }
+}
+
+/* Run Lemke from the current factored basis with xB computed. Returns an
+ * outcome (>= 0) or a negative status. At n = 16, one contact polygon's
+ * four contacts, the pivoting is a copy of its own with the length of
+ * every loop a constant, which the compiler unrolls. */
+HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
+  if (ws->P->N == 16) return lemke_core(ws, max_piv, pivots, 16);
+  if (ws->P->N == 20) return lemke_core(ws, max_piv, pivots, 20);
+  return lemke_core(ws, max_piv, pivots, ws->P->N);
 }
 
 /* The natural-map residual of row i: |w_i| on an equality row (i < nf),
@@ -1749,7 +1753,7 @@ static int polish(wham_lcp_workspace *ws, int budget, int *pivots) {
     if (r < 0) break;
     int v = ws->head[r];
     int c = v < nf + n ? v + n : v - n;
-    basis_ftran_var(ws, c, col);
+    basis_ftran_var(ws, c, col, N);
     double cmax = 0;
     for (int p = 0; p < N; p++) cmax = dmax(cmax, fabs(col[p]));
     if (!(fabs(col[r]) > 1e-9 * cmax)) {
@@ -1757,7 +1761,7 @@ static int polish(wham_lcp_workspace *ws, int budget, int *pivots) {
       continue;
     }
     int leaving;
-    int st = do_pivot(ws, r, c, col, &leaving);
+    int st = do_pivot(ws, r, c, col, &leaving, N);
     if (st) return st;
     budget--;
     (*pivots)++;
