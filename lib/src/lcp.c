@@ -406,8 +406,7 @@ static void var_column(const wham_lcp_workspace *ws, int v, double *out) {
 /* w = M z + q, and for a dense M absrow_i = sum_j |M_ij z_j| + |q_i| (for
  * the tolerance) unless absrow is NULL; compressed columns leave absrow to
  * csc_absrow. */
-static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
-  int N = P->N;
+static PIVOT_INLINE void matvec_core(const prob *P, const double *z, double *w, double *absrow, int N) {
   memcpy(w, P->q, sizeof *w * (size_t)N);
   if (absrow)
     for (int i = 0; i < N; i++) absrow[i] = fabs(P->q[i]);
@@ -423,6 +422,13 @@ static void prob_matvec(const prob *P, const double *z, double *w, double *absro
       for (int k = P->Mp[j]; k < P->Mp[j + 1]; k++) w[P->Mi[k]] += P->Mx[k] * zj;
     }
   }
+}
+
+/* w = M z + q (and absrow), at n = 16 and 20 in copies of their own */
+static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
+  if (P->N == 16) matvec_core(P, z, w, absrow, 16);
+  else if (P->N == 20) matvec_core(P, z, w, absrow, 20);
+  else matvec_core(P, z, w, absrow, P->N);
 }
 
 /* absrow_i = |q_i| + sum_j |M_ij z_j| over compressed columns */
@@ -1887,9 +1893,9 @@ static void dense_need_mc(wham_lcp_workspace *ws) {
  * Also built for AVX2 (the same operations in the same order, no fused
  * multiply-add, so the same bits): 4-6 % off the warm start on the plant's
  * sliding steps, whose blocks are 12 x 12. */
-HOT_ALIGN WIDE_CLONES static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+static PIVOT_INLINE int warm_core(wham_lcp_workspace *ws, double tol, double *res, int N) {
   const prob *P = ws->P;
-  int N = P->N, nf = P->nf;
+  int nf = P->nf;
   int *J = ws->cand, k = 0;
   for (int p = 0; p < N; p++) {
     J[k] = p; /* branch-free: the slot is kept only for a basic free or z */
@@ -2077,6 +2083,13 @@ HOT_ALIGN WIDE_CLONES static int warm_principal(wham_lcp_workspace *ws, double t
   if (ok && ws->m_unchecked && !all_entries) ok = all_finite_flat(ws->mc_src, (size_t)N * (size_t)N);
   if (ok) ws->m_unchecked = 0;
   return ok;
+}
+
+/* The warm check, at n = 16 and 20 (see lemke_run) in copies of its own. */
+HOT_ALIGN WIDE_CLONES static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
+  if (ws->P->N == 16) return warm_core(ws, tol, res, 16);
+  if (ws->P->N == 20) return warm_core(ws, tol, res, 20);
+  return warm_core(ws, tol, res, ws->P->N);
 }
 
 /* solve_prob's answer when a deferred check finds a NaN or Inf in M */
@@ -2494,7 +2507,7 @@ static int redundant_solve(wham_lcp_workspace *ws, const wham_lcp *p, const doub
  * v - v over its entries, 0 when every one is finite and NaN otherwise. On
  * x86-64 a 2 x 2 block a step in SSE2 (two rows' pairs, unpacked into two
  * columns' pairs), which the compiler does not do with the copy's stride. */
-static double copy_transposed(const double *M, double *Mc, int N) {
+static PIVOT_INLINE double transpose_core(const double *M, double *Mc, int N) {
   double pr = 0;
   int i = 0;
 #if defined(__SSE2__)
@@ -2526,6 +2539,12 @@ static double copy_transposed(const double *M, double *Mc, int N) {
       Mc[(size_t)j * N + i] = v;
     }
   return pr;
+}
+
+static double copy_transposed(const double *M, double *Mc, int N) {
+  if (N == 16) return transpose_core(M, Mc, 16);
+  if (N == 20) return transpose_core(M, Mc, 20);
+  return transpose_core(M, Mc, N);
 }
 
 /* wham_lcp_solve; reduce: 0 inside redundant_solve (the reduced problem's
