@@ -73,6 +73,13 @@
 #define PEND_MIN 64
 #define PEND_MAX 8
 
+/* f(args..., N) with N passed as the constant 16 or 20 when it is one of
+ * them (one contact polygon's four or five contacts): f is an inlined core
+ * taking the size last, so these calls are copies of it whose loops have a
+ * constant length, which the compiler unrolls. */
+#define AT_FIXED_SIZE(N, f, ...) \
+  ((N) == 16 ? f(__VA_ARGS__, 16) : (N) == 20 ? f(__VA_ARGS__, 20) : f(__VA_ARGS__, (N)))
+
 /* AUTO's dense back end up to this size: on contact problems of 112-192
  * rows (stacks and chains of 7-12 boxes, 10% dense) it is 1.2-1.6x faster
  * than the sparse one */
@@ -424,11 +431,8 @@ static PIVOT_INLINE void matvec_core(const prob *P, const double *z, double *w, 
   }
 }
 
-/* w = M z + q (and absrow), at n = 16 and 20 in copies of their own */
 static void prob_matvec(const prob *P, const double *z, double *w, double *absrow) {
-  if (P->N == 16) matvec_core(P, z, w, absrow, 16);
-  else if (P->N == 20) matvec_core(P, z, w, absrow, 20);
-  else matvec_core(P, z, w, absrow, P->N);
+  AT_FIXED_SIZE(P->N, matvec_core, P, z, w, absrow);
 }
 
 /* absrow_i = |q_i| + sum_j |M_ij z_j| over compressed columns */
@@ -1332,13 +1336,9 @@ static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *piv
 }
 
 /* Run Lemke from the current factored basis with xB computed. Returns an
- * outcome (>= 0) or a negative status. At n = 16, one contact polygon's
- * four contacts, the pivoting is a copy of its own with the length of
- * every loop a constant, which the compiler unrolls. */
+ * outcome (>= 0) or a negative status. */
 HOT_ALIGN static int lemke_run(wham_lcp_workspace *ws, int max_piv, int *pivots) {
-  if (ws->P->N == 16) return lemke_core(ws, max_piv, pivots, 16);
-  if (ws->P->N == 20) return lemke_core(ws, max_piv, pivots, 20);
-  return lemke_core(ws, max_piv, pivots, ws->P->N);
+  return AT_FIXED_SIZE(ws->P->N, lemke_core, ws, max_piv, pivots);
 }
 
 /* The natural-map residual of row i: |w_i| on an equality row (i < nf),
@@ -2085,11 +2085,8 @@ static PIVOT_INLINE int warm_core(wham_lcp_workspace *ws, double tol, double *re
   return ok;
 }
 
-/* The warm check, at n = 16 and 20 (see lemke_run) in copies of its own. */
 HOT_ALIGN WIDE_CLONES static int warm_principal(wham_lcp_workspace *ws, double tol, double *res) {
-  if (ws->P->N == 16) return warm_core(ws, tol, res, 16);
-  if (ws->P->N == 20) return warm_core(ws, tol, res, 20);
-  return warm_core(ws, tol, res, ws->P->N);
+  return AT_FIXED_SIZE(ws->P->N, warm_core, ws, tol, res);
 }
 
 /* solve_prob's answer when a deferred check finds a NaN or Inf in M */
@@ -2541,11 +2538,7 @@ static PIVOT_INLINE double transpose_core(const double *M, double *Mc, int N) {
   return pr;
 }
 
-static double copy_transposed(const double *M, double *Mc, int N) {
-  if (N == 16) return transpose_core(M, Mc, 16);
-  if (N == 20) return transpose_core(M, Mc, 20);
-  return transpose_core(M, Mc, N);
-}
+static double copy_transposed(const double *M, double *Mc, int N) { return AT_FIXED_SIZE(N, transpose_core, M, Mc); }
 
 /* wham_lcp_solve; reduce: 0 inside redundant_solve (the reduced problem's
  * rows are independent), else 1. */
