@@ -25,18 +25,11 @@ wham_add_suite(lcp test_lcp.c lcp_gen.c)
 # included, through SuiteSparse_config).
 wham_add_suite(alloc_fail test_alloc_fail.c lcp_gen.c LIBS ${SUITESPARSE_LIBRARIES})
 target_include_directories(test_alloc_fail PRIVATE ${SUITESPARSE_INCLUDE_DIR})
-if(WHAM_SANITIZE)
-  target_compile_definitions(test_alloc_fail PRIVATE WHAM_TEST_SANITIZED)
-  set_tests_properties(alloc_fail PROPERTIES TIMEOUT 3000)
-endif()
 wham_add_suite(scene test_scene.c)
 wham_add_suite(statics test_statics.c)
 wham_add_suite(statics_scenes test_statics_scenes.c)
 wham_add_suite(draw test_draw.c LIBS wham_draw)
 wham_add_suite(plan test_plan.c)
-if(WHAM_SANITIZE)
-  target_compile_definitions(test_plan PRIVATE WHAM_TEST_SANITIZE)
-endif()
 # its two long cases run as tests of their own, so that ctest -j spreads them
 set_tests_properties(plan PROPERTIES ENVIRONMENT "CK_EXCLUDE_TAGS=generated sweeps")
 add_test(NAME plan_generated COMMAND test_plan)
@@ -195,9 +188,6 @@ add_test(NAME cli_trajectory_bad_time
 add_test(NAME cli_trajectory_unreachable
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/plan/unreachable.yaml
                  -DEXPECT_RC=1 "-DEXPECT_ERR=no path to the goal" -P ${CMAKE_CURRENT_SOURCE_DIR}/data/plan/expect_exit.cmake)
-# (a whole Phase 2 takes minutes in the sanitizer build, past expect_exit's 60 s;
-# test_traj covers the same code there)
-if(NOT WHAM_SANITIZE)
 add_test(NAME cli_trajectory_paper
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:wham-trajectory> -DINPUT=${PROJECT_SOURCE_DIR}/scenes/paper_hexagon.yaml
                  -DEXPECT_RC=0 "-DARGS=--execute"
@@ -220,7 +210,6 @@ add_test(NAME cli_trajectory_json_unverified
                  "-DKEYS=outcome;intervals.1.tau"
                  "-DEQUALS=intervals.1.mode=dynamic;outcome=unverified"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_json.cmake)
-endif()
 wham_add_suite(messages test_messages.c LIBS wham_lcmtypes PkgConfig::LCM)
 find_program(LCM_LOGPLAYER lcm-logplayer HINTS /usr/bin REQUIRED)
 wham_add_suite(logger test_logger.c LIBS wham_node)

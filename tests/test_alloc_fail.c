@@ -537,16 +537,13 @@ START_TEST(plan) {
   install();
   ck_assert_int_gt(walk("planner create + run", path_plan, &c, WHAM_OK), 3);
   ck_assert_int_eq(c.ref.outcome, WHAM_PLAN_FOUND);
-#ifndef WHAM_TEST_SANITIZED
-  /* a network of more than 64 subgoals: the arrays grow on the way (not in
-   * the sanitizer build, where each of these plans takes half a minute) */
+  /* a network of more than 64 subgoals: the arrays grow on the way */
   memset(&c, 0, sizeof c);
   uninstall();
   c.s = load_scene(WHAM_TEST_DATA "/plan/hexagon_wide.yaml");
   install();
   ck_assert_int_gt(walk("planner, a larger network", path_plan, &c, WHAM_OK), 5);
   ck_assert_int_gt(c.ref.subgoals, 64);
-#endif
   uninstall();
 }
 END_TEST

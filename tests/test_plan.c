@@ -15,19 +15,8 @@
 #include "wham/rng.h"
 #include "wham/scene.h"
 
-/* The sanitizer build (Debug, instrumented) runs the same checks on fewer
- * seeds and scenes, so that it ends in minutes. */
-#ifdef WHAM_TEST_SANITIZE
-#define PAPER_SEEDS 20
-#define PAPER_MIN_FOUND 19
-#define GENERATED_SCENES 6
-#define GENERATED_SEEDS 2
-#define VARIANT_SEEDS 5
-#define VARIANT_MIN_FOUND 5
-#define BLOCKED_SEEDS 1
-#define REGULAR_SEEDS 5
-#define REGULAR_MIN_FOUND 5
-#else
+/* Seeds and scenes of the sweeps below; the sanitizer build (ASan and
+ * UBSan at -O1) runs the same ones. */
 #define PAPER_SEEDS 100
 #define PAPER_MIN_FOUND 95
 #define GENERATED_SCENES 48 /* valid scenes per hand, half hexagons, half pentagons */
@@ -37,16 +26,14 @@
 #define BLOCKED_SEEDS 3
 #define REGULAR_SEEDS 100
 #define REGULAR_MIN_FOUND 95
-#endif
 /* Iteration limit of the generated scenes and the smallest share of runs,
  * per kind (hexagons, pentagons), that must find a path [%]. Every scene is
  * valid (random_scene draws again while the goal window is closed) and is
  * planned for 2 seeds; each was solved for both or for neither, and every
  * unsolved one ends with its network exhausted after both passes (more
  * iterations would not help). Measured on the first design's level palm
- * over the 48 of the normal build: 18 of 24 hexagons and 12 of 24
- * pentagons (36 and 24 of 48 runs; no draw rejected); over the 6 of the
- * sanitizer build 2 of 3 and 3 of 3. */
+ * over the 48: 18 of 24 hexagons and 12 of 24 pentagons (36 and 24 of 48
+ * runs; no draw rejected). */
 #define GENERATED_ITERATIONS 2000
 #define GENERATED_MIN_PERCENT_HEX 60
 #define GENERATED_MIN_PERCENT_PENT 40
@@ -55,8 +42,7 @@
  * of 48 runs; random-6-gon-1022 only by the second pass,
  * degenerate_start_second_pass) and 23 of 24 pentagons (46 of 48; 22
  * before a contact change that left the object overlapping the palm was
- * refused, successor_keeps_bodies_apart), over the 6 of the sanitizer
- * build 3 of 3 and 3 of 3. On this hand 16 hexagon
+ * refused, successor_keeps_bodies_apart). On this hand 16 hexagon
  * and 28 pentagon draws were rejected for a closed goal window (the object
  * turned onto its last edge lies over the left joint) and 9 and 4 for a
  * placement without four contacts. Before the draws were checked, of the
@@ -819,7 +805,6 @@ START_TEST(regular_hexagon_is_blocked) {
   const double offset[] = {-0.01, 0.01};
   for (int i = 0; i < 4; i++)
     for (int j = 0; j < 2; j++) {
-      if (BLOCKED_SEEDS == 1 && (i + j) % 2) continue; /* half of them in the sanitizer build */
       wham_polygon P = regular_polygon(6, radius[i]);
       wham_scene v;
       ck_assert(place_scene(&LEVEL_PALM, &P, offset[j], &v));

@@ -34,7 +34,7 @@
 
 #define SCENE WHAM_SCENES "/paper_hexagon.yaml"
 
-/* The sanitizer build runs Phase 2 an order of magnitude slower: give the runs time. */
+/* The sanitizer build runs Phase 2 several times slower: give the runs time. */
 #ifdef WHAM_SANITIZED
 #define RUN_TIMEOUT "1500"
 #define CASE_TIMEOUT 1800
