@@ -949,19 +949,79 @@ START_TEST(tall_stack_rounded_zero_pivot) {
   lcpgen_problem g;
   ck_assert_int_eq(lcpgen_stack(TALL_STACKS[_i].seed, TALL_STACKS[_i].K, &g), 0);
   double *z = malloc(sizeof *z * (size_t)g.n);
-  ck_assert_ptr_nonnull(z);
+  int *basis = malloc(sizeof *basis * (size_t)g.n);
+  ck_assert(z && basis);
   wham_lcp_workspace *ws = wham_lcp_workspace_create(g.n);
   ck_assert_ptr_nonnull(ws);
   wham_lcp p = {g.n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
   wham_lcp_report r;
-  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, NULL, NULL, &r), WHAM_OK);
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, NULL, basis, &r), WHAM_OK);
   ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "stack K=%d seed %d: %s after %d pivots", TALL_STACKS[_i].K,
                 (int)TALL_STACKS[_i].seed, wham_lcp_outcome_name(r.outcome), r.pivots);
   ck_assert_int_eq(r.backend_used, WHAM_LCP_BACKEND_SPARSE);
   double v = check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z);
   ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
+  /* the basis given back is complementary (z0 pivoted out at zero after
+   * the ray that was none): a warm start from it is one factorization */
+  wham_lcp_report rw;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, basis, z, NULL, NULL, &rw), WHAM_OK);
+  ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(rw.warm_used, 1);
+  ck_assert_int_eq(rw.pivots, 0);
+  ck_assert_double_lt(check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z), 1e-9);
   wham_lcp_workspace_destroy(ws);
   free(z);
+  free(basis);
+  lcpgen_free(&g);
+}
+END_TEST
+
+/* Stacks and chains of 2-120 boxes (n = 32-1920), 4 seeds each, on the
+ * back end the solver picks: each is solved, with an answer the
+ * independent check (long double) accepts, and a warm start from its final
+ * basis solves it again, on the back end of the cold solve, without a
+ * pivot. Before, with 20 seeds of stacks and chains of 2-150 boxes, 130
+ * of 595 such warm starts went on pivoting (their values factored afresh
+ * a little below zero by rounding, against answers of 1e4-1e8) and 6 went
+ * cold (a basis left with z0 in it at zero, whose complementary guess was
+ * singular). Swept with 20 seeds of each of these sizes and chains of
+ * 150-500 boxes (README, "What does not work yet"): all solved; the walled
+ * stacks fail from about 150 boxes (see tall_stack_rounded_zero_pivot). */
+static const int MID_BOXES[] = {2, 5, 8, 12, 16, 20, 25, 30, 40, 50, 64, 80, 100, 120};
+#define N_MID_BOXES ((int)(sizeof MID_BOXES / sizeof MID_BOXES[0]))
+#define MID_SEEDS 4
+
+START_TEST(stacks_and_chains_mid_sizes) {
+  int K = MID_BOXES[_i % N_MID_BOXES], chain = (_i / N_MID_BOXES) % 2;
+  uint64_t seed = (uint64_t)(_i / (2 * N_MID_BOXES));
+  lcpgen_problem g;
+  ck_assert_int_eq(chain ? lcpgen_chain(seed, K, &g) : lcpgen_stack(seed, K, &g), 0);
+  int n = g.n, *basis = malloc(sizeof *basis * (size_t)n);
+  double *z = malloc(sizeof *z * (size_t)n);
+  ck_assert(z && basis);
+  wham_lcp_workspace *ws = wham_lcp_workspace_create(n);
+  ck_assert_ptr_nonnull(ws);
+  wham_lcp p = {n, 0, NULL, g.Mp, g.Mi, g.Mx, g.q};
+  wham_lcp_report r;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, NULL, z, NULL, basis, &r), WHAM_OK);
+  ck_assert_msg(r.outcome == WHAM_LCP_SOLVED, "%s K=%d seed %d: %s after %d pivots", chain ? "chain" : "stack", K,
+                (int)seed, wham_lcp_outcome_name(r.outcome), r.pivots);
+  double v = check_answer_csc(n, g.Mp, g.Mi, g.Mx, g.q, z);
+  ck_assert_msg(v < 1e-9, "%s K=%d seed %d: the answer violates the LCP by %g", chain ? "chain" : "stack", K,
+                (int)seed, v);
+  wham_lcp_options o = wham_lcp_options_default();
+  o.backend = r.backend_used;
+  wham_lcp_report rw;
+  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z, NULL, NULL, &rw), WHAM_OK);
+  ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
+  ck_assert_int_eq(rw.warm_used, 1);
+  ck_assert_int_eq(rw.pivots, 0);
+  v = check_answer_csc(n, g.Mp, g.Mi, g.Mx, g.q, z);
+  ck_assert_msg(v < 1e-9, "%s K=%d seed %d: the warm answer violates the LCP by %g", chain ? "chain" : "stack", K,
+                (int)seed, v);
+  wham_lcp_workspace_destroy(ws);
+  free(z);
+  free(basis);
   lcpgen_free(&g);
 }
 END_TEST
@@ -2186,6 +2246,7 @@ static Suite *lcp_suite(void) {
   CASE(dense_refactor_schedule, 24, 60);
   CASE(granular_flow_step, 1, 600);
   CASE(tall_stack_rounded_zero_pivot, (int)(sizeof TALL_STACKS / sizeof TALL_STACKS[0]), 60);
+  CASE(stacks_and_chains_mid_sizes, 2 * N_MID_BOXES * MID_SEEDS, 120);
   CASE(bad_inputs, 10, 10);
   CASE(dense_nonfinite_anywhere, 125, 10);
   CASE(dense_drift_ray_handed_on, (int)(sizeof DRIFT_STACKS / sizeof DRIFT_STACKS[0]), 120);

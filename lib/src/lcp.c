@@ -1245,7 +1245,30 @@ static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *piv
        * step that brought it there, by rounding): the basis is then an
        * answer, the entering pair both nonbasic, and the column's lack of a
        * positive entry says nothing. The stack of 167 boxes of seed 0 met
-       * this at pivot 2826 and ended, after the retries, singular. */
+       * this at pivot 2826 and ended, after the retries, singular. z0 then
+       * leaves by a pivot of step 0 for the one of the pair whose entry in
+       * its row is the larger against its column (the values stay as they
+       * are), so that the basis given back is complementary: a warm start
+       * from it is one factorization, where with z0 left in and the pair
+       * guessed from it (the stack of 50 boxes of seed 0) the basis was
+       * singular and the warm start went cold. */
+      int r0 = ws->pos[z0], other = entering < nf + n ? entering + n : entering - n;
+      double best = 0.0, cm = 0.0;
+      for (int p = 0; p < N; p++) cm = dmax(cm, fabs(col[p]));
+      if (cm > 0.0) best = fabs(col[r0]) / cm;
+      double *oc = ws->row2;
+      basis_ftran_var(ws, other, oc, N);
+      double om = 0.0;
+      for (int p = 0; p < N; p++) om = dmax(om, fabs(oc[p]));
+      int use_other = om > 0.0 && fabs(oc[r0]) / om > best;
+      if (use_other) best = fabs(oc[r0]) / om;
+      if (best > PIVOT_SUSPECT) {
+        int leaving;
+        xB[r0] = 0.0;
+        int st = do_pivot(ws, r0, use_other ? other : entering, use_other ? oc : col, &leaving, N);
+        if (st) return st;
+        (*pivots)++;
+      }
       return WHAM_LCP_SOLVED;
     }
     if (r < 0) {
@@ -2161,9 +2184,21 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
     }
     if (f < 0) return (wham_status)f;
     if (f == 0 && out != WHAM_LCP_SOLVED) {
-      double xmin = 0;
-      for (int p = nf; p < N; p++) xmin = dmin(xmin, ws->xB[p]);
-      if (xmin >= -ws->zero_tol * ws->qscale) {
+      /* Values factored afresh may come out below zero by rounding where
+       * the pivoting's were zero: by up to 1.8e-12 of the largest on the
+       * stacks of 25-150 boxes, whose answers reach 1e4-1e8 and whose
+       * bases are about a fifth degenerate. Their own final bases, given
+       * back and held to zero_tol * qscale, went on pivoting (136 of 595
+       * stacks and chains of 2-150 boxes); the tolerance is now relative to
+       * the largest value too (1e-11 of it). A value below zero beyond
+       * rounding (-4.7e-7 against 1 on a plant step) still goes on to
+       * Lemke. */
+      double xmin = 0, xmax = ws->qscale;
+      for (int p = nf; p < N; p++) {
+        xmin = dmin(xmin, ws->xB[p]);
+        xmax = dmax(xmax, fabs(ws->xB[p]));
+      }
+      if (xmin >= -ws->zero_tol * xmax) {
         double rel;
         res = extract(ws, tol, &rel);
         if (rel <= tol) out = WHAM_LCP_SOLVED;
