@@ -35,7 +35,7 @@ if(WHAM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   # A Debug build under the sanitizers is optimized a little (-O1, as the
   # sanitizers' own documentation advises): at -O0 the suite took about 47
-  # minutes with fewer planner seeds and scenes, at -O1 about 7 with all.
+  # minutes with fewer planner seeds and scenes, at -O1 7-11 with all.
   add_compile_options($<$<CONFIG:Debug>:-O1>)
 endif()
 
