@@ -945,6 +945,19 @@ static const struct {
   uint64_t seed;
 } TALL_STACKS[] = {{150, 0}, {167, 0}};
 
+/* A warm start of the compressed-column LCP p from basis, a cold solve's
+ * final one: solved again with no pivot, its answer (into z) checked. */
+static void warm_again_without_pivot(const char *what, wham_lcp_workspace *ws, const wham_lcp *p,
+                                     const wham_lcp_options *o, const int *basis, double *z) {
+  wham_lcp_report rw;
+  ck_assert_int_eq(wham_lcp_solve(ws, p, o, basis, z, NULL, NULL, &rw), WHAM_OK);
+  ck_assert_msg(rw.outcome == WHAM_LCP_SOLVED, "%s: warm %s", what, wham_lcp_outcome_name(rw.outcome));
+  ck_assert_int_eq(rw.warm_used, 1);
+  ck_assert_int_eq(rw.pivots, 0);
+  double v = check_answer_csc(p->n, p->Mp, p->Mi, p->Mx, p->q, z);
+  ck_assert_msg(v < 1e-9, "%s: the warm answer violates the LCP by %g", what, v);
+}
+
 START_TEST(tall_stack_rounded_zero_pivot) {
   lcpgen_problem g;
   ck_assert_int_eq(lcpgen_stack(TALL_STACKS[_i].seed, TALL_STACKS[_i].K, &g), 0);
@@ -963,12 +976,7 @@ START_TEST(tall_stack_rounded_zero_pivot) {
   ck_assert_msg(v < 1e-9, "the answer violates the LCP by %g", v);
   /* the basis given back is complementary (z0 pivoted out at zero after
    * the ray that was none): a warm start from it is one factorization */
-  wham_lcp_report rw;
-  ck_assert_int_eq(wham_lcp_solve(ws, &p, NULL, basis, z, NULL, NULL, &rw), WHAM_OK);
-  ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
-  ck_assert_int_eq(rw.warm_used, 1);
-  ck_assert_int_eq(rw.pivots, 0);
-  ck_assert_double_lt(check_answer_csc(g.n, g.Mp, g.Mi, g.Mx, g.q, z), 1e-9);
+  warm_again_without_pivot("tall stack", ws, &p, NULL, basis, z);
   wham_lcp_workspace_destroy(ws);
   free(z);
   free(basis);
@@ -1011,14 +1019,9 @@ START_TEST(stacks_and_chains_mid_sizes) {
                 (int)seed, v);
   wham_lcp_options o = wham_lcp_options_default();
   o.backend = r.backend_used;
-  wham_lcp_report rw;
-  ck_assert_int_eq(wham_lcp_solve(ws, &p, &o, basis, z, NULL, NULL, &rw), WHAM_OK);
-  ck_assert_int_eq(rw.outcome, WHAM_LCP_SOLVED);
-  ck_assert_int_eq(rw.warm_used, 1);
-  ck_assert_int_eq(rw.pivots, 0);
-  v = check_answer_csc(n, g.Mp, g.Mi, g.Mx, g.q, z);
-  ck_assert_msg(v < 1e-9, "%s K=%d seed %d: the warm answer violates the LCP by %g", chain ? "chain" : "stack", K,
-                (int)seed, v);
+  char name[64];
+  snprintf(name, sizeof name, "%s K=%d seed %d", chain ? "chain" : "stack", K, (int)seed);
+  warm_again_without_pivot(name, ws, &p, &o, basis, z);
   wham_lcp_workspace_destroy(ws);
   free(z);
   free(basis);

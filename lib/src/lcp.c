@@ -1041,6 +1041,19 @@ static PIVOT_INLINE int lex_pick(wham_lcp_workspace *ws, const int *cand, int nc
   return best;
 }
 
+/* The smallest of the basic values of the complementarity rows and 0
+ * (*lo), and the largest magnitude among them and the problem's scale
+ * max(1, max |q|) (*hi). */
+static void basic_range(const wham_lcp_workspace *ws, double *lo, double *hi) {
+  double l = 0.0, h = ws->qscale;
+  for (int p = ws->P->nf; p < ws->P->N; p++) {
+    l = dmin(l, ws->xB[p]);
+    h = dmax(h, fabs(ws->xB[p]));
+  }
+  *lo = l;
+  *hi = h;
+}
+
 /* Pivot the entering variable v in at position r with column col. */
 static PIVOT_INLINE int do_pivot(wham_lcp_workspace *ws, int r, int v, const double *col, int *leaving, int N) {
   double t = ws->xB[r] / col[r];
@@ -1225,11 +1238,8 @@ static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *piv
       if (f < 0) return f;
       if (f > 0) return WHAM_LCP_SINGULAR_BASIS;
       basis_xb(ws);
-      double xm = qscale, xl = 0.0;
-      for (int p = nf; p < N; p++) {
-        xm = dmax(xm, fabs(xB[p]));
-        xl = dmin(xl, xB[p]);
-      }
+      double xl, xm;
+      basic_range(ws, &xl, &xm);
       if (xl < -1e-6 * xm) {
         /* retried like a ray, but reported singular if it stays the last word */
         ws->ray_lost = 1;
@@ -1252,7 +1262,7 @@ static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *piv
        * from it is one factorization, where with z0 left in and the pair
        * guessed from it (the stack of 50 boxes of seed 0) the basis was
        * singular and the warm start went cold. */
-      int r0 = ws->pos[z0], other = entering < nf + n ? entering + n : entering - n;
+      int r0 = ws->pos[z0], other = leaving; /* the pair's other one left at the last pivot */
       double best = 0.0, cm = 0.0;
       for (int p = 0; p < N; p++) cm = dmax(cm, fabs(col[p]));
       if (cm > 0.0) best = fabs(col[r0]) / cm;
@@ -1263,7 +1273,6 @@ static PIVOT_INLINE int lemke_core(wham_lcp_workspace *ws, int max_piv, int *piv
       int use_other = om > 0.0 && fabs(oc[r0]) / om > best;
       if (use_other) best = fabs(oc[r0]) / om;
       if (best > PIVOT_SUSPECT) {
-        int leaving;
         xB[r0] = 0.0;
         int st = do_pivot(ws, r0, use_other ? other : entering, use_other ? oc : col, &leaving, N);
         if (st) return st;
@@ -2193,11 +2202,8 @@ static wham_status solve_prob(wham_lcp_workspace *ws, const prob *P, const wham_
        * the largest value too (1e-11 of it). A value below zero beyond
        * rounding (-4.7e-7 against 1 on a plant step) still goes on to
        * Lemke. */
-      double xmin = 0, xmax = ws->qscale;
-      for (int p = nf; p < N; p++) {
-        xmin = dmin(xmin, ws->xB[p]);
-        xmax = dmax(xmax, fabs(ws->xB[p]));
-      }
+      double xmin, xmax;
+      basic_range(ws, &xmin, &xmax);
       if (xmin >= -ws->zero_tol * xmax) {
         double rel;
         res = extract(ws, tol, &rel);
